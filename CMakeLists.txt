@@ -1,0 +1,69 @@
+cmake_minimum_required(VERSION 3.25)
+project(rotowarp LANGUAGES CXX VERSION 0.1.0)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(ROTOWARP_TESTS "Build the test suite" ON)
+option(ROTOWARP_OPENCV "Use OpenCV in the benchmark (cv::remap baseline)" ON)
+
+find_package(Vulkan REQUIRED)
+find_package(glm REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+
+include(tools/cmake/shaders.cmake)
+
+# Every .comp in shaders/ becomes a generated header <stem>.spv.h in the build tree.
+file(GLOB SHADER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders/*.comp)
+rotowarp_compile_shaders(rotowarp_shaders ${SHADER_SOURCES})
+
+file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
+list(FILTER CORE_SOURCES EXCLUDE REGEX "/src/app/")
+
+add_library(rotowarp_core STATIC ${CORE_SOURCES})
+add_dependencies(rotowarp_core rotowarp_shaders)
+target_include_directories(rotowarp_core PUBLIC
+  ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/shaders/include ${CMAKE_BINARY_DIR}/shaders)
+target_include_directories(rotowarp_core SYSTEM PUBLIC ${STB_INCLUDE_DIR})
+target_link_libraries(rotowarp_core PUBLIC
+  Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json Eigen3::Eigen Threads::Threads)
+target_compile_options(rotowarp_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
+
+file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
+add_executable(rotowarp ${APP_SOURCES})
+target_link_libraries(rotowarp PRIVATE rotowarp_core CLI11::CLI11)
+target_compile_options(rotowarp PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
+
+if(ROTOWARP_OPENCV)
+  find_package(OpenCV QUIET COMPONENTS core imgproc)
+  if(OpenCV_FOUND)
+    target_compile_definitions(rotowarp PRIVATE ROTOWARP_HAVE_OPENCV=1)
+    target_include_directories(rotowarp SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+    target_link_libraries(rotowarp PRIVATE ${OpenCV_LIBS})
+  endif()
+endif()
+
+if(ROTOWARP_TESTS)
+  enable_testing()
+  find_package(Catch2 2 REQUIRED)
+  include(Catch)
+  file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
+  add_executable(rotowarp_tests ${TEST_SOURCES})
+  target_link_libraries(rotowarp_tests PRIVATE rotowarp_core Catch2::Catch2)
+  target_compile_definitions(rotowarp_tests PRIVATE
+    ROTOWARP_ASSETS="${CMAKE_SOURCE_DIR}/assets"
+    ROTOWARP_BINARY="$<TARGET_FILE:rotowarp>")
+  add_dependencies(rotowarp_tests rotowarp)
+  catch_discover_tests(rotowarp_tests
+    PROPERTIES ENVIRONMENT "ROTOWARP_VALIDATION=1")
+endif()

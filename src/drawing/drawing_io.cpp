@@ -1,0 +1,305 @@
+#include "drawing/drawing_io.h"
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unordered_map>
+
+#include <nlohmann/json.hpp>
+
+#include "io/atomic_file.h"
+#include "io/user_error.h"
+
+namespace rw {
+namespace {
+
+using nlohmann::json;
+
+constexpr std::string_view format_tag = "rotowarp.drawing/1";
+
+std::string read_text(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  // The size is checked before reading so that a huge file (or /dev/zero) is refused, not loaded.
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) throw file_error(path, "cannot read: " + ec.message());
+  if (size > max_drawing_file_bytes) {
+    throw file_error(path, "file is " + std::to_string(size) + " bytes, over the limit of " +
+                               std::to_string(max_drawing_file_bytes) + " for a drawing");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw file_error(path, "cannot open for reading");
+  std::string text(static_cast<std::size_t>(size), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(size));
+  if (in.gcount() != static_cast<std::streamsize>(size)) throw file_error(path, "read failed");
+  return text;
+}
+
+// nlohmann's messages start with "[json.exception.parse_error.101] "; the user needs the rest.
+std::string json_reason(const json::exception& e) {
+  std::string what = e.what();
+  if (!what.empty() && what.front() == '[') {
+    const std::size_t end = what.find("] ");
+    if (end != std::string::npos) what.erase(0, end + 2);
+  }
+  for (char& c : what) {
+    if (static_cast<unsigned char>(c) < 0x20) c = ' ';
+  }
+  return what;
+}
+
+std::string curve_place(std::size_t index, const std::string* name) {
+  std::string place = "curves[" + std::to_string(index) + "]";
+  if (name != nullptr) place += " (" + quote_name(*name) + ")";
+  return place;
+}
+
+// What a wrong value is, for "not an integer (it is ...)": short values as written, long ones by kind.
+std::string describe(const json& v) {
+  if (v.is_array()) return "an array";
+  if (v.is_object()) return "an object";
+  std::string text = v.dump(-1, ' ', false, json::error_handler_t::replace);
+  if (text.size() > 40) return v.is_string() ? "a long string" : "a number";
+  return text;
+}
+
+int read_side(const json& root, const char* key, const std::string& path) {
+  const auto it = root.find(key);
+  if (it == root.end()) throw file_error(path, std::string(key) + ": missing");
+  if (!it->is_number_integer()) {
+    throw file_error(path, std::string(key) + ": not an integer (it is " + describe(*it) + ")");
+  }
+  // nlohmann stores non-negative integers as unsigned, and one past INT64_MAX would wrap
+  // through get<int64_t>.
+  const bool in_range =
+      it->is_number_unsigned()
+          ? it->get<std::uint64_t>() >= 1 && it->get<std::uint64_t>() <= std::uint64_t(max_drawing_side)
+          : it->get<std::int64_t>() >= 1 && it->get<std::int64_t>() <= max_drawing_side;
+  if (!in_range) {
+    throw file_error(path,
+                     std::string(key) + ": " + it->dump() + " is not in [1, " + std::to_string(max_drawing_side) + "]");
+  }
+  return static_cast<int>(it->get<std::int64_t>());
+}
+
+bool read_flag(const json& curve, const char* key, const std::string& path, const std::string& place) {
+  const auto it = curve.find(key);
+  if (it == curve.end()) return false;
+  if (!it->is_boolean()) {
+    throw file_error(path, place + "." + key + ": not true or false (it is " + describe(*it) + ")");
+  }
+  return it->get<bool>();
+}
+
+void check_point_count(std::size_t count, std::size_t& total, const std::string& path, const std::string& place) {
+  if (count > max_points_per_curve) {
+    throw file_error(path, place + ".points: " + std::to_string(count) + " points, over the limit of " +
+                               std::to_string(max_points_per_curve) + " in one curve");
+  }
+  total += count;
+  if (total > max_points_per_drawing) {
+    throw file_error(path, place + ".points: the curves so far hold " + std::to_string(total) +
+                               " points, over the limit of " + std::to_string(max_points_per_drawing) +
+                               " in one drawing");
+  }
+}
+
+std::string format_number(double v) {
+  // Shortest representation that reads back to the same double.
+  char buf[64];
+  const auto result = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, result.ptr);
+}
+
+// The checks that apply to a Drawing however it was made: the reader runs them on what it
+// parsed and the writer on what it is asked to write, so both refuse the same things.
+void check_drawing(const Drawing& d, const std::string& path) {
+  for (const auto& [key, side] : {std::pair{"width", d.width}, std::pair{"height", d.height}}) {
+    if (side < 1 || side > max_drawing_side) {
+      throw file_error(path, std::string(key) + ": " + std::to_string(side) + " is not in [1, " +
+                                 std::to_string(max_drawing_side) + "]");
+    }
+  }
+  // Points may run off the image (a curve drawn past the edge) but not far: anything further
+  // out than one image size is a mistake, not a drawing.
+  const double lo[2] = {-double(d.width), -double(d.height)};
+  const double hi[2] = {2.0 * d.width, 2.0 * d.height};
+  std::unordered_map<std::string_view, std::size_t> first_with_name;
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < d.curves.size(); ++i) {
+    const Curve& c = d.curves[i];
+    if (c.name.empty()) throw file_error(path, curve_place(i, nullptr) + ".name: empty");
+    try {
+      (void)json(c.name).dump();
+    } catch (const json::exception&) {
+      // The reader only ever sees valid UTF-8 (nlohmann checks), so only the writer can get here.
+      throw file_error(path, curve_place(i, nullptr) + ".name: not valid UTF-8");
+    }
+    const std::string place = curve_place(i, &c.name);
+    const auto [it, inserted] = first_with_name.emplace(c.name, i);
+    if (!inserted) {
+      throw file_error(path, place + ": duplicate name, also the name of curves[" + std::to_string(it->second) + "]");
+    }
+    check_point_count(c.points.size(), total, path, place);
+    if (c.points.empty()) throw file_error(path, place + ".points: no points");
+    if (c.closed && c.points.size() < 3) {
+      throw file_error(path,
+                       place + ": a closed curve needs at least 3 points, it has " + std::to_string(c.points.size()));
+    }
+    for (std::size_t j = 0; j < c.points.size(); ++j) {
+      for (int k = 0; k < 2; ++k) {
+        const double v = c.points[j][k];
+        const std::string coord = place + ".points[" + std::to_string(j) + "][" + std::to_string(k) + "]";
+        if (!std::isfinite(v)) throw file_error(path, coord + ": not a finite number");
+        if (v < lo[k] || v > hi[k]) {
+          throw file_error(path, coord + ": " + format_number(v) + " is far outside the " + std::to_string(d.width) +
+                                     "x" + std::to_string(d.height) + " image (" + (k == 0 ? "x" : "y") +
+                                     " must be in [" + format_number(lo[k]) + ", " + format_number(hi[k]) + "])");
+        }
+      }
+    }
+  }
+}
+
+Curve read_curve(const json& jc, std::size_t index, std::size_t& total, const std::string& path) {
+  if (!jc.is_object()) {
+    throw file_error(path, curve_place(index, nullptr) + ": not an object (it is " + describe(jc) + ")");
+  }
+  Curve c;
+  const auto name = jc.find("name");
+  if (name == jc.end()) throw file_error(path, curve_place(index, nullptr) + ".name: missing");
+  if (!name->is_string()) {
+    throw file_error(path, curve_place(index, nullptr) + ".name: not a string (it is " + describe(*name) + ")");
+  }
+  c.name = name->get<std::string>();
+  if (c.name.empty()) throw file_error(path, curve_place(index, nullptr) + ".name: empty");
+  const std::string place = curve_place(index, &c.name);
+  c.closed = read_flag(jc, "closed", path, place);
+  c.tear = read_flag(jc, "tear", path, place);
+
+  const auto points = jc.find("points");
+  if (points == jc.end()) throw file_error(path, place + ".points: missing");
+  if (!points->is_array()) {
+    throw file_error(path, place + ".points: not an array (it is " + describe(*points) + ")");
+  }
+  // Counted before converting, so a file of millions of points is refused before it is copied.
+  check_point_count(points->size(), total, path, place);
+  c.points.reserve(points->size());
+  for (std::size_t j = 0; j < points->size(); ++j) {
+    const json& jp = (*points)[j];
+    const std::string point_place = place + ".points[" + std::to_string(j) + "]";
+    if (!jp.is_array() || jp.size() != 2) {
+      throw file_error(path, point_place + ": not an [x, y] pair (it is " +
+                                 (jp.is_array() ? "an array of " + std::to_string(jp.size()) : describe(jp)) + ")");
+    }
+    glm::dvec2 p;
+    for (int k = 0; k < 2; ++k) {
+      const json& v = jp[static_cast<std::size_t>(k)];
+      if (!v.is_number()) {
+        throw file_error(path, point_place + "[" + std::to_string(k) + "]: not a number (it is " + describe(v) + ")");
+      }
+      p[k] = v.get<double>();
+    }
+    c.points.push_back(p);
+  }
+  return c;
+}
+
+}  // namespace
+
+std::string quote_name(std::string_view name) {
+  // replace: a name from elsewhere than the reader may not be valid UTF-8, and a message about
+  // it must not throw.
+  return json(std::string(name)).dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+Drawing parse_drawing(const std::string& text, const std::string& path) {
+  json root;
+  try {
+    // nlohmann parses without recursion, but copying, comparing and dumping a json value
+    // recurse, so a file nested thousands deep could still blow the stack after parsing. The
+    // callback sees each container open (depth 0 for the top level) and stops the parse there.
+    root = json::parse(text, [&](int depth, json::parse_event_t event, json&) {
+      if ((event == json::parse_event_t::object_start || event == json::parse_event_t::array_start) &&
+          depth >= max_json_depth) {
+        throw file_error(path, "JSON nested more than " + std::to_string(max_json_depth) + " deep");
+      }
+      return true;
+    });
+  } catch (const json::parse_error& e) {
+    // "parse error at line 1, column 43: syntax error ..." becomes
+    // "not valid JSON at byte 43 (line 1, column 43): syntax error ...".
+    std::string reason = json_reason(e);
+    std::string where;
+    constexpr std::string_view lead = "parse error at ";
+    if (reason.starts_with(lead)) {
+      const std::size_t colon = reason.find(": ");
+      if (colon != std::string::npos) {
+        where = " (" + reason.substr(lead.size(), colon - lead.size()) + ")";
+        reason.erase(0, colon + 2);
+      }
+    }
+    throw file_error(path, "not valid JSON at byte " + std::to_string(e.byte) + where + ": " + reason);
+  } catch (const json::exception& e) {
+    throw file_error(path, "not valid JSON: " + json_reason(e));
+  }
+
+  if (!root.is_object()) {
+    throw file_error(path, "not a drawing: the top level is " + describe(root) + ", not an object");
+  }
+  const std::string want_format = "\"" + std::string(format_tag) + "\"";
+  const auto format = root.find("format");
+  if (format == root.end()) throw file_error(path, "format: missing (a drawing has \"format\": " + want_format + ")");
+  if (!format->is_string() || format->get_ref<const std::string&>() != format_tag) {
+    throw file_error(path, "format: " + describe(*format) + " is not " + want_format);
+  }
+
+  Drawing d;
+  d.width = read_side(root, "width", path);
+  d.height = read_side(root, "height", path);
+
+  const auto curves = root.find("curves");
+  if (curves == root.end()) throw file_error(path, "curves: missing");
+  if (!curves->is_array()) throw file_error(path, "curves: not an array (it is " + describe(*curves) + ")");
+  std::size_t total = 0;
+  d.curves.reserve(curves->size());
+  for (std::size_t i = 0; i < curves->size(); ++i) d.curves.push_back(read_curve((*curves)[i], i, total, path));
+
+  check_drawing(d, path);
+  return d;
+}
+
+Drawing read_drawing(const std::string& path) { return parse_drawing(read_text(path), path); }
+
+void write_drawing(const std::string& path, const Drawing& d) {
+  check_drawing(d, path);
+  // Written by hand rather than with json::dump so that each curve stays on one line: a file a
+  // person can read and diff, a few lines per curve rather than one per coordinate.
+  std::ostringstream out;
+  out << "{\n  \"format\": \"" << format_tag << "\",\n  \"width\": " << d.width << ",\n  \"height\": " << d.height
+      << ",\n  \"curves\": [";
+  for (std::size_t i = 0; i < d.curves.size(); ++i) {
+    const Curve& c = d.curves[i];
+    out << (i == 0 ? "\n" : ",\n") << "    {\"name\": " << quote_name(c.name)
+        << ", \"closed\": " << (c.closed ? "true" : "false");
+    if (c.tear) out << ", \"tear\": true";
+    out << ", \"points\": [";
+    for (std::size_t j = 0; j < c.points.size(); ++j) {
+      out << (j == 0 ? "[" : ", [") << format_number(c.points[j].x) << ", " << format_number(c.points[j].y) << "]";
+    }
+    out << "]}";
+  }
+  out << (d.curves.empty() ? "]\n}\n" : "\n  ]\n}\n");
+  write_file_atomically(path, out.str());
+}
+
+void check_same_canvas(const Drawing& d, int width, int height, const std::string& path) {
+  if (d.width != width || d.height != height) {
+    throw file_error(path, "drawing is " + std::to_string(d.width) + "x" + std::to_string(d.height) +
+                               " but the image is " + std::to_string(width) + "x" + std::to_string(height));
+  }
+}
+
+}  // namespace rw

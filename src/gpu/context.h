@@ -1,0 +1,58 @@
+#pragma once
+// The one Vulkan context of a process: instance, device, compute queue, command pool and
+// pipeline cache. Headless; move-only; passed by reference to everything that records work.
+#include <vulkan/vulkan.h>
+
+#include <atomic>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace rw::gpu {
+
+struct ContextOptions {
+  // Turn on VK_LAYER_KHRONOS_validation and count every warning and error it reports. Also
+  // switched on by ROTOWARP_VALIDATION=1 in the environment (the test suite sets it).
+  bool validation = false;
+  // Choose the device whose name contains this; empty means ROTOWARP_DEVICE or the best one.
+  std::string device_substring;
+  // Print the chosen device as the first log line (stderr).
+  bool log_device = false;
+};
+
+class Context {
+ public:
+  explicit Context(const ContextOptions& options = {});
+  ~Context();
+  Context(Context&&) noexcept;
+  Context& operator=(Context&&) noexcept;
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+
+  VkInstance instance() const;
+  VkPhysicalDevice physical_device() const;
+  VkDevice device() const;
+  VkQueue queue() const;
+  uint32_t queue_family() const;
+  VkCommandPool command_pool() const;
+  VkPipelineCache pipeline_cache() const;
+  const VkPhysicalDeviceProperties& properties() const;
+  const VkPhysicalDeviceMemoryProperties& memory_properties() const;
+  std::string device_name() const;
+  std::string driver_info() const;
+  bool validation_enabled() const;
+
+  // Validation warnings and errors seen so far (0 when validation is off).
+  int validation_messages() const;
+
+  // Index of a memory type allowed by type_bits with all of `required` and as many of
+  // `preferred` as possible; throws when none has `required`.
+  uint32_t find_memory_type(uint32_t type_bits, VkMemoryPropertyFlags required,
+                            VkMemoryPropertyFlags preferred = 0) const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
+};
+
+}  // namespace rw::gpu

@@ -1,0 +1,179 @@
+#include "gpu/kernels/plate.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "gpu/commands.h"
+#include "gpu/context.h"
+#include "plate_coarse.spv.h"
+#include "plate_level.spv.h"
+#include "plate_maxdiff.spv.h"
+#include "plate_params.h"
+
+namespace rw::gpu {
+
+namespace {
+
+constexpr uint32_t kLevelGroup = 64;    // plate_level: one node per invocation
+constexpr uint32_t kCoarseGroup = 256;  // plate_coarse: one workgroup for all coarse nodes
+constexpr uint32_t kReduceGroup = 256;  // plate_maxdiff: must match its shared array
+
+// Everything one solve keeps on the device.
+struct DeviceSystem {
+  std::vector<glsl::PlateLevelDesc> levels;
+  int total = 0;
+  Buffer mask, spring_index, spring_table, level_table, ops, inverse, f, u, d, r, snap, diff;
+};
+
+template <class T>
+Buffer make_buffer(const Context& ctx, const std::vector<T>& data) {
+  Buffer b(ctx, std::max<size_t>(data.size() * sizeof(T), 4));
+  b.upload(ctx, data.data(), data.size() * sizeof(T));
+  return b;
+}
+
+}  // namespace
+
+PlateSolver::PlateSolver(const Context& ctx, const PlateGpuOptions& options)
+    : ctx_(ctx),
+      options_(options),
+      level_(ctx, PipelineDesc{"plate_level", plate_level_spv, 10, sizeof(glsl::PlatePush), kLevelGroup, 1, 1, {}}),
+      coarse_(ctx, PipelineDesc{"plate_coarse", plate_coarse_spv, 10, sizeof(glsl::PlatePush), kCoarseGroup, 1, 1, {}}),
+      maxdiff_(ctx, PipelineDesc{"plate_maxdiff", plate_maxdiff_spv, 3, sizeof(glsl::PlatePush), kReduceGroup, 1, 1, {}}) {}
+
+PlateSolver::~PlateSolver() = default;
+
+SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u, const MultigridOptions& opt) {
+  const int L = int(sys.levels.size());
+  DeviceSystem dev;
+  std::vector<uint32_t> mask;
+  std::vector<int32_t> spring_index;
+  std::vector<float> spring_table;
+  std::vector<glm::vec2> f;
+  for (int l = 0; l < L; ++l) {
+    const PlateLevel& lev = sys.levels[l];
+    glsl::PlateLevelDesc desc{};
+    desc.nx = lev.nx;
+    desc.ny = lev.ny;
+    desc.node_offset = dev.total;
+    desc.spring_offset = int(spring_table.size());
+    desc.spring_radius = lev.spring_radius;
+    desc.plate_w = lev.plate_w;
+    dev.levels.push_back(desc);
+    dev.total += int(lev.nodes());
+    mask.insert(mask.end(), lev.mask.begin(), lev.mask.end());
+    spring_index.insert(spring_index.end(), lev.spring_index.begin(), lev.spring_index.end());
+    spring_table.insert(spring_table.end(), lev.spring_table.begin(), lev.spring_table.end());
+    f.insert(f.end(), lev.f.begin(), lev.f.end());
+  }
+  const std::vector<PlateOp> fmg = opt.fmg ? plan_fmg(sys, opt.schedule) : std::vector<PlateOp>{};
+  const std::vector<PlateOp> cycle = plan_cycle(sys, opt.schedule);
+  std::vector<PlateOp> all = fmg;
+  all.insert(all.end(), cycle.begin(), cycle.end());
+
+  const size_t n0 = sys.levels[0].nodes();
+  dev.mask = make_buffer(ctx_, mask);
+  dev.spring_index = make_buffer(ctx_, spring_index);
+  dev.spring_table = make_buffer(ctx_, spring_table);
+  dev.level_table = make_buffer(ctx_, dev.levels);
+  dev.ops = make_buffer(ctx_, all);
+  dev.inverse = make_buffer(ctx_, sys.coarse_inverse);
+  dev.f = make_buffer(ctx_, f);
+  dev.u = Buffer(ctx_, sizeof(glm::vec2) * 2 * size_t(dev.total));
+  dev.d = Buffer(ctx_, sizeof(glm::vec2) * size_t(dev.total));
+  dev.r = Buffer(ctx_, sizeof(glm::vec2) * size_t(dev.total));
+  dev.snap = Buffer(ctx_, sizeof(glm::vec2) * n0);
+  dev.diff = Buffer(ctx_, 4);
+  {
+    Commands init(ctx_);
+    init.fill(dev.u, 0);
+    init.fill(dev.d, 0);
+    init.fill(dev.r, 0);
+    init.submit_and_wait();
+  }
+  if (!opt.fmg) {
+    if (u.size() != n0) throw std::invalid_argument("PlateSolver: warm start of the wrong size");
+    dev.u.upload(ctx_, u.data(), n0 * sizeof(glm::vec2));
+  }
+
+  DescriptorSet level_set = level_.bind({&dev.mask, &dev.spring_index, &dev.spring_table, &dev.level_table, &dev.ops,
+                                         &dev.inverse, &dev.f, &dev.u, &dev.d, &dev.r});
+  DescriptorSet coarse_set = coarse_.bind({&dev.mask, &dev.spring_index, &dev.spring_table, &dev.level_table,
+                                           &dev.ops, &dev.inverse, &dev.f, &dev.u, &dev.d, &dev.r});
+  DescriptorSet diff_set = maxdiff_.bind({&dev.u, &dev.snap, &dev.diff});
+
+  int first_coarse = L - 1;
+  while (first_coarse > 0 && int(sys.levels[first_coarse - 1].nodes()) <= options_.coarse_nodes) --first_coarse;
+
+  glsl::PlatePush base{};
+  base.membrane = float(sys.options.membrane);
+  base.half_stride = dev.total;
+  base.last_level = L - 1;
+
+  // Records ops [first, first + count) of `all`, then the change of the finest level.
+  const auto record = [&](Commands& cmd, size_t first, size_t count) {
+    cmd.copy(dev.u, dev.snap, n0 * sizeof(glm::vec2));
+    cmd.fill(dev.diff, 0);
+    cmd.barrier();
+    for (size_t k = first; k < first + count;) {
+      const PlateOp& op = all[k];
+      if (op.level >= first_coarse) {
+        size_t end = k;
+        while (end < first + count && all[end].level >= first_coarse) ++end;
+        glsl::PlatePush p = base;
+        p.op_first = int(k);
+        p.op_count = int(end - k);
+        cmd.dispatch(coarse_, coarse_set, p, kCoarseGroup);
+        cmd.barrier();
+        k = end;
+        continue;
+      }
+      glsl::PlatePush p = base;
+      p.fine = dev.levels[op.level];
+      p.coarse = dev.levels[std::min(op.level + 1, L - 1)];
+      p.op = op;
+      const uint32_t extent = op.kind == PLATE_OP_RESTRICT ? uint32_t(p.coarse.nx * p.coarse.ny)
+                                                           : uint32_t(p.fine.nx * p.fine.ny);
+      cmd.dispatch(level_, level_set, p, extent);
+      cmd.barrier();
+      ++k;
+    }
+    glsl::PlatePush p = base;
+    p.fine = dev.levels[0];
+    cmd.dispatch(maxdiff_, diff_set, p, uint32_t(n0));
+  };
+  const auto read_change = [&] {
+    uint32_t bits = 0;
+    dev.diff.download(ctx_, &bits, 4);
+    float v;
+    std::memcpy(&v, &bits, 4);
+    return double(v);
+  };
+
+  SolveStats stats;
+  if (opt.fmg) {
+    Commands cmd(ctx_);
+    record(cmd, 0, fmg.size());
+    cmd.submit_and_wait();
+    stats.corrections.push_back(read_change());
+    stats.work_units += schedule_work(sys, fmg);
+  }
+  Commands cyc(ctx_);
+  record(cyc, fmg.size(), cycle.size());
+  dispatches_per_cycle_ = cyc.dispatches();
+  const double cycle_work = schedule_work(sys, cycle);
+  while (stats.cycles < opt.max_cycles) {
+    if (stats.cycles >= opt.min_cycles && !stats.corrections.empty() && stats.corrections.back() <= opt.tolerance)
+      break;
+    cyc.submit_and_wait();
+    stats.corrections.push_back(read_change());
+    stats.work_units += cycle_work;
+    ++stats.cycles;
+  }
+  stats.converged = !stats.corrections.empty() && stats.corrections.back() <= opt.tolerance;
+  u.resize(n0);
+  dev.u.download(ctx_, u.data(), n0 * sizeof(glm::vec2));
+  return stats;
+}
+
+}  // namespace rw::gpu

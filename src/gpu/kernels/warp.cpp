@@ -1,0 +1,121 @@
+#include "gpu/kernels/warp.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "gpu/buffer.h"
+#include "gpu/commands.h"
+#include "gpu/context.h"
+#include "io/user_error.h"
+#include "warp.spv.h"
+#include "warp_params.h"
+
+namespace rw::gpu {
+
+namespace {
+
+// 16×16 = 256 invocations; on lavapipe the workgroup shape hardly matters for this
+// memory-bound kernel, and 256 is a safe size on every desktop GPU.
+constexpr uint32_t kLocal = 16;
+
+struct Band {
+  int out_y0, out_rows;     // output rows
+  int in_y0, in_rows;       // source rows they sample
+  int grid_j0, grid_rows;   // grid rows they interpolate
+};
+
+// Grid rows that output rows [y0, y1) interpolate between, and the source rows their
+// displacements reach (one row of slack each side for float rounding).
+Band band_for(const Field& f, int in_h, int y0, int y1) {
+  Band b{y0, y1 - y0, 0, 0, 0, 0};
+  const double g0 = std::clamp((y0 - f.origin_y) / f.step, 0.0, double(f.ny - 1));
+  const double g1 = std::clamp((y1 - 1 - f.origin_y) / f.step, 0.0, double(f.ny - 1));
+  b.grid_j0 = std::max(0, int(std::floor(g0)) - 1);
+  const int grid_j1 = std::min(f.ny - 1, int(std::ceil(g1)) + 1);
+  b.grid_rows = grid_j1 - b.grid_j0 + 1;
+  float lo = 0, hi = 0;
+  for (int j = b.grid_j0; j <= grid_j1; ++j)
+    for (int i = 0; i < f.nx; ++i) {
+      lo = std::min(lo, f.at(i, j).y);
+      hi = std::max(hi, f.at(i, j).y);
+    }
+  b.in_y0 = std::clamp(int(std::floor(y0 + lo)) - 1, 0, in_h - 1);
+  const int in_y1 = std::clamp(int(std::ceil(y1 - 1 + hi)) + 2, 0, in_h - 1);
+  b.in_rows = in_y1 - b.in_y0 + 1;
+  return b;
+}
+
+}  // namespace
+
+WarpKernel::WarpKernel(const Context& ctx)
+    : ctx_(ctx),
+      pipeline_(ctx, PipelineDesc{"warp", warp_spv, 3, sizeof(glsl::WarpParams), kLocal, kLocal, 1, {}}) {}
+
+Image WarpKernel::run(const Image& in, const Field& field, int out_w, int out_h, uint64_t max_buffer_bytes) {
+  const uint64_t limit = ctx_.properties().limits.maxStorageBufferRange;
+  const uint64_t budget = max_buffer_bytes ? std::min<uint64_t>(max_buffer_bytes, limit) : limit;
+  const uint64_t in_row = uint64_t(in.width) * 4, out_row = uint64_t(out_w) * 4, grid_row = uint64_t(field.nx) * 8;
+  const auto fits = [&](const Band& b) {
+    return uint64_t(b.out_rows) * out_row <= budget && uint64_t(b.in_rows) * in_row <= budget &&
+           uint64_t(b.grid_rows) * grid_row <= budget;
+  };
+
+  // Cut the output into bands greedily: each as tall as the budget allows.
+  std::vector<Band> bands;
+  for (int y0 = 0; y0 < out_h;) {
+    int rows = int(std::min<uint64_t>(out_h - y0, std::max<uint64_t>(1, budget / out_row)));
+    Band b = band_for(field, in.height, y0, y0 + rows);
+    while (!fits(b) && rows > 1) {
+      rows = (rows + 1) / 2;
+      b = band_for(field, in.height, y0, y0 + rows);
+    }
+    if (!fits(b))
+      throw UserError("warp: one output row reaches more source rows than fit in " + std::to_string(budget) +
+                      " bytes; the displacement field is too wild for tiling");
+    bands.push_back(b);
+    y0 += rows;
+  }
+  tiles_ = int(bands.size());
+
+  uint64_t in_bytes = 0, out_bytes = 0, grid_bytes = 0;
+  for (const Band& b : bands) {
+    in_bytes = std::max(in_bytes, uint64_t(b.in_rows) * in_row);
+    out_bytes = std::max(out_bytes, uint64_t(b.out_rows) * out_row);
+    grid_bytes = std::max(grid_bytes, uint64_t(b.grid_rows) * grid_row);
+  }
+  Buffer src(ctx_, in_bytes), grid(ctx_, grid_bytes), dst(ctx_, out_bytes);
+  DescriptorSet set = pipeline_.bind({&src, &grid, &dst});
+
+  Image out;
+  out.width = out_w;
+  out.height = out_h;
+  out.rgba.resize(size_t(out_w) * out_h * 4);
+  for (const Band& b : bands) {
+    src.upload(ctx_, &in.rgba[size_t(b.in_y0) * in_row], uint64_t(b.in_rows) * in_row);
+    grid.upload(ctx_, &field.d[size_t(b.grid_j0) * field.nx], uint64_t(b.grid_rows) * grid_row);
+    glsl::WarpParams p{};
+    p.out_w = out_w;
+    p.out_h = out_h;
+    p.out_y0 = b.out_y0;
+    p.tile_h = b.out_rows;
+    p.in_w = in.width;
+    p.in_h = in.height;
+    p.in_y0 = b.in_y0;
+    p.in_rows = b.in_rows;
+    p.grid_nx = field.nx;
+    p.grid_ny = field.ny;
+    p.grid_j0 = b.grid_j0;
+    p.grid_rows = b.grid_rows;
+    p.grid_ox = float(field.origin_x);
+    p.grid_oy = float(field.origin_y);
+    p.grid_step = float(field.step);
+    Commands cmd(ctx_);
+    cmd.dispatch(pipeline_, set, p, uint32_t(out_w), uint32_t(b.out_rows));
+    cmd.submit_and_wait();
+    dst.download(ctx_, &out.rgba[size_t(b.out_y0) * out_row], uint64_t(b.out_rows) * out_row);
+  }
+  return out;
+}
+
+}  // namespace rw::gpu

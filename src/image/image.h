@@ -1,0 +1,26 @@
+#pragma once
+// An 8-bit RGBA image in memory, the one pixel format the engine works in: loaders convert to
+// it, so nothing downstream branches on channel counts.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace rw {
+
+struct Image {
+  int width = 0;
+  int height = 0;
+  std::vector<uint8_t> rgba;  // width * height * 4 bytes, row-major, top row first
+
+  // Transparent black, the right size.
+  static Image blank(int width, int height) {
+    return Image{width, height, std::vector<uint8_t>(std::size_t(width) * std::size_t(height) * 4, 0)};
+  }
+
+  uint8_t* pixel(int x, int y) { return rgba.data() + (std::size_t(y) * std::size_t(width) + std::size_t(x)) * 4; }
+  const uint8_t* pixel(int x, int y) const {
+    return rgba.data() + (std::size_t(y) * std::size_t(width) + std::size_t(x)) * 4;
+  }
+};
+
+}  // namespace rw

@@ -1,0 +1,146 @@
+#include "image/image_io.h"
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include <stb_image.h>
+#include <stb_image_write.h>
+
+#include "io/atomic_file.h"
+#include "io/user_error.h"
+
+namespace rw {
+namespace {
+
+std::vector<uint8_t> read_bytes(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  // The size is checked before reading so that a huge file (or /dev/zero) is refused, not loaded.
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) throw file_error(path, "cannot read: " + ec.message());
+  if (size > max_image_file_bytes) {
+    throw file_error(path, "file is " + std::to_string(size) + " bytes, over the limit of " +
+                               std::to_string(max_image_file_bytes) + " for an image");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw file_error(path, "cannot open for reading");
+  std::vector<uint8_t> bytes(static_cast<std::size_t>(size));
+  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size));
+  if (in.gcount() != static_cast<std::streamsize>(size)) throw file_error(path, "read failed");
+  return bytes;
+}
+
+bool is_png(const std::vector<uint8_t>& b) {
+  static constexpr uint8_t signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  return b.size() >= 8 && std::memcmp(b.data(), signature, 8) == 0;
+}
+
+bool is_jpeg(const std::vector<uint8_t>& b) { return b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF; }
+
+std::string stb_reason() {
+  // stb reports an unknown critical chunk by its type, which is empty when a PNG is cut off
+  // between chunks.
+  const char* reason = stbi_failure_reason();
+  return reason != nullptr && *reason != '\0' ? reason : "corrupt or truncated data";
+}
+
+std::string size_text(int64_t w, int64_t h) { return std::to_string(w) + "x" + std::to_string(h); }
+
+uint32_t be16(const uint8_t* p) { return uint32_t(p[0]) << 8 | p[1]; }
+uint32_t be32(const uint8_t* p) { return be16(p) << 16 | be16(p + 2); }
+
+struct DeclaredSize {
+  int64_t width = 0, height = 0;
+};
+
+// The size a PNG declares, from its IHDR chunk, which the format requires to come first.
+DeclaredSize png_size(const std::vector<uint8_t>& b, const std::string& path) {
+  if (b.size() < 24 || be32(&b[8]) != 13 || std::memcmp(&b[12], "IHDR", 4) != 0) {
+    throw file_error(path, "corrupt PNG: it does not start with an IHDR chunk");
+  }
+  return {be32(&b[16]), be32(&b[20])};
+}
+
+// The size a JPEG declares, from its first frame header (SOFn), found by walking the marker
+// segments that precede it.
+DeclaredSize jpeg_size(const std::vector<uint8_t>& b, const std::string& path) {
+  std::size_t at = 2;
+  while (at < b.size() && b[at] == 0xFF) {
+    while (at < b.size() && b[at] == 0xFF) ++at;  // fill bytes may precede a marker
+    if (at >= b.size()) break;
+    const uint8_t marker = b[at++];
+    if (marker == 0x01 || (marker >= 0xD0 && marker <= 0xD8)) continue;  // no length follows
+    if (marker == 0x00 || marker == 0xD9 || marker == 0xDA) break;       // not a marker, end, image data
+    if (at + 2 > b.size()) break;
+    const uint32_t length = be16(&b[at]);
+    const bool frame = marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC;
+    if (frame) {
+      if (length < 7 || at + 7 > b.size()) break;
+      return {be16(&b[at + 5]), be16(&b[at + 3])};
+    }
+    if (length < 2) break;
+    at += length;
+  }
+  throw file_error(path, "corrupt JPEG: no frame header before the image data");
+}
+
+}  // namespace
+
+Image load_image(const std::string& path, const ImageLimits& limits) {
+  const std::vector<uint8_t> bytes = read_bytes(path);
+  if (bytes.empty()) throw file_error(path, "file is empty");
+  // Checked here rather than left to stb so the message says what was expected.
+  const bool png = is_png(bytes);
+  if (!png && !is_jpeg(bytes)) throw file_error(path, "not a PNG or JPEG image");
+  const char* kind = png ? "PNG" : "JPEG";
+
+  // The declared size is read from the header by hand, not with stbi_info_from_memory: stb
+  // refuses any header over 2^30 bytes of pixels and then reports only "unknown image type",
+  // so it cannot say how big the image claims to be, which is the message the user needs.
+  const auto [w, h] = png ? png_size(bytes, path) : jpeg_size(bytes, path);
+  if (w <= 0 || h <= 0) throw file_error(path, "image is " + size_text(w, h) + ", it has no pixels");
+  if (w > limits.max_side || h > limits.max_side) {
+    throw file_error(path, "image is " + size_text(w, h) + ", over the limit of " + std::to_string(limits.max_side) +
+                               " pixels a side");
+  }
+  if (w * h > limits.max_pixels) {
+    throw file_error(path, "image is " + size_text(w, h) + " (" + std::to_string(w * h) +
+                               " pixels), over the limit of " + std::to_string(limits.max_pixels) + " pixels");
+  }
+
+  // stb takes the length as an int; the file cap (1 GiB) keeps it in range.
+  int dw = 0, dh = 0, channels = 0;
+  stbi_uc* pixels = stbi_load_from_memory(bytes.data(), static_cast<int>(bytes.size()), &dw, &dh, &channels, 4);
+  if (pixels == nullptr) throw file_error(path, std::string("cannot decode ") + kind + ": " + stb_reason());
+  Image image;
+  image.width = dw;
+  image.height = dh;
+  image.rgba.assign(pixels, pixels + std::size_t(dw) * std::size_t(dh) * 4);
+  stbi_image_free(pixels);
+  if (dw != w || dh != h) {
+    throw file_error(path, "decoded " + size_text(dw, dh) + " pixels but the header says " + size_text(w, h));
+  }
+  return image;
+}
+
+void save_png(const std::string& path, const Image& image) {
+  if (image.width <= 0 || image.height <= 0 ||
+      image.rgba.size() != std::size_t(image.width) * std::size_t(image.height) * 4) {
+    throw std::invalid_argument("save_png: a " + size_text(image.width, image.height) + " image with " +
+                                std::to_string(image.rgba.size()) + " bytes of pixels");
+  }
+  std::vector<uint8_t> encoded;
+  const auto append = [](void* context, void* data, int size) {
+    auto* out = static_cast<std::vector<uint8_t>*>(context);
+    const auto* p = static_cast<const uint8_t*>(data);
+    out->insert(out->end(), p, p + size);
+  };
+  if (!stbi_write_png_to_func(append, &encoded, image.width, image.height, 4, image.rgba.data(), image.width * 4)) {
+    throw file_error(path, "cannot encode PNG");
+  }
+  write_file_atomically(path, encoded);
+}
+
+}  // namespace rw

@@ -1,0 +1,73 @@
+#pragma once
+// CPU references of the multigrid kernels (shaders/plate_*.comp) and the multigrid cycle built
+// from them: the simplest loops over the same discretisation (plate_system.h), accumulated in
+// double. The GPU kernels are held to these; these are held to the direct solve
+// (plate_direct.h) and, through it, to the exact thin-plate spline.
+#include <glm/vec2.hpp>
+
+#include <vector>
+
+#include "solve/plate_schedule.h"
+#include "solve/plate_system.h"
+
+namespace rw {
+
+// A·u and the l1 row norms Σ_m |A_nm| (the l1-Jacobi diagonal: it bounds the spectrum of
+// D⁻¹A by 1 whatever the spring stiffness, which is what lets one Chebyshev interval serve
+// every level and every constraint set).
+void plate_apply_ref(const PlateLevel& L, double membrane, const std::vector<glm::vec2>& u,
+                     std::vector<glm::vec2>& Au, std::vector<float>& l1);
+
+// r = f - A u
+void plate_residual_ref(const PlateLevel& L, double membrane, const std::vector<glm::vec2>& f,
+                        const std::vector<glm::vec2>& u, std::vector<glm::vec2>& r);
+
+// One Chebyshev step: d ← a·d + b·D⁻¹(f − A u_in); u_out = u_in + d.
+void plate_smooth_ref(const PlateLevel& L, double membrane, const std::vector<glm::vec2>& f, float a, float b,
+                      const std::vector<glm::vec2>& u_in, std::vector<glm::vec2>& d, std::vector<glm::vec2>& u_out);
+
+// f_c = Pᵀ r_f (cubic, plate_system.h).
+void plate_restrict_ref(int fnx, int fny, const std::vector<glm::vec2>& r, int cnx, int cny,
+                        std::vector<glm::vec2>& f_c);
+
+// u_f = P e_c (add = false) or u_f += P e_c (add = true).
+void plate_prolong_ref(int cnx, int cny, const std::vector<glm::vec2>& e, int fnx, int fny,
+                       std::vector<glm::vec2>& u_f, bool add);
+
+// u = A⁻¹ f on the coarsest level.
+void plate_coarse_solve_ref(const std::vector<float>& inverse, const std::vector<glm::vec2>& f,
+                            std::vector<glm::vec2>& u);
+
+struct ChebyshevStep {
+  float a, b;
+};
+// The steps of a Chebyshev smoother of the given degree for a spectrum in [lo, hi].
+std::vector<ChebyshevStep> chebyshev_steps(int degree, double lo, double hi);
+
+struct MultigridOptions {
+  ScheduleOptions schedule;
+  bool fmg = true;          // start with full multigrid (cold starts); else cycle from u
+  int min_cycles = 0;       // cycles after the FMG pass, at least and at most
+  int max_cycles = 20;
+  double tolerance = 0.01;  // stop once a cycle changes no node by more than this (px)
+};
+
+struct SolveStats {
+  int cycles = 0;                   // cycles after the FMG pass
+  double work_units = 0;            // one = one smoothing step on the finest grid
+  std::vector<double> corrections;  // max |change| of the FMG pass (if any) and of each cycle, px
+  bool converged = false;
+};
+
+// Runs one schedule operation on the CPU. State: per level, u (two halves), d, r and f.
+struct PlateState {
+  std::vector<std::vector<glm::vec2>> u[2], d, r, f;
+  explicit PlateState(const PlateSystem& sys);
+};
+void run_op_ref(const PlateSystem& sys, PlateState& st, const PlateOp& op);
+
+// Multigrid on the CPU with exactly the schedule of the GPU solver (gpu/kernels/plate.h).
+// u holds the initial guess (ignored with fmg) and receives the solution on the finest level.
+SolveStats solve_plate_ref(const PlateSystem& sys, std::vector<glm::vec2>& u, const MultigridOptions& opt);
+
+}  // namespace rw

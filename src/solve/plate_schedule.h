@@ -1,0 +1,36 @@
+#pragma once
+// A multigrid solve written out as a list of operations (PLATE_OP_* in plate_params.h): the
+// CPU reference runs it op by op, the GPU records it into one command buffer. Writing the
+// schedule once keeps the two solvers doing exactly the same arithmetic.
+//
+// Cycles are W-cycles below the finest level: measured on the prototype (64² canvas, 100
+// constraints, β = 10), V-cycles converged at only ~0.7 per cycle because the coarse levels,
+// where the Galerkin springs are much stiffer than the rediscretised plate, are solved too
+// roughly; W-cycles at ~0.3, and full multigrid with W-cycles got within 0.04 px of the
+// discrete solution in ~16 work units.
+#include <vector>
+
+#include "plate_params.h"
+#include "solve/plate_system.h"
+
+namespace rw {
+
+using PlateOp = gpu::glsl::PlateOp;
+
+struct ScheduleOptions {
+  int smooth = 2;               // Chebyshev degree before and after each coarse correction (even)
+  double lambda_lo = 1.0 / 16;  // lower end of the smoothed part of D⁻¹A's spectrum (top is 1)
+  int gamma = 2;                // coarse visits per cycle below the finest level (2: W-cycle)
+};
+
+// Full multigrid from scratch: right-hand sides restricted to every level, a direct solve on
+// the coarsest, then up level by level with one cycle each.
+std::vector<PlateOp> plan_fmg(const PlateSystem& sys, const ScheduleOptions& o);
+// One cycle on the finest level, from whatever u holds.
+std::vector<PlateOp> plan_cycle(const PlateSystem& sys, const ScheduleOptions& o);
+
+// Work of a schedule in work units: one unit is one smoothing step on the finest grid; a
+// residual costs the same, a transfer half (it touches about half as many taps per node).
+double schedule_work(const PlateSystem& sys, const std::vector<PlateOp>& ops);
+
+}  // namespace rw

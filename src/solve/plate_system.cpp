@@ -1,0 +1,276 @@
+#include "solve/plate_system.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "solve/plate_molecules.h"
+
+namespace rw {
+
+float prolong_weight(int f, int I, int nc) {
+  if (f % 2 == 0) return f / 2 == I ? 1.0f : 0.0f;
+  const int a = f / 2;  // f lies between coarse a and a + 1
+  if (nc == 2) return (I == a || I == a + 1) ? 0.5f : 0.0f;
+  if (a == 0) {  // quadratic through 0, 1, 2 at 1/2
+    if (I == 0) return 0.375f;
+    if (I == 1) return 0.75f;
+    if (I == 2) return -0.125f;
+    return 0.0f;
+  }
+  if (a + 1 == nc - 1) {  // quadratic through nc-3, nc-2, nc-1 at nc-1.5
+    if (I == a - 1) return -0.125f;
+    if (I == a) return 0.75f;
+    if (I == a + 1) return 0.375f;
+    return 0.0f;
+  }
+  if (I == a - 1 || I == a + 2) return -0.0625f;
+  if (I == a || I == a + 1) return 0.5625f;
+  return 0.0f;
+}
+
+PlateGrid choose_plate_grid(int width, int height, int max_nodes, double margin_fraction, int coarsest_max) {
+  if (width < 1 || height < 1) throw std::invalid_argument("choose_plate_grid: empty canvas");
+  max_nodes = std::max(max_nodes, 2);
+  coarsest_max = std::max(coarsest_max, 4);
+  const int long_side = std::max(width, height);
+  PlateGrid g;
+  g.step = std::max(1.0, double(long_side - 1) / double(max_nodes - 1));
+  const auto nodes_for = [&](int side) {
+    return int(std::ceil((side - 1 + 2.0 * margin_fraction * side) / g.step - 1e-9)) + 1;
+  };
+  const int need_x = std::max(nodes_for(width), 5), need_y = std::max(nodes_for(height), 5);
+  int L = 0;
+  const int shorter = std::min(need_x, need_y) - 1;
+  while ((shorter + (1 << L) - 1) >> L > coarsest_max) ++L;
+  const auto round_up = [&](int need) { return (((need - 1) + (1 << L) - 1) >> L << L) + 1; };
+  g.nx = round_up(need_x);
+  g.ny = round_up(need_y);
+  g.levels = L + 1;
+  // Centre the canvas in the grid: the solve domain depends on the canvas and the grid cap
+  // only, never on which part of the image is rendered, so a crop gets the same field.
+  g.origin_x = (width - 1) / 2.0 - (g.nx - 1) * g.step / 2.0;
+  g.origin_y = (height - 1) / 2.0 - (g.ny - 1) * g.step / 2.0;
+  return g;
+}
+
+namespace {
+
+// Edge a→b (grid units) is cut when a tear segment p→q meets it at a parameter t in [0, 1):
+// half-open so that a tear through a node cuts only the edges leaving it right and down and
+// the node keeps its molecules to the left and above.
+bool segment_cuts_edge(glm::dvec2 a, glm::dvec2 b, glm::dvec2 p, glm::dvec2 q) {
+  const glm::dvec2 r = b - a, s = q - p;
+  const double den = r.x * s.y - r.y * s.x;
+  const glm::dvec2 ap = p - a;
+  if (std::abs(den) < 1e-12) {
+    if (std::abs(ap.x * r.y - ap.y * r.x) > 1e-12) return false;  // parallel, apart
+    const double rr = glm::dot(r, r);
+    const double t0 = glm::dot(p - a, r) / rr, t1 = glm::dot(q - a, r) / rr;
+    return std::max(t0, t1) >= 0 && std::min(t0, t1) < 1;  // collinear overlap
+  }
+  const double t = (ap.x * s.y - ap.y * s.x) / den;
+  const double u = (ap.x * r.y - ap.y * r.x) / den;
+  return t >= 0 && t < 1 && u >= 0 && u <= 1;
+}
+
+// Whether segment p→q meets the closed unit cell [i, i+1] × [j, j+1] (Liang–Barsky).
+bool segment_meets_cell(glm::dvec2 p, glm::dvec2 q, int i, int j) {
+  double t0 = 0, t1 = 1;
+  const glm::dvec2 d = q - p;
+  const double lo[2] = {double(i), double(j)}, hi[2] = {double(i + 1), double(j + 1)};
+  for (int k = 0; k < 2; ++k) {
+    const double pk = k ? p.y : p.x, dk = k ? d.y : d.x;
+    if (std::abs(dk) < 1e-15) {
+      if (pk < lo[k] || pk > hi[k]) return false;
+      continue;
+    }
+    double a = (lo[k] - pk) / dk, b = (hi[k] - pk) / dk;
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+std::vector<uint32_t> build_mask(int nx, int ny, const std::vector<Polyline>& tears_grid) {
+  const auto idx = [nx](int i, int j) { return size_t(j) * nx + i; };
+  // Which edges and cells the tears cut, found near each tear segment only.
+  std::vector<uint8_t> cut_x(size_t(nx) * ny, 0), cut_y(size_t(nx) * ny, 0), cut_cell(size_t(nx) * ny, 0);
+  for (const Polyline& t : tears_grid)
+    for (size_t s = 0; s + 1 < t.size(); ++s) {
+      const glm::dvec2 p = t[s], q = t[s + 1];
+      const int i0 = std::max(0, int(std::floor(std::min(p.x, q.x))) - 1);
+      const int i1 = std::min(nx - 1, int(std::ceil(std::max(p.x, q.x))) + 1);
+      const int j0 = std::max(0, int(std::floor(std::min(p.y, q.y))) - 1);
+      const int j1 = std::min(ny - 1, int(std::ceil(std::max(p.y, q.y))) + 1);
+      for (int j = j0; j <= j1; ++j)
+        for (int i = i0; i <= i1; ++i) {
+          const glm::dvec2 a(i, j);
+          if (i + 1 < nx && segment_cuts_edge(a, a + glm::dvec2(1, 0), p, q)) cut_x[idx(i, j)] = 1;
+          if (j + 1 < ny && segment_cuts_edge(a, a + glm::dvec2(0, 1), p, q)) cut_y[idx(i, j)] = 1;
+          if (i + 1 < nx && j + 1 < ny && segment_meets_cell(p, q, i, j)) cut_cell[idx(i, j)] = 1;
+        }
+    }
+  std::vector<uint32_t> mask(size_t(nx) * ny, 0);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      uint32_t m = 0;
+      if (i > 0 && i + 1 < nx && !cut_x[idx(i - 1, j)] && !cut_x[idx(i, j)]) m |= PLATE_XX;
+      if (j > 0 && j + 1 < ny && !cut_y[idx(i, j - 1)] && !cut_y[idx(i, j)]) m |= PLATE_YY;
+      if (i + 1 < nx && j + 1 < ny && !cut_cell[idx(i, j)]) m |= PLATE_XY;
+      if (i + 1 < nx && !cut_x[idx(i, j)]) m |= PLATE_EX;
+      if (j + 1 < ny && !cut_y[idx(i, j)]) m |= PLATE_EY;
+      mask[idx(i, j)] = m;
+    }
+  return mask;
+}
+
+// Pᵀ of a 1-D weight vector that starts at fine node f0.
+void restrict_weights(const std::vector<float>& w, int f0, int nc, std::vector<float>& out, int& c0) {
+  const int f1 = f0 + int(w.size()) - 1;
+  int lo = std::max(0, (f0 - 3 + 1) / 2 - 1), hi = std::min(nc - 1, (f1 + 3) / 2 + 1);
+  std::vector<float> c(size_t(hi - lo + 1), 0.0f);
+  for (int I = lo; I <= hi; ++I) {
+    double s = 0;
+    for (int k = 0; k < int(w.size()); ++k) s += double(prolong_weight(f0 + k, I, nc)) * w[k];
+    c[I - lo] = float(s);
+  }
+  int a = 0, b = int(c.size()) - 1;
+  while (a < b && c[a] == 0.0f) ++a;
+  while (b > a && c[b] == 0.0f) --b;
+  out.assign(c.begin() + a, c.begin() + b + 1);
+  c0 = lo + a;
+}
+
+void build_springs(PlateLevel& L, double beta) {
+  int r = 0;
+  for (const SpringPatch& p : L.springs) r = std::max({r, int(p.wx.size()) - 1, int(p.wy.size()) - 1});
+  L.spring_radius = r;
+  const int side = 2 * r + 1, row = L.row_size();
+  L.spring_index.assign(L.nodes(), -1);
+  L.spring_table.clear();
+  L.f.assign(L.nodes(), glm::vec2(0));
+  std::vector<double> acc;  // accumulate in double, store float
+  std::vector<glm::dvec2> f(L.nodes(), glm::dvec2(0));
+  for (const SpringPatch& p : L.springs) {
+    const int w = int(p.wx.size()), h = int(p.wy.size());
+    for (int b = 0; b < h; ++b)
+      for (int a = 0; a < w; ++a) {
+        const double wn = double(p.wx[a]) * p.wy[b];
+        if (wn == 0) continue;
+        const size_t n = size_t(p.j0 + b) * L.nx + (p.i0 + a);
+        int& slot = L.spring_index[n];
+        if (slot < 0) {
+          slot = int(acc.size() / row);
+          acc.resize(acc.size() + row, 0.0);
+        }
+        double* s = &acc[size_t(slot) * row + 1];
+        for (int bb = 0; bb < h; ++bb)
+          for (int aa = 0; aa < w; ++aa) {
+            const double wm = double(p.wx[aa]) * p.wy[bb];
+            s[(bb - b + r) * side + (aa - a + r)] += beta * wn * wm;
+          }
+        f[n] += beta * wn * glm::dvec2(p.value);
+      }
+  }
+  const size_t rows = acc.size() / row;
+  L.spring_table.resize(acc.size());
+  for (size_t k = 0; k < rows; ++k) {
+    double l1 = 0;
+    for (int c = 1; c < row; ++c) {
+      L.spring_table[k * row + c] = float(acc[k * row + c]);
+      l1 += std::abs(acc[k * row + c]);
+    }
+    L.spring_table[k * row] = float(l1);
+  }
+  for (size_t n = 0; n < L.nodes(); ++n) L.f[n] = glm::vec2(f[n]);
+}
+
+std::vector<float> invert_coarsest(const PlateLevel& L, double membrane) {
+  const int n = int(L.nodes());
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
+  for_each_molecule(L, membrane, [&](double w, const int* nodes, const double* c, int count) {
+    for (int a = 0; a < count; ++a)
+      for (int b = 0; b < count; ++b) A(nodes[a], nodes[b]) += w * c[a] * c[b];
+  });
+  const int r = L.spring_radius, side = 2 * r + 1;
+  for (int j = 0; j < L.ny; ++j)
+    for (int i = 0; i < L.nx; ++i) {
+      const int slot = L.spring_index[size_t(j) * L.nx + i];
+      if (slot < 0) continue;
+      const float* s = &L.spring_table[size_t(slot) * L.row_size() + 1];
+      for (int b = -r; b <= r; ++b)
+        for (int a = -r; a <= r; ++a) {
+          const float c = s[(b + r) * side + (a + r)];
+          if (c != 0.0f) A(j * L.nx + i, (j + b) * L.nx + (i + a)) += c;
+        }
+    }
+  // Complete orthogonal decomposition gives the minimum-norm solution if the system is
+  // singular (no constraint at all), where an LU would divide by zero.
+  const Eigen::MatrixXd inv = A.completeOrthogonalDecomposition().pseudoInverse();
+  std::vector<float> out(size_t(n) * n);
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) out[size_t(a) * n + b] = float(inv(a, b));
+  return out;
+}
+
+}  // namespace
+
+PlateSystem build_plate_system(const PlateGrid& grid, const std::vector<PlateConstraint>& constraints,
+                               const std::vector<Polyline>& tears, const PlateOptions& options) {
+  PlateSystem sys;
+  sys.grid = grid;
+  sys.options = options;
+  sys.levels.resize(grid.levels);
+  for (int l = 0; l < grid.levels; ++l) {
+    PlateLevel& L = sys.levels[l];
+    L.nx = ((grid.nx - 1) >> l) + 1;
+    L.ny = ((grid.ny - 1) >> l) + 1;
+    L.plate_w = float(std::ldexp(1.0, -2 * l));
+    const double h = grid.step * double(1 << l);
+    std::vector<Polyline> tg;
+    for (const Polyline& t : tears) {
+      Polyline q;
+      for (const glm::dvec2& p : t) q.push_back((p - glm::dvec2(grid.origin_x, grid.origin_y)) / h);
+      tg.push_back(std::move(q));
+    }
+    L.mask = build_mask(L.nx, L.ny, tg);
+  }
+
+  PlateLevel& fine = sys.levels[0];
+  for (const PlateConstraint& c : constraints) {
+    const double gx = (c.pos.x - grid.origin_x) / grid.step, gy = (c.pos.y - grid.origin_y) / grid.step;
+    // Constraints beyond the grid (drawings may run off the canvas, further than the margin)
+    // are held at the nearest border cell.
+    const int i0 = std::clamp(int(std::floor(gx)), 0, fine.nx - 2);
+    const int j0 = std::clamp(int(std::floor(gy)), 0, fine.ny - 2);
+    const float fx = float(std::clamp(gx - i0, 0.0, 1.0)), fy = float(std::clamp(gy - j0, 0.0, 1.0));
+    SpringPatch p;
+    p.i0 = i0;
+    p.j0 = j0;
+    p.wx = {1.0f - fx, fx};
+    p.wy = {1.0f - fy, fy};
+    p.value = glm::vec2(c.value);
+    fine.springs.push_back(std::move(p));
+  }
+  for (int l = 1; l < grid.levels; ++l) {
+    const PlateLevel& F = sys.levels[l - 1];
+    PlateLevel& C = sys.levels[l];
+    for (const SpringPatch& p : F.springs) {
+      SpringPatch q;
+      q.value = p.value;
+      restrict_weights(p.wx, p.i0, C.nx, q.wx, q.i0);
+      restrict_weights(p.wy, p.j0, C.ny, q.wy, q.j0);
+      C.springs.push_back(std::move(q));
+    }
+  }
+  for (PlateLevel& L : sys.levels) build_springs(L, options.beta);
+  sys.coarse_inverse = invert_coarsest(sys.levels.back(), options.membrane);
+  return sys;
+}
+
+}  // namespace rw

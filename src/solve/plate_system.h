@@ -1,0 +1,91 @@
+#pragma once
+// The discrete energy of thesis chapter 6 on a hierarchy of nested grids, ready to relax:
+//   E(u) = ½ Σ plate_w (molecule·u)² + ½ Σ ε (edge·u)² + ½ Σ_k β (w_kᵀu − d_k)²
+// Thin-plate molecules (xx, yy and 2·xy) are summed only where they stay on the grid and do
+// not cross a tear (free borders by molecular summation, §6.3.3). Each constraint is spread
+// bilinearly over the four nodes around its sub-pixel position (w_k) instead of being rounded
+// to one node. Coarse levels rediscretise the plate (weight 4^-l) and carry the springs by
+// Galerkin projection w_k ← Pᵀ w_k, which keeps every spring exact on every level at the cost
+// of a few more taps (the springs are what rediscretisation gets wrong).
+#include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
+
+#include <cstdint>
+#include <vector>
+
+#include "plate_params.h"
+
+namespace rw {
+
+struct PlateOptions {
+  // Spring stiffness in node units of the solve grid (the plate's own diagonal is 20). The
+  // thesis' β = 2 lets the plate miss its constraints by ~0.04 px; see thin_plate.h.
+  double beta = 10.0;
+  // ε of a membrane term so small that it never shows (a tension length of ~30000 nodes), but
+  // that picks the flattest field when the constraints leave the affine part free: one point
+  // gives a translation, two points a field that varies only along the line through them.
+  double membrane = 1e-9;
+  // The coarsest level has at most this many nodes along its shorter side (solved directly).
+  int coarsest_max = 8;
+};
+
+// Node (i, j) of the finest grid sits at pixel (origin_x + i·step, origin_y + j·step);
+// nx - 1 and ny - 1 are multiples of 2^(levels - 1) so the levels nest exactly.
+struct PlateGrid {
+  int nx = 0, ny = 0;
+  double origin_x = 0, origin_y = 0, step = 1;
+  int levels = 1;
+};
+
+struct PlateConstraint {
+  glm::dvec2 pos;    // pixels
+  glm::dvec2 value;  // the displacement wanted there
+};
+
+using Polyline = std::vector<glm::dvec2>;
+
+struct SpringPatch {
+  int i0 = 0, j0 = 0;          // first node of the patch
+  std::vector<float> wx, wy;   // separable weights: w(i0 + a, j0 + b) = wx[a]·wy[b]
+  glm::vec2 value{0};
+};
+
+struct PlateLevel {
+  int nx = 0, ny = 0;
+  float plate_w = 1;
+  std::vector<uint32_t> mask;          // PLATE_* bits per node
+  std::vector<SpringPatch> springs;    // Galerkin-projected constraints of this level
+  // Spring operator S = Σ β w wᵀ as a (2r+1)² stencil per node that some spring touches:
+  // spring_index[node] is the stencil's row in spring_table or -1. Each row holds the l1 norm
+  // of the stencil followed by its (2r+1)² coefficients, offsets row-major from (-r, -r).
+  int spring_radius = 0;
+  std::vector<int32_t> spring_index;
+  std::vector<float> spring_table;
+  std::vector<glm::vec2> f;            // right-hand side β Σ w_k d_k
+
+  size_t nodes() const { return size_t(nx) * ny; }
+  int row_size() const { return 1 + (2 * spring_radius + 1) * (2 * spring_radius + 1); }
+};
+
+struct PlateSystem {
+  PlateGrid grid;
+  PlateOptions options;
+  std::vector<PlateLevel> levels;      // levels[0] is the finest
+  std::vector<float> coarse_inverse;   // A⁻¹ of the coarsest level, row-major, nodes² floats
+};
+
+// The finest grid for a width × height canvas: at most max_nodes nodes along the image's long
+// side, plus a margin of at least margin_fraction of the image on every side, rounded up so
+// that levels nest down to a coarsest grid of 4 to 2·coarsest_max nodes a side.
+PlateGrid choose_plate_grid(int width, int height, int max_nodes, double margin_fraction, int coarsest_max);
+
+PlateSystem build_plate_system(const PlateGrid& grid, const std::vector<PlateConstraint>& constraints,
+                               const std::vector<Polyline>& tears, const PlateOptions& options);
+
+// The 1-D cubic prolongation weight of coarse node I at fine node f (fine size 2(nc-1)+1):
+// the 4-point cubic (-1, 9, 9, -1)/16 between nodes, one-sided quadratic next to the borders.
+// Cubic rather than linear because a fourth-order operator needs transfers of higher order
+// than linear to converge well (measured: 0.73 per V-cycle with bilinear, 0.33 with cubic).
+float prolong_weight(int f, int I, int nc);
+
+}  // namespace rw

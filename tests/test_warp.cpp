@@ -1,0 +1,95 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "gpu/kernels/warp.h"
+#include "gpu_context.h"
+#include "warp/warp_ref.h"
+
+using namespace rw;
+
+namespace {
+
+Image random_image(int w, int h, uint32_t seed) {
+  std::mt19937 rng(seed);
+  Image im;
+  im.width = w;
+  im.height = h;
+  im.rgba.resize(size_t(w) * h * 4);
+  for (auto& v : im.rgba) v = uint8_t(rng() & 0xff);
+  return im;
+}
+
+// A smooth field with displacements up to `amp` px, on a grid of the given step.
+Field smooth_field(int w, int h, double step, float amp, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0.5f, 2.0f);
+  const float a = u(rng), b = u(rng), c = u(rng);
+  const int nx = int(std::ceil((w - 1) / step)) + 1, ny = int(std::ceil((h - 1) / step)) + 1;
+  Field f(nx, ny, 0, 0, step);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const float x = float(i * step) / w, y = float(j * step) / h;
+      f.at(i, j) = amp * glm::vec2(std::sin(6.3f * a * x + c * y), std::cos(5.1f * b * y - 2.0f * x));
+    }
+  return f;
+}
+
+int max_channel_difference(const Image& a, const Image& b) {
+  int m = 0;
+  for (size_t k = 0; k < a.rgba.size(); ++k) m = std::max(m, std::abs(int(a.rgba[k]) - int(b.rgba[k])));
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("warp: GPU matches the CPU reference within 1 LSB", "[gpu][warp]") {
+  gpu::WarpKernel kernel(test::gpu_context());
+  struct Case {
+    int w, h;
+    double step;
+    float amp;
+  };
+  // Sizes off the 16×16 workgroup, 1×1, and a grid coarser than the pixels.
+  for (const Case c : {Case{1, 1, 1.0, 0.3f}, Case{37, 23, 1.0, 5.0f}, Case{64, 64, 1.0, 12.0f},
+                       Case{101, 77, 4.0, 8.0f}, Case{130, 40, 2.5, 30.0f}}) {
+    INFO(c.w << "x" << c.h << " step " << c.step);
+    const Image in = random_image(c.w, c.h, 7u + c.w);
+    const Field f = smooth_field(c.w, c.h, c.step, c.amp, 11u + c.h);
+    const Image cpu = warp_ref(in, f, c.w, c.h);
+    const Image gpu = kernel.run(in, f, c.w, c.h);
+    REQUIRE(gpu.rgba.size() == cpu.rgba.size());
+    CHECK(max_channel_difference(cpu, gpu) <= 1);
+  }
+}
+
+TEST_CASE("warp: zero field is the identity", "[gpu][warp]") {
+  gpu::WarpKernel kernel(test::gpu_context());
+  const Image in = random_image(45, 31, 3);
+  const Field f(45, 31, 0, 0, 1);
+  CHECK(kernel.run(in, f, 45, 31).rgba == in.rgba);
+  CHECK(warp_ref(in, f, 45, 31).rgba == in.rgba);
+}
+
+TEST_CASE("warp: integer translation moves pixels exactly", "[cpu][warp]") {
+  const Image in = random_image(20, 10, 5);
+  Field f(20, 10, 0, 0, 1);
+  for (auto& d : f.d) d = glm::vec2(3, -2);
+  const Image out = warp_ref(in, f, 20, 10);
+  for (int y = 2; y < 10; ++y)
+    for (int x = 0; x < 17; ++x)
+      for (int k = 0; k < 4; ++k)
+        REQUIRE(out.rgba[(size_t(y) * 20 + x) * 4 + k] == in.rgba[(size_t(y - 2) * 20 + x + 3) * 4 + k]);
+}
+
+TEST_CASE("warp: tiled equals untiled exactly", "[gpu][warp]") {
+  gpu::WarpKernel kernel(test::gpu_context());
+  const Image in = random_image(96, 120, 9);
+  const Field f = smooth_field(96, 120, 3.0, 15.0f, 2);
+  const Image whole = kernel.run(in, f, 96, 120);
+  CHECK(kernel.last_tile_count() == 1);
+  const Image tiled = kernel.run(in, f, 96, 120, 96 * 4 * 48);  // 48 image rows per buffer
+  CHECK(kernel.last_tile_count() > 4);
+  CHECK(tiled.rgba == whole.rgba);
+}
