@@ -13,8 +13,8 @@ void main() {
     const PlateOp op = ops[pc.op_first + k];
     const PlateLevelDesc L = levels[op.level];
     const PlateLevelDesc C = levels[min(op.level + 1, pc.last_level)];
-    const int extent = op_extent(op, L, C);
-    for (int n = lid; n < extent; n += size) run_op_node(op, L, C, n);
+    const ivec2 extent = op_extent(op, L, C);
+    for (int n = lid; n < extent.x * extent.y; n += size) run_op_node(op, L, C, n % extent.x, n / extent.x);
     memoryBarrierBuffer();
     barrier();
   }

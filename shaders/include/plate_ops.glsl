@@ -23,53 +23,38 @@ layout(push_constant) uniform Push { PlatePush pc; };
 vec2 u_at(PlateLevelDesc L, int h, int i, int j) { return u[h * pc.half_stride + L.node_offset + j * L.nx + i]; }
 uint mask_at(PlateLevelDesc L, int i, int j) { return mask[L.node_offset + j * L.nx + i]; }
 
+float has(uint m, uint bit) { return (m & bit) != 0u ? 1.0 : 0.0; }
+
 // (A u)_n gathered from the molecules that contain node n, and the l1 norm of A's row n.
+// Written without branches: every neighbour is loaded (clamped to the grid) and every
+// molecule weighted by its mask bit, because lavapipe runs both sides of a branch whose lanes
+// disagree, and the border nodes would otherwise pay for every case (measured: 6.5 ms per
+// step at 225² with branches, see README).
 vec2 apply_plate(PlateLevelDesc L, int h, int i, int j, out float l1) {
   const float w = L.plate_w, w2 = 2.0 * L.plate_w, e = pc.membrane;
-  vec2 acc = vec2(0.0);
-  l1 = 0.0;
+  const int il = max(i - 1, 0), ir = min(i + 1, L.nx - 1), il2 = max(i - 2, 0), ir2 = min(i + 2, L.nx - 1);
+  const int ju = max(j - 1, 0), jd = min(j + 1, L.ny - 1), ju2 = max(j - 2, 0), jd2 = min(j + 2, L.ny - 1);
+  const vec2 c = u_at(L, h, i, j);
+  const vec2 l = u_at(L, h, il, j), r = u_at(L, h, ir, j), up = u_at(L, h, i, ju), dn = u_at(L, h, i, jd);
+  const vec2 l2 = u_at(L, h, il2, j), r2 = u_at(L, h, ir2, j), up2 = u_at(L, h, i, ju2), dn2 = u_at(L, h, i, jd2);
+  const vec2 ul = u_at(L, h, il, ju), ur = u_at(L, h, ir, ju), dl = u_at(L, h, il, jd), dr = u_at(L, h, ir, jd);
+  // Masks of the nodes whose molecules reach n; a missing neighbour has no bits.
   const uint m = mask_at(L, i, j);
-  if (i > 0 && (mask_at(L, i - 1, j) & PLATE_XX) != 0u) {
-    acc += w * (u_at(L, h, i - 2, j) - 2.0 * u_at(L, h, i - 1, j) + u_at(L, h, i, j));
-    l1 += 4.0 * w;
-  }
-  if ((m & PLATE_XX) != 0u) {
-    acc -= 2.0 * w * (u_at(L, h, i - 1, j) - 2.0 * u_at(L, h, i, j) + u_at(L, h, i + 1, j));
-    l1 += 8.0 * w;
-  }
-  if (i + 1 < L.nx && (mask_at(L, i + 1, j) & PLATE_XX) != 0u) {
-    acc += w * (u_at(L, h, i, j) - 2.0 * u_at(L, h, i + 1, j) + u_at(L, h, i + 2, j));
-    l1 += 4.0 * w;
-  }
-  if (j > 0 && (mask_at(L, i, j - 1) & PLATE_YY) != 0u) {
-    acc += w * (u_at(L, h, i, j - 2) - 2.0 * u_at(L, h, i, j - 1) + u_at(L, h, i, j));
-    l1 += 4.0 * w;
-  }
-  if ((m & PLATE_YY) != 0u) {
-    acc -= 2.0 * w * (u_at(L, h, i, j - 1) - 2.0 * u_at(L, h, i, j) + u_at(L, h, i, j + 1));
-    l1 += 8.0 * w;
-  }
-  if (j + 1 < L.ny && (mask_at(L, i, j + 1) & PLATE_YY) != 0u) {
-    acc += w * (u_at(L, h, i, j) - 2.0 * u_at(L, h, i, j + 1) + u_at(L, h, i, j + 2));
-    l1 += 4.0 * w;
-  }
-  // The four cells around n; n's coefficient in the cell anchored at (ci, cj) is +1 at the
-  // anchor and the opposite corner, -1 at the other two.
-  for (int b = -1; b <= 0; ++b)
-    for (int a = -1; a <= 0; ++a) {
-      const int ci = i + a, cj = j + b;
-      if (ci < 0 || cj < 0 || (mask_at(L, ci, cj) & PLATE_XY) == 0u) continue;
-      const vec2 cell = u_at(L, h, ci, cj) - u_at(L, h, ci + 1, cj) - u_at(L, h, ci, cj + 1) + u_at(L, h, ci + 1, cj + 1);
-      const float s = (a == b) ? 1.0 : -1.0;
-      acc += w2 * s * cell;
-      l1 += 4.0 * w2;
-    }
-  if (e > 0.0) {
-    if (i > 0 && (mask_at(L, i - 1, j) & PLATE_EX) != 0u) { acc += e * (u_at(L, h, i, j) - u_at(L, h, i - 1, j)); l1 += 2.0 * e; }
-    if ((m & PLATE_EX) != 0u) { acc -= e * (u_at(L, h, i + 1, j) - u_at(L, h, i, j)); l1 += 2.0 * e; }
-    if (j > 0 && (mask_at(L, i, j - 1) & PLATE_EY) != 0u) { acc += e * (u_at(L, h, i, j) - u_at(L, h, i, j - 1)); l1 += 2.0 * e; }
-    if ((m & PLATE_EY) != 0u) { acc -= e * (u_at(L, h, i, j + 1) - u_at(L, h, i, j)); l1 += 2.0 * e; }
-  }
+  const uint ml = i > 0 ? mask_at(L, il, j) : 0u, mr = i + 1 < L.nx ? mask_at(L, ir, j) : 0u;
+  const uint mu = j > 0 ? mask_at(L, i, ju) : 0u, md = j + 1 < L.ny ? mask_at(L, i, jd) : 0u;
+  const uint mul = (i > 0 && j > 0) ? mask_at(L, il, ju) : 0u;
+  const float xl = has(ml, PLATE_XX), xc = has(m, PLATE_XX), xr = has(mr, PLATE_XX);
+  const float yu = has(mu, PLATE_YY), yc = has(m, PLATE_YY), yd = has(md, PLATE_YY);
+  const float c00 = has(mul, PLATE_XY), c10 = has(mu, PLATE_XY), c01 = has(ml, PLATE_XY), c11 = has(m, PLATE_XY);
+  vec2 acc = w * (xl * (l2 - 2.0 * l + c) - 2.0 * xc * (l - 2.0 * c + r) + xr * (c - 2.0 * r + r2));
+  acc += w * (yu * (up2 - 2.0 * up + c) - 2.0 * yc * (up - 2.0 * c + dn) + yd * (c - 2.0 * dn + dn2));
+  // The four cells around n: its coefficient is +1 in the cells anchored up-left and at n,
+  // -1 in the other two.
+  acc += w2 * (c00 * (ul - up - l + c) - c10 * (up - ur - c + r) - c01 * (l - c - dl + dn) + c11 * (c - r - dn + dr));
+  l1 = w * 4.0 * (xl + 2.0 * xc + xr + yu + 2.0 * yc + yd) + w2 * 4.0 * (c00 + c10 + c01 + c11);
+  const float el = has(ml, PLATE_EX), er = has(m, PLATE_EX), eu = has(mu, PLATE_EY), ed = has(m, PLATE_EY);
+  acc += e * (el * (c - l) - er * (r - c) + eu * (c - up) - ed * (dn - c));
+  l1 += 2.0 * e * (el + er + eu + ed);
   const int slot = spring_index[L.node_offset + j * L.nx + i];
   if (slot >= 0) {
     const int r = L.spring_radius, side = 2 * r + 1;
@@ -96,14 +81,14 @@ float prolong_weight(int fi, int I, int nc) {
   return 0.0;
 }
 
-// How many nodes an operation covers (the level it writes).
-int op_extent(PlateOp op, PlateLevelDesc L, PlateLevelDesc C) {
-  if (op.kind == PLATE_OP_RESTRICT) return C.nx * C.ny;
-  return L.nx * L.ny;
+// The grid an operation writes: the coarse level for a restriction, its own level otherwise.
+ivec2 op_extent(PlateOp op, PlateLevelDesc L, PlateLevelDesc C) {
+  return op.kind == PLATE_OP_RESTRICT ? ivec2(C.nx, C.ny) : ivec2(L.nx, L.ny);
 }
 
-void run_op_node(PlateOp op, PlateLevelDesc L, PlateLevelDesc C, int n) {
-  const int i = n % L.nx, j = n / L.nx;
+// Node (i, j) of the level the operation writes (the coarse one for a restriction).
+void run_op_node(PlateOp op, PlateLevelDesc L, PlateLevelDesc C, int i, int j) {
+  const int n = j * (op.kind == PLATE_OP_RESTRICT ? C.nx : L.nx) + i;
   if (op.kind == PLATE_OP_SMOOTH) {
     float l1;
     const vec2 au = apply_plate(L, op.u_in, i, j, l1);
@@ -118,7 +103,7 @@ void run_op_node(PlateOp op, PlateLevelDesc L, PlateLevelDesc C, int n) {
     const int k = L.node_offset + n;
     r[k] = f[k] - au;
   } else if (op.kind == PLATE_OP_RESTRICT) {
-    const int I = n % C.nx, J = n / C.nx;
+    const int I = i, J = j;
     vec2 s = vec2(0.0);
     for (int fj = max(0, 2 * J - 3); fj <= min(L.ny - 1, 2 * J + 3); ++fj) {
       const float wy = prolong_weight(fj, J, C.ny);

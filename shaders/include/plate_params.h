@@ -9,6 +9,9 @@
 #define PLATE_XY 4u   // the cell with corners (i,j), (i+1,j), (i,j+1), (i+1,j+1)
 #define PLATE_EX 8u   // membrane edge (i,j)-(i+1,j)
 #define PLATE_EY 16u  // membrane edge (i,j)-(i,j+1)
+// Every molecule around the node is present (away from borders and tears): the kernels take
+// the constant 13-point stencil instead of summing molecules. Not part of the energy.
+#define PLATE_FULL 32u
 
 // Operations of a multigrid schedule (solve/plate_schedule.h). The same list drives the CPU
 // reference, the per-level dispatches and the single-workgroup kernel of the coarse levels.
@@ -57,9 +60,21 @@ struct PlatePush {
   int pad1;
   int pad2;
 };
+// plate_maxdiff: the finest level's nodes [i0, i1] × [j0, j1] that lie on the canvas.
+struct PlateRegion {
+  int nx;
+  int i0;
+  int j0;
+  int i1;
+  int j1;
+  int pad0;
+  int pad1;
+  int pad2;
+};
 RW_GLSL_NAMESPACE_END
 
 #ifdef __cplusplus
+static_assert(sizeof(rw::gpu::glsl::PlateRegion) == 32);
 static_assert(sizeof(rw::gpu::glsl::PlateLevelDesc) == 32);
 static_assert(sizeof(rw::gpu::glsl::PlateOp) == 32);
 static_assert(sizeof(rw::gpu::glsl::PlatePush) == 128);

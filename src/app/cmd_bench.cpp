@@ -1,4 +1,205 @@
+// rotowarp bench: the figures the thin-plate solve and the warp are judged by, measured in one
+// run so that they compare on the same (shared, noisy) machine. Medians of several runs.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <thread>
+
 #include "app/commands.h"
+#include "gpu/context.h"
+#include "gpu/kernels/plate.h"
+#include "gpu/kernels/warp.h"
+#include "solve/field_accuracy.h"
+#include "solve/thin_plate.h"
+#include "solve/tps_exact.h"
+
+#ifdef ROTOWARP_HAVE_OPENCV
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#endif
+
 namespace rw::app {
-void add_bench_command(CLI::App&) {}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+template <class F>
+double median_ms(int repeat, F&& f) {
+  std::vector<double> t;
+  for (int k = 0; k < repeat; ++k) {
+    const auto t0 = Clock::now();
+    f();
+    t.push_back(ms_since(t0));
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
 }
+
+// 300 points over the central 80 %, displaced by a smooth random field of up to 20 px.
+std::vector<PlateConstraint> bench_constraints(int size, int n, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.1, 0.9), phase(0, 6.283);
+  const double p1 = phase(rng), p2 = phase(rng);
+  std::vector<PlateConstraint> out;
+  for (int k = 0; k < n; ++k) {
+    const glm::dvec2 p(u(rng) * (size - 1), u(rng) * (size - 1));
+    const double x = p.x / size, y = p.y / size;
+    out.push_back({p, 20.0 / std::sqrt(2.0) * glm::dvec2(std::sin(3.1 * x + 1.3 * y + p1), std::cos(2.7 * y - 1.7 * x + p2))});
+  }
+  return out;
+}
+
+// The next frame: every point moved by up to 1 px, its displacement following the same field.
+std::vector<PlateConstraint> perturbed(const std::vector<PlateConstraint>& cs, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<PlateConstraint> out = cs;
+  for (auto& c : out) {
+    const glm::dvec2 d(u(rng), u(rng));
+    c.pos += d;
+    c.value += 0.05 * d;
+  }
+  return out;
+}
+
+std::string corrections_text(const SolveStats& s) {
+  std::string t;
+  for (double c : s.corrections) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%s%.3g", t.empty() ? "" : " ", c);
+    t += buf;
+  }
+  return t;
+}
+
+void bench_solve(const gpu::Context& ctx, const std::vector<int>& sizes, const std::vector<int>& grids, int points,
+                 int repeat, int fixed_cycles) {
+  ThinPlateSolver solver(ctx);
+  std::printf("\nthin-plate solve, %d constraints, displacements up to 20 px, medians of %d runs\n", points, repeat);
+  std::printf("exact TPS: dense solve in double + per-pixel evaluation on %u threads, vectorised\n",
+              std::thread::hardware_concurrency());
+  std::printf("%-6s %-5s %-11s %-5s | %9s %7s %6s %-24s | %9s %6s %6s | %8s %8s %8s %8s\n", "output", "grid", "nodes",
+              "step", "cold ms", "WU", "cycles", "max change per pass (px)", "warm ms", "WU", "cycles", "rms80%",
+              "maxhull", "maxout", "maxcons");
+  for (int size : sizes) {
+    const auto cs = bench_constraints(size, points, 17u + size);
+    std::vector<glm::dvec2> pts, vals;
+    for (const auto& c : cs) {
+      pts.push_back(c.pos);
+      vals.push_back(c.value);
+    }
+    std::vector<float> tps_pixels;
+    ThinPlateSpline tps;
+    const double tps_ms = median_ms(std::max(1, repeat / 2), [&] {
+      tps = ThinPlateSpline::fit(pts, vals);
+      tps.eval_grid(size, size, 0, 0, 1, tps_pixels);
+    });
+    std::printf("%-6d exact TPS %.1f ms\n", size, tps_ms);
+    const auto next = perturbed(cs, 99u + size);
+    for (int grid : grids) {
+      if (grid > 2 * size) continue;
+      ThinPlateOptions opt;
+      opt.grid = grid;
+      if (fixed_cycles >= 0) {
+        opt.multigrid.min_cycles = opt.multigrid.max_cycles = fixed_cycles;
+      }
+      Field cold;
+      const double cold_ms = median_ms(repeat, [&] { cold = solver.solve(size, size, cs, {}, opt); });
+      const SolveStats cold_stats = solver.last_stats();
+      const PlateGrid g = solver.last_grid();
+      const FieldAccuracy acc = field_accuracy(cold, tps_pixels, size, size, cs);
+      Field warm;
+      const double warm_ms = median_ms(repeat, [&] { warm = solver.solve(size, size, next, {}, opt, &cold); });
+      const SolveStats warm_stats = solver.last_stats();
+      char nodes[32];
+      std::snprintf(nodes, sizeof nodes, "%dx%d", g.nx, g.ny);
+      std::printf("%-6d %-5d %-11s %-5.2f | %9.1f %7.1f %6d %-24s | %9.1f %6.1f %6d | %8.4f %8.4f %8.4f %8.4f   %.1fx vs TPS\n",
+                  size, grid, nodes, g.step, cold_ms, cold_stats.work_units, cold_stats.cycles,
+                  corrections_text(cold_stats).c_str(), warm_ms, warm_stats.work_units, warm_stats.cycles,
+                  acc.rms_central, acc.max_hull, acc.max_outside, acc.max_constraint, tps_ms / cold_ms);
+    }
+  }
+}
+
+void bench_warp(const gpu::Context& ctx, int size, int repeat) {
+  Image in = Image::blank(size, size);
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      uint8_t* p = in.pixel(x, y);
+      p[0] = uint8_t((x * 7) ^ (y * 3));
+      p[1] = uint8_t(x + y);
+      p[2] = uint8_t(128 + 100 * std::sin(x * 0.01) * std::cos(y * 0.013));
+      p[3] = 255;
+    }
+  const double step = 16;
+  const int n = int((size - 1) / step) + 2;
+  Field f(n, n, 0, 0, step);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+      f.at(i, j) = 12.0f * glm::vec2(std::sin(i * 0.05f + j * 0.02f), std::cos(j * 0.04f - i * 0.03f));
+  gpu::WarpKernel kernel(ctx);
+  kernel.run(in, f, size, size);  // first run compiles the pipeline
+  const double gpu_ms = median_ms(repeat, [&] { kernel.run(in, f, size, size); });
+  std::printf("\nwarp %dx%d RGBA8, field on a %dx%d grid, medians of %d runs\n", size, size, n, n, repeat);
+  std::printf("  rotowarp storage-buffer warp (upload + kernel + download): %8.1f ms\n", gpu_ms);
+#ifdef ROTOWARP_HAVE_OPENCV
+  cv::setNumThreads(2);
+  cv::Mat src(size, size, CV_8UC4, in.rgba.data()), dst;
+  cv::Mat map(size, size, CV_32FC2);
+  const std::vector<float> d = f.per_pixel(size, size);
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      const size_t k = (size_t(y) * size + x) * 2;
+      map.at<cv::Vec2f>(y, x) = cv::Vec2f(float(x) + d[k], float(y) + d[k + 1]);
+    }
+  const double cv_ms =
+      median_ms(repeat, [&] { cv::remap(src, dst, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_REPLICATE); });
+  std::printf("  cv::remap INTER_LINEAR, 2 threads, map precomputed:          %8.1f ms   (rotowarp/OpenCV %.2f)\n",
+              cv_ms, gpu_ms / cv_ms);
+#else
+  std::printf("  cv::remap: not built (OpenCV not found)\n");
+#endif
+}
+
+std::vector<int> parse_list(const std::string& s) {
+  std::vector<int> out;
+  size_t a = 0;
+  while (a < s.size()) {
+    size_t b = s.find(',', a);
+    if (b == std::string::npos) b = s.size();
+    out.push_back(std::stoi(s.substr(a, b - a)));
+    a = b + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("bench", "Benchmark the thin-plate solve against the exact spline, and the warp against OpenCV");
+  static std::string sizes = "512,1024,2048", grids = "129,257,513";
+  static int points = 300, repeat = 5, warp_size = 4096, cycles = -1;
+  static bool no_warp = false, no_solve = false;
+  cmd->add_option("--sizes", sizes, "Output sizes (square), comma-separated")->capture_default_str();
+  cmd->add_option("--grids", grids, "Solve grids (nodes on the long side), comma-separated")->capture_default_str();
+  cmd->add_option("--points", points, "Constraints per solve")->capture_default_str();
+  cmd->add_option("--repeat", repeat, "Runs per figure (the median is printed)")->capture_default_str()->check(CLI::Range(1, 100));
+  cmd->add_option("--warp-size", warp_size, "Side of the warped image")->capture_default_str();
+  cmd->add_option("--cycles", cycles, "Run exactly this many cycles after FMG (default: until converged)");
+  cmd->add_flag("--no-warp", no_warp, "Skip the warp benchmark");
+  cmd->add_flag("--no-solve", no_solve, "Skip the solve benchmark");
+  cmd->callback([] {
+    gpu::Context ctx;
+    std::printf("device: %s (%s)\n", ctx.device_name().c_str(), ctx.driver_info().c_str());
+    std::printf("work unit (WU): one smoothing step over the finest grid; residuals count 1, transfers 0.5\n");
+    if (!no_solve) bench_solve(ctx, parse_list(sizes), parse_list(grids), points, repeat, cycles);
+    if (!no_warp) bench_warp(ctx, warp_size, repeat);
+  });
+}
+
+}  // namespace rw::app

@@ -173,10 +173,14 @@ void run_op_ref(const PlateSystem& sys, PlateState& st, const PlateOp& op) {
 
 namespace {
 
-double max_change(const std::vector<glm::vec2>& a, const std::vector<glm::vec2>& b) {
+// The largest change of a node on the canvas (plate_maxdiff.comp).
+double max_change(const PlateGrid& g, const std::vector<glm::vec2>& a, const std::vector<glm::vec2>& b) {
   double m = 0;
-  for (size_t k = 0; k < a.size(); ++k)
-    m = std::max<double>({m, std::abs(a[k].x - b[k].x), std::abs(a[k].y - b[k].y)});
+  for (int j = g.j0(); j <= g.j1(); ++j)
+    for (int i = g.i0(); i <= g.i1(); ++i) {
+      const size_t k = size_t(j) * g.nx + i;
+      m = std::max<double>({m, std::abs(a[k].x - b[k].x), std::abs(a[k].y - b[k].y)});
+    }
   return m;
 }
 
@@ -189,7 +193,7 @@ SolveStats solve_plate_ref(const PlateSystem& sys, std::vector<glm::vec2>& u, co
   const auto run = [&](const std::vector<PlateOp>& ops) {
     const std::vector<glm::vec2> before = st.u[0][0];
     for (const PlateOp& op : ops) run_op_ref(sys, st, op);
-    stats.corrections.push_back(max_change(st.u[0][0], before));
+    stats.corrections.push_back(max_change(sys.grid, st.u[0][0], before));
     stats.work_units += schedule_work(sys, ops);
   };
   if (opt.fmg) {

@@ -44,12 +44,16 @@ struct ChebyshevStep {
 // The steps of a Chebyshev smoother of the given degree for a spectrum in [lo, hi].
 std::vector<ChebyshevStep> chebyshev_steps(int degree, double lo, double hi);
 
+// The default is a fixed amount of work: full multigrid and one W-cycle from a cold start
+// (29 work units; measured within the accuracy targets at 512² and 1024² outputs, see
+// README), one W-cycle from a warm start. A fixed schedule gives every frame of an animation
+// the same cost and the same result on every run.
 struct MultigridOptions {
   ScheduleOptions schedule;
-  bool fmg = true;          // start with full multigrid (cold starts); else cycle from u
-  int min_cycles = 0;       // cycles after the FMG pass, at least and at most
-  int max_cycles = 20;
-  double tolerance = 0.01;  // stop once a cycle changes no node by more than this (px)
+  bool fmg = true;         // start with full multigrid (cold starts); else cycle from u
+  int min_cycles = 1;      // cycles after the FMG pass, at least and at most
+  int max_cycles = 1;
+  double tolerance = 0.0;  // between the two: stop once a cycle changes no canvas node by more (px)
 };
 
 struct SolveStats {

@@ -31,6 +31,11 @@ float prolong_weight(int f, int I, int nc) {
   return 0.0f;
 }
 
+int PlateGrid::i0() const { return std::clamp(int(std::ceil(-origin_x / step - 1e-9)), 0, nx - 1); }
+int PlateGrid::i1() const { return std::clamp(int(std::floor((width - 1 - origin_x) / step + 1e-9)), i0(), nx - 1); }
+int PlateGrid::j0() const { return std::clamp(int(std::ceil(-origin_y / step - 1e-9)), 0, ny - 1); }
+int PlateGrid::j1() const { return std::clamp(int(std::floor((height - 1 - origin_y) / step + 1e-9)), j0(), ny - 1); }
+
 PlateGrid choose_plate_grid(int width, int height, int max_nodes, double margin_fraction, int coarsest_max) {
   if (width < 1 || height < 1) throw std::invalid_argument("choose_plate_grid: empty canvas");
   max_nodes = std::max(max_nodes, 2);
@@ -49,6 +54,8 @@ PlateGrid choose_plate_grid(int width, int height, int max_nodes, double margin_
   g.nx = round_up(need_x);
   g.ny = round_up(need_y);
   g.levels = L + 1;
+  g.width = width;
+  g.height = height;
   // Centre the canvas in the grid: the solve domain depends on the canvas and the grid cap
   // only, never on which part of the image is rendered, so a crop gets the same field.
   g.origin_x = (width - 1) / 2.0 - (g.nx - 1) * g.step / 2.0;
@@ -125,6 +132,14 @@ std::vector<uint32_t> build_mask(int nx, int ny, const std::vector<Polyline>& te
       if (i + 1 < nx && !cut_x[idx(i, j)]) m |= PLATE_EX;
       if (j + 1 < ny && !cut_y[idx(i, j)]) m |= PLATE_EY;
       mask[idx(i, j)] = m;
+    }
+  const uint32_t all = PLATE_XX | PLATE_YY | PLATE_XY | PLATE_EX | PLATE_EY;
+  for (int j = 1; j + 1 < ny; ++j)
+    for (int i = 1; i + 1 < nx; ++i) {
+      const auto has = [&](int a, int b, uint32_t bits) { return (mask[idx(a, b)] & bits) == bits; };
+      if (has(i, j, all) && has(i - 1, j, PLATE_XX | PLATE_XY | PLATE_EX) && has(i + 1, j, PLATE_XX) &&
+          has(i, j - 1, PLATE_YY | PLATE_XY | PLATE_EY) && has(i, j + 1, PLATE_YY) && has(i - 1, j - 1, PLATE_XY))
+        mask[idx(i, j)] |= PLATE_FULL;
     }
   return mask;
 }

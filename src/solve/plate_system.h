@@ -35,6 +35,13 @@ struct PlateGrid {
   int nx = 0, ny = 0;
   double origin_x = 0, origin_y = 0, step = 1;
   int levels = 1;
+  int width = 0, height = 0;  // the canvas the grid covers, with its margin
+
+  // The finest nodes that lie on the canvas: [i0, i1] × [j0, j1].
+  int i0() const;
+  int i1() const;
+  int j0() const;
+  int j1() const;
 };
 
 struct PlateConstraint {

@@ -1,6 +1,7 @@
 #include "gpu/kernels/plate.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cstring>
 
 #include "gpu/commands.h"
@@ -14,16 +15,9 @@ namespace rw::gpu {
 
 namespace {
 
-constexpr uint32_t kLevelGroup = 64;    // plate_level: one node per invocation
+constexpr uint32_t kLevelX = 32, kLevelY = 2;  // plate_level: one node per invocation, along rows
 constexpr uint32_t kCoarseGroup = 256;  // plate_coarse: one workgroup for all coarse nodes
 constexpr uint32_t kReduceGroup = 256;  // plate_maxdiff: must match its shared array
-
-// Everything one solve keeps on the device.
-struct DeviceSystem {
-  std::vector<glsl::PlateLevelDesc> levels;
-  int total = 0;
-  Buffer mask, spring_index, spring_table, level_table, ops, inverse, f, u, d, r, snap, diff;
-};
 
 template <class T>
 Buffer make_buffer(const Context& ctx, const std::vector<T>& data) {
@@ -34,18 +28,27 @@ Buffer make_buffer(const Context& ctx, const std::vector<T>& data) {
 
 }  // namespace
 
+// Everything one solve keeps on the device.
+struct PlateSolver::DeviceSystem {
+  std::vector<glsl::PlateLevelDesc> levels;
+  int total = 0;
+  Buffer mask, spring_index, spring_table, level_table, ops, inverse, f, u, d, r, snap, diff;
+  DescriptorSet level_set;
+};
+
 PlateSolver::PlateSolver(const Context& ctx, const PlateGpuOptions& options)
     : ctx_(ctx),
       options_(options),
-      level_(ctx, PipelineDesc{"plate_level", plate_level_spv, 10, sizeof(glsl::PlatePush), kLevelGroup, 1, 1, {}}),
+      level_(ctx, PipelineDesc{"plate_level", plate_level_spv, 10, sizeof(glsl::PlatePush), kLevelX, kLevelY, 1, {}}),
       coarse_(ctx, PipelineDesc{"plate_coarse", plate_coarse_spv, 10, sizeof(glsl::PlatePush), kCoarseGroup, 1, 1, {}}),
-      maxdiff_(ctx, PipelineDesc{"plate_maxdiff", plate_maxdiff_spv, 3, sizeof(glsl::PlatePush), kReduceGroup, 1, 1, {}}) {}
+      maxdiff_(ctx, PipelineDesc{"plate_maxdiff", plate_maxdiff_spv, 3, sizeof(glsl::PlateRegion), kReduceGroup, 1, 1, {}}) {}
 
 PlateSolver::~PlateSolver() = default;
 
 SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u, const MultigridOptions& opt) {
   const int L = int(sys.levels.size());
-  DeviceSystem dev;
+  dev_ = std::make_unique<DeviceSystem>();
+  DeviceSystem& dev = *dev_;
   std::vector<uint32_t> mask;
   std::vector<int32_t> spring_index;
   std::vector<float> spring_table;
@@ -96,14 +99,16 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
     dev.u.upload(ctx_, u.data(), n0 * sizeof(glm::vec2));
   }
 
-  DescriptorSet level_set = level_.bind({&dev.mask, &dev.spring_index, &dev.spring_table, &dev.level_table, &dev.ops,
+  dev.level_set = level_.bind({&dev.mask, &dev.spring_index, &dev.spring_table, &dev.level_table, &dev.ops,
                                          &dev.inverse, &dev.f, &dev.u, &dev.d, &dev.r});
   DescriptorSet coarse_set = coarse_.bind({&dev.mask, &dev.spring_index, &dev.spring_table, &dev.level_table,
                                            &dev.ops, &dev.inverse, &dev.f, &dev.u, &dev.d, &dev.r});
   DescriptorSet diff_set = maxdiff_.bind({&dev.u, &dev.snap, &dev.diff});
 
-  int first_coarse = L - 1;
-  while (first_coarse > 0 && int(sys.levels[first_coarse - 1].nodes()) <= options_.coarse_nodes) --first_coarse;
+  const int coarse_nodes = options_.coarse_nodes >= 0 ? options_.coarse_nodes
+                           : ctx_.properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ? 0 : 4096;
+  int first_coarse = L;
+  while (first_coarse > 0 && int(sys.levels[first_coarse - 1].nodes()) <= coarse_nodes) --first_coarse;
 
   glsl::PlatePush base{};
   base.membrane = float(sys.options.membrane);
@@ -123,7 +128,7 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
         glsl::PlatePush p = base;
         p.op_first = int(k);
         p.op_count = int(end - k);
-        cmd.dispatch(coarse_, coarse_set, p, kCoarseGroup);
+        cmd.dispatch(coarse_, coarse_set, p, coarse_.local_x());
         cmd.barrier();
         k = end;
         continue;
@@ -132,15 +137,14 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
       p.fine = dev.levels[op.level];
       p.coarse = dev.levels[std::min(op.level + 1, L - 1)];
       p.op = op;
-      const uint32_t extent = op.kind == PLATE_OP_RESTRICT ? uint32_t(p.coarse.nx * p.coarse.ny)
-                                                           : uint32_t(p.fine.nx * p.fine.ny);
-      cmd.dispatch(level_, level_set, p, extent);
+      const glsl::PlateLevelDesc& out = op.kind == PLATE_OP_RESTRICT ? p.coarse : p.fine;
+      cmd.dispatch(level_, dev.level_set, p, uint32_t(out.nx), uint32_t(out.ny));
       cmd.barrier();
       ++k;
     }
-    glsl::PlatePush p = base;
-    p.fine = dev.levels[0];
-    cmd.dispatch(maxdiff_, diff_set, p, uint32_t(n0));
+    const PlateGrid& g = sys.grid;
+    const glsl::PlateRegion region{g.nx, g.i0(), g.j0(), g.i1(), g.j1(), 0, 0, 0};
+    cmd.dispatch(maxdiff_, diff_set, region, uint32_t((region.i1 - region.i0 + 1) * (region.j1 - region.j0 + 1)));
   };
   const auto read_change = [&] {
     uint32_t bits = 0;
@@ -174,6 +178,29 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
   u.resize(n0);
   dev.u.download(ctx_, u.data(), n0 * sizeof(glm::vec2));
   return stats;
+}
+
+double PlateSolver::time_operation(int kind, int level, int count) {
+  if (!dev_) throw std::logic_error("PlateSolver: nothing solved yet");
+  const int last = int(dev_->levels.size()) - 1;
+  level = std::clamp(level, 0, kind == PLATE_OP_RESTRICT || kind == PLATE_OP_PROLONG ? last - 1 : last);
+  glsl::PlatePush p{};
+  p.fine = dev_->levels[level];
+  p.coarse = dev_->levels[std::min(level + 1, last)];
+  p.half_stride = dev_->total;
+  p.last_level = last;
+  p.op = PlateOp{kind, level, 0, 1, 0, 0.0f, 0.0f, 0};
+  const glsl::PlateLevelDesc& out = kind == PLATE_OP_RESTRICT ? p.coarse : p.fine;
+  Commands cmd(ctx_);
+  for (int k = 0; k < count; ++k) {
+    p.op.u_in = k % 2;
+    p.op.u_out = 1 - k % 2;
+    cmd.dispatch(level_, dev_->level_set, p, uint32_t(out.nx), uint32_t(out.ny));
+    cmd.barrier();
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  cmd.submit_and_wait();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / count;
 }
 
 }  // namespace rw::gpu

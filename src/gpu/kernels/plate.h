@@ -18,9 +18,12 @@ namespace rw::gpu {
 class Context;
 
 struct PlateGpuOptions {
-  // Levels with at most this many nodes run inside one workgroup: below ~4k nodes a dispatch
-  // on lavapipe (30–90 µs) costs more than the level's work.
-  int coarse_nodes = 4096;
+  // Levels with at most this many nodes run inside one workgroup (plate_coarse.comp), which
+  // saves the dispatches of the many small steps of a W-cycle. -1: 4096 on GPUs, none on CPU
+  // devices: lavapipe runs a workgroup's invocations as coroutines switched at every barrier,
+  // which measured 1.9× slower at 225² than dispatching each level, and its loop limiter
+  // (65535 iterations per loop and invocation) silently cuts such long kernels short.
+  int coarse_nodes = -1;
 };
 
 class PlateSolver {
@@ -34,11 +37,17 @@ class PlateSolver {
   // Dispatches recorded for one cycle in the last solve (the cost lavapipe pays per dispatch).
   int dispatches_per_cycle() const { return dispatches_per_cycle_; }
 
+  // Milliseconds per dispatch of `count` back-to-back operations of one kind on one level of
+  // the last system solved (for the benchmark: what each kernel costs on this device).
+  double time_operation(int kind, int level, int count);
+
  private:
   const Context& ctx_;
   PlateGpuOptions options_;
   Pipeline level_, coarse_, maxdiff_;
   int dispatches_per_cycle_ = 0;
+  struct DeviceSystem;
+  std::unique_ptr<DeviceSystem> dev_;
 };
 
 }  // namespace rw::gpu

@@ -1,0 +1,69 @@
+#include "solve/field_accuracy.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rw {
+
+std::vector<glm::dvec2> convex_hull(std::vector<glm::dvec2> p) {
+  std::sort(p.begin(), p.end(), [](glm::dvec2 a, glm::dvec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  p.erase(std::unique(p.begin(), p.end()), p.end());
+  if (p.size() < 3) return p;
+  const auto cross = [](glm::dvec2 o, glm::dvec2 a, glm::dvec2 b) {
+    return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+  };
+  std::vector<glm::dvec2> h(2 * p.size());
+  size_t k = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+bool inside_convex(const std::vector<glm::dvec2>& hull, glm::dvec2 q) {
+  if (hull.size() < 3) return false;
+  for (size_t i = 0; i < hull.size(); ++i) {
+    const glm::dvec2 a = hull[i], b = hull[(i + 1) % hull.size()];
+    if ((b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x) < 0) return false;
+  }
+  return true;
+}
+
+FieldAccuracy field_accuracy(const Field& field, const std::vector<float>& tps, int width, int height,
+                             const std::vector<PlateConstraint>& constraints) {
+  std::vector<glm::dvec2> pts;
+  for (const auto& c : constraints) pts.push_back(c.pos);
+  const std::vector<glm::dvec2> hull = convex_hull(pts);
+  FieldAccuracy acc;
+  double sum = 0;
+  size_t count = 0;
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const glm::vec2 v = field.sample(float(x), float(y));
+      const size_t k = (size_t(y) * width + x) * 2;
+      const double ex = v.x - tps[k], ey = v.y - tps[k + 1];
+      const double e = std::max(std::abs(ex), std::abs(ey));
+      if (x >= 0.1 * width && x <= 0.9 * (width - 1) && y >= 0.1 * height && y <= 0.9 * (height - 1)) {
+        sum += ex * ex + ey * ey;
+        count += 2;
+      }
+      if (inside_convex(hull, glm::dvec2(x, y)))
+        acc.max_hull = std::max(acc.max_hull, e);
+      else
+        acc.max_outside = std::max(acc.max_outside, e);
+    }
+  acc.rms_central = count ? std::sqrt(sum / double(count)) : 0.0;
+  for (const auto& c : constraints) {
+    const glm::vec2 v = field.sample(float(c.pos.x), float(c.pos.y));
+    acc.max_constraint = std::max(acc.max_constraint, double(glm::length(glm::dvec2(v) - c.value)));
+  }
+  return acc;
+}
+
+}  // namespace rw

@@ -1,0 +1,29 @@
+#pragma once
+// How far a solved field is from the exact thin-plate spline of the same constraints, in the
+// regions the accuracy targets name (the issue's bounds: RMS over the central 80 %, max inside
+// the constraints' convex hull, the field at every constraint).
+#include <vector>
+
+#include "solve/field.h"
+#include "solve/plate_system.h"
+#include "solve/tps_exact.h"
+
+namespace rw {
+
+struct FieldAccuracy {
+  double rms_central = 0;     // px, over the central 80 % of the canvas (both components)
+  double max_hull = 0;        // px, max |Δ − TPS| over pixels inside the constraints' hull
+  double max_outside = 0;     // px, the same outside the hull
+  double max_constraint = 0;  // px, max |Δ(p_k) − d_k| (how well the field meets its constraints)
+};
+
+// `tps_pixels` holds the exact spline at every pixel, interleaved (x, y), row-major, as
+// ThinPlateSpline::eval_grid writes it.
+FieldAccuracy field_accuracy(const Field& field, const std::vector<float>& tps_pixels, int width, int height,
+                             const std::vector<PlateConstraint>& constraints);
+
+// Convex hull of the constraint positions, counter-clockwise (Andrew's monotone chain).
+std::vector<glm::dvec2> convex_hull(std::vector<glm::dvec2> points);
+bool inside_convex(const std::vector<glm::dvec2>& hull, glm::dvec2 p);
+
+}  // namespace rw

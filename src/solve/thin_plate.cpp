@@ -1,0 +1,54 @@
+#include "solve/thin_plate.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "gpu/kernels/plate.h"
+
+namespace rw {
+
+int default_solve_grid(int width, int height) { return std::min(std::max(width, height), 513); }
+
+std::vector<PlateConstraint> constraints_from_pairs(const std::vector<CurvePair>& pairs) {
+  std::vector<PlateConstraint> out;
+  for (const CurvePair& p : pairs)
+    for (size_t k = 0; k < p.to.size(); ++k) out.push_back({p.to[k], p.from[k] - p.to[k]});
+  return out;
+}
+
+std::vector<Polyline> tears_from_pairs(const std::vector<CurvePair>& pairs) {
+  std::vector<Polyline> out;
+  for (const CurvePair& p : pairs) {
+    if (!p.tear || p.to.size() < 2) continue;
+    Polyline t = p.to;
+    if (p.closed) t.push_back(p.to.front());
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
+ThinPlateSolver::ThinPlateSolver(const gpu::Context& ctx) : solver_(std::make_unique<gpu::PlateSolver>(ctx)) {}
+ThinPlateSolver::~ThinPlateSolver() = default;
+
+Field ThinPlateSolver::solve(int width, int height, const std::vector<PlateConstraint>& constraints,
+                             const std::vector<Polyline>& tears, const ThinPlateOptions& options, const Field* warm) {
+  const int nodes = options.grid > 0 ? options.grid : default_solve_grid(width, height);
+  grid_ = choose_plate_grid(width, height, nodes, options.margin, options.plate.coarsest_max);
+  Field field(grid_.nx, grid_.ny, grid_.origin_x, grid_.origin_y, grid_.step);
+  stats_ = SolveStats{};
+  if (constraints.empty()) return field;  // nothing asks for motion: the identity
+
+  const PlateSystem sys = build_plate_system(grid_, constraints, tears, options.plate);
+  MultigridOptions mg = options.multigrid;
+  std::vector<glm::vec2> u;
+  if (warm && warm->nx == field.nx && warm->ny == field.ny && warm->step == field.step &&
+      warm->origin_x == field.origin_x && warm->origin_y == field.origin_y) {
+    u = warm->d;
+    mg.fmg = false;
+  }
+  stats_ = solver_->solve(sys, u, mg);
+  field.d = std::move(u);
+  return field;
+}
+
+}  // namespace rw

@@ -1,0 +1,59 @@
+#pragma once
+// The solve stage (DESIGN.md, 4): from paired curves to the backward displacement field of the
+// output image, Δ(b_i) = a_i − b_i at every point b_i of the output drawing, by multigrid on
+// the device. The field lives on a grid that covers the canvas plus a margin: a plate with
+// free borders on the canvas alone bends toward its borders and parts from the plane's
+// thin-plate spline by up to 0.2 px inside the constraints' hull (measured, 512² canvas);
+// a margin of a quarter of the canvas on each side, solved and discarded, brings that to
+// ~0.06 px for 2.25× the nodes.
+#include <memory>
+#include <vector>
+
+#include "drawing/resample.h"
+#include "solve/field.h"
+#include "solve/plate_ref.h"
+#include "solve/plate_system.h"
+
+namespace rw {
+namespace gpu {
+class Context;
+class PlateSolver;
+}  // namespace gpu
+
+struct ThinPlateOptions {
+  int grid = 0;           // at most this many nodes along the canvas' long side; 0: default_solve_grid
+  double margin = 0.25;   // of the canvas, on every side
+  PlateOptions plate;
+  MultigridOptions multigrid;
+};
+
+// The default solve grid: the canvas' own pixels up to 513 a side, capped there beyond
+// (see README: what a coarser grid costs in accuracy).
+int default_solve_grid(int width, int height);
+
+// Constraints of a backward warp: at each point of the output drawing (`to`) the displacement
+// back to the same point of the input drawing (`from`).
+std::vector<PlateConstraint> constraints_from_pairs(const std::vector<CurvePair>& pairs);
+// Tear curves of the output drawing, as polylines (a closed tear comes back to its start).
+std::vector<Polyline> tears_from_pairs(const std::vector<CurvePair>& pairs);
+
+class ThinPlateSolver {
+ public:
+  explicit ThinPlateSolver(const gpu::Context& ctx);
+  ~ThinPlateSolver();
+
+  // The field over a width × height canvas. `warm`, if given and on the same grid, is the
+  // initial guess (the previous frame of an animation) and replaces full multigrid.
+  Field solve(int width, int height, const std::vector<PlateConstraint>& constraints,
+              const std::vector<Polyline>& tears, const ThinPlateOptions& options, const Field* warm = nullptr);
+
+  const SolveStats& last_stats() const { return stats_; }
+  const PlateGrid& last_grid() const { return grid_; }
+
+ private:
+  std::unique_ptr<gpu::PlateSolver> solver_;
+  SolveStats stats_;
+  PlateGrid grid_;
+};
+
+}  // namespace rw
