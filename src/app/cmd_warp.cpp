@@ -1,4 +1,36 @@
+#include <cstdio>
+
 #include "app/commands.h"
+#include "gpu/context.h"
+#include "warp/warp_job.h"
+
 namespace rw::app {
-void add_warp_command(CLI::App&) {}
+
+void add_warp_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "warp", "Warp an image so that the curves of one drawing of it move onto the curves of another");
+  static WarpJob job;
+  static bool quiet = false;
+  cmd->add_option("--image", job.image, "Input image (PNG or JPEG)")->required();
+  cmd->add_option("--from", job.from, "Drawing of the image as it is (*.drawing.json)")->required();
+  cmd->add_option("--to", job.to, "Drawing of where its curves should go (same curve names)")->required();
+  cmd->add_option("-o,--output", job.output, "Output image (PNG)")->required();
+  cmd->add_option("--flow-out", job.flow_out, "Also write the backward displacement field (Middlebury .flo)");
+  cmd->add_option("--grid", job.grid, "Solve grid: at most N nodes along the long side (0: default, 129)")
+      ->capture_default_str();
+  cmd->add_option("--beta", job.beta, "Spring stiffness pulling the field onto the drawn points")->capture_default_str();
+  cmd->add_option("--spacing", job.spacing, "Pixels between the points curves are resampled to")->capture_default_str();
+  cmd->add_flag("-q,--quiet", quiet, "Print nothing on success");
+  cmd->callback([] {
+    gpu::Context ctx;
+    const WarpReport r = run_warp_job(ctx, job);
+    if (!quiet)
+      std::fprintf(stderr,
+                   "rotowarp warp: %dx%d, %zu constraints, solve grid %dx%d (%.2f px per node, %d levels), "
+                   "%.1f work units; load %.0f ms, solve %.0f ms, warp %.0f ms, write %.0f ms -> %s\n",
+                   r.width, r.height, r.constraints, r.grid.nx, r.grid.ny, r.grid.step, r.grid.levels,
+                   r.stats.work_units, r.load_ms, r.solve_ms, r.warp_ms, r.write_ms, job.output.c_str());
+  });
 }
+
+}  // namespace rw::app

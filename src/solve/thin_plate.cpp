@@ -7,7 +7,7 @@
 
 namespace rw {
 
-int default_solve_grid(int width, int height) { return std::min(std::max(width, height), 513); }
+int default_solve_grid(int width, int height) { return std::min(std::max(width, height), 129); }
 
 std::vector<PlateConstraint> constraints_from_pairs(const std::vector<CurvePair>& pairs) {
   std::vector<PlateConstraint> out;

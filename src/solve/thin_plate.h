@@ -27,7 +27,7 @@ struct ThinPlateOptions {
   MultigridOptions multigrid;
 };
 
-// The default solve grid: the canvas' own pixels up to 513 a side, capped there beyond
+// The default solve grid: the canvas' own pixels up to 129 a side, capped there beyond
 // (see README: what a coarser grid costs in accuracy).
 int default_solve_grid(int width, int height);
 
