@@ -44,15 +44,16 @@ struct ChebyshevStep {
 // The steps of a Chebyshev smoother of the given degree for a spectrum in [lo, hi].
 std::vector<ChebyshevStep> chebyshev_steps(int degree, double lo, double hi);
 
-// The default is a fixed amount of work: full multigrid and one W-cycle from a cold start
-// (29 work units; measured within the accuracy targets at 512² and 1024² outputs, see
-// README), one W-cycle from a warm start. A fixed schedule gives every frame of an animation
-// the same cost and the same result on every run.
+// The default is a fixed amount of work: full multigrid and three W-cycles from a cold start
+// (53 work units), three W-cycles from a warm start. Measured at 512², 100 constraints moving
+// up to 20 px: one cycle left the field 0.102 px from the exact spline inside the hull, three
+// 0.099 (the rest is the finite plate, not the solver). A fixed schedule gives every frame of
+// an animation the same cost and the same result on every run.
 struct MultigridOptions {
   ScheduleOptions schedule;
   bool fmg = true;         // start with full multigrid (cold starts); else cycle from u
-  int min_cycles = 1;      // cycles after the FMG pass, at least and at most
-  int max_cycles = 1;
+  int min_cycles = 3;      // cycles after the FMG pass, at least and at most
+  int max_cycles = 3;
   double tolerance = 0.0;  // between the two: stop once a cycle changes no canvas node by more (px)
 };
 

@@ -208,6 +208,12 @@ void build_springs(PlateLevel& L, double beta) {
 std::vector<float> invert_coarsest(const PlateLevel& L, double membrane) {
   const int n = int(L.nodes());
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
+  // The coarsest solve alone adds a faint membrane (1e-2 of the plate): where the constraints
+  // leave affine modes free (fewer than three non-collinear points) it picks the flattest
+  // field, a translation for one point and a field varying along the line for two; the finer
+  // levels' plate energy cannot see those modes and keeps what this level chose. With three
+  // good points it only nudges the coarse correction, which the cycles absorb.
+  membrane = std::max(membrane, 1e-2 * L.plate_w);
   for_each_molecule(L, membrane, [&](double w, const int* nodes, const double* c, int count) {
     for (int a = 0; a < count; ++a)
       for (int b = 0; b < count; ++b) A(nodes[a], nodes[b]) += w * c[a] * c[b];
@@ -224,9 +230,11 @@ std::vector<float> invert_coarsest(const PlateLevel& L, double membrane) {
           if (c != 0.0f) A(j * L.nx + i, (j + b) * L.nx + (i + a)) += c;
         }
     }
-  // Complete orthogonal decomposition gives the minimum-norm solution if the system is
-  // singular (no constraint at all), where an LU would divide by zero.
-  const Eigen::MatrixXd inv = A.completeOrthogonalDecomposition().pseudoInverse();
+  // A pseudo-inverse rather than a factorisation: with no constraint at all the constant mode
+  // is still free, and it must come out as zero, not as a division by zero.
+  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(A);
+  cod.setThreshold(1e-10);
+  const Eigen::MatrixXd inv = cod.pseudoInverse();
   std::vector<float> out(size_t(n) * n);
   for (int a = 0; a < n; ++a)
     for (int b = 0; b < n; ++b) out[size_t(a) * n + b] = float(inv(a, b));
@@ -253,7 +261,12 @@ PlateSystem build_plate_system(const PlateGrid& grid, const std::vector<PlateCon
       for (const glm::dvec2& p : t) q.push_back((p - glm::dvec2(grid.origin_x, grid.origin_y)) / h);
       tg.push_back(std::move(q));
     }
-    L.mask = build_mask(L.nx, L.ny, tg);
+    // Tears cut the finest level only. Cutting the rediscretised coarse levels as well made
+    // the cycles diverge (measured: a 68 px seam, the jump across it -92 px after 16 cycles),
+    // because the cubic transfers interpolate across the cut; with the coarse levels whole the
+    // cycles are stable but leave the jump across a tear under-resolved (3.4 px of 8.2 after 16
+    // cycles). Transfers that respect the cut are the open work (README).
+    L.mask = build_mask(L.nx, L.ny, l == 0 ? tg : std::vector<Polyline>{});
   }
 
   PlateLevel& fine = sys.levels[0];

@@ -21,10 +21,9 @@ struct PlateOptions {
   // Spring stiffness in node units of the solve grid (the plate's own diagonal is 20). The
   // thesis' β = 2 lets the plate miss its constraints by ~0.04 px; see thin_plate.h.
   double beta = 10.0;
-  // ε of a membrane term so small that it never shows (a tension length of ~30000 nodes), but
-  // that picks the flattest field when the constraints leave the affine part free: one point
-  // gives a translation, two points a field that varies only along the line through them.
-  double membrane = 1e-9;
+  // ε of the thesis' membrane term (τ < 1), off by default: the thin plate alone. Degenerate
+  // constraint sets are handled by the coarsest solve's pseudo-inverse instead.
+  double membrane = 0.0;
   // The coarsest level has at most this many nodes along its shorter side (solved directly).
   int coarsest_max = 8;
 };

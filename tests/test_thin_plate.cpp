@@ -1,0 +1,157 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "gpu_context.h"
+#include "plate_fixtures.h"
+#include "solve/field_accuracy.h"
+#include "solve/plate_direct.h"
+#include "solve/thin_plate.h"
+#include "solve/tps_exact.h"
+
+using namespace rw;
+
+namespace {
+
+std::vector<float> exact_tps(const std::vector<PlateConstraint>& cs, int w, int h) {
+  std::vector<glm::dvec2> p, v;
+  for (const auto& c : cs) {
+    p.push_back(c.pos);
+    v.push_back(c.value);
+  }
+  std::vector<float> out;
+  ThinPlateSpline::fit(p, v).eval_grid(w, h, 0, 0, 1, out);
+  return out;
+}
+
+bool finite(const Field& f) {
+  for (const glm::vec2& v : f.d)
+    if (!std::isfinite(v.x) || !std::isfinite(v.y)) return false;
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("thin plate: default solve matches the exact spline at 512²", "[gpu][solve]") {
+  ThinPlateSolver solver(test::gpu_context());
+  for (const int n : {100, 300}) {
+    INFO(n << " constraints");
+    const auto cs = test::scattered_constraints(512, 512, n, 20.0, 41u + n);
+    const Field f = solver.solve(512, 512, cs, {}, ThinPlateOptions{});
+    const FieldAccuracy acc = field_accuracy(f, exact_tps(cs, 512, 512), 512, 512, cs);
+    CHECK(acc.rms_central <= 0.05);
+    CHECK(acc.max_hull <= 0.1);
+    CHECK(acc.max_constraint <= 0.05);
+  }
+}
+
+TEST_CASE("thin plate: constraints of a backward warp point from the output back to the input", "[cpu][solve]") {
+  CurvePair p;
+  p.name = "c";
+  p.from = {{10, 10}, {20, 10}};
+  p.to = {{12, 13}, {22, 14}};
+  const auto cs = constraints_from_pairs({p});
+  REQUIRE(cs.size() == 2);
+  CHECK(cs[0].pos == glm::dvec2(12, 13));
+  CHECK(cs[0].value == glm::dvec2(-2, -3));
+  CHECK(cs[1].value == glm::dvec2(-2, -4));
+}
+
+TEST_CASE("thin plate: fewer than three non-collinear constraints give a finite, flat field", "[gpu][solve]") {
+  ThinPlateSolver solver(test::gpu_context());
+  ThinPlateOptions opt;
+  const Field none = solver.solve(64, 48, {}, {}, opt);
+  for (const glm::vec2& v : none.d) REQUIRE(v == glm::vec2(0));
+
+  // One point: a translation everywhere.
+  const Field one = solver.solve(64, 48, {{{20.3, 17.6}, {3.0, -2.0}}}, {}, opt);
+  REQUIRE(finite(one));
+  for (int y = 0; y < 48; y += 5)
+    for (int x = 0; x < 64; x += 5) {
+      const glm::vec2 v = one.sample(float(x), float(y));
+      REQUIRE(v.x == Approx(3.0).margin(0.02));
+      REQUIRE(v.y == Approx(-2.0).margin(0.02));
+    }
+
+  // Two points: met at both, varying along the line through them only.
+  const Field two = solver.solve(64, 48, {{{20, 24}, {2, 0}}, {{44, 24}, {-2, 1}}}, {}, opt);
+  REQUIRE(finite(two));
+  CHECK(two.sample(20, 24).x == Approx(2).margin(0.05));
+  CHECK(two.sample(44, 24).x == Approx(-2).margin(0.05));
+  CHECK(two.sample(44, 24).y == Approx(1).margin(0.05));
+  for (int x = 0; x < 64; x += 7) {
+    const glm::vec2 a = two.sample(float(x), 4), b = two.sample(float(x), 44);
+    CHECK(std::abs(a.x - b.x) < 0.05);
+    CHECK(std::abs(a.y - b.y) < 0.05);
+  }
+
+  // Collinear points: finite, and met.
+  std::vector<PlateConstraint> line;
+  for (int k = 0; k < 5; ++k) line.push_back({{10.0 + 10 * k, 10.0 + 5 * k}, {1.0, 0.5 * k}});
+  const Field col = solver.solve(64, 48, line, {}, opt);
+  REQUIRE(finite(col));
+  for (const auto& c : line) CHECK(glm::length(glm::dvec2(col.sample(float(c.pos.x), float(c.pos.y))) - c.value) < 0.05);
+}
+
+TEST_CASE("thin plate: a tear lets the two sides move apart (direct solve of the energy)", "[cpu][solve]") {
+  // Lips: points just above a horizontal seam move up, points just below move down; the seam
+  // is a tear. Far anchors keep the rest still. The field is solved on the canvas' own pixels.
+  // This holds the discrete energy to the behaviour a tear must have; the multigrid does not
+  // yet converge on torn plates (plate_system.cpp), so it is checked on the direct solve.
+  const int w = 128, h = 96;
+  std::vector<PlateConstraint> cs;
+  for (int x = 40; x <= 88; x += 4) {
+    cs.push_back({{double(x), 45.0}, {0.0, 4.0}});
+    cs.push_back({{double(x), 51.0}, {0.0, -4.0}});
+  }
+  for (int x = 8; x < w; x += 20) {
+    cs.push_back({{double(x), 6.0}, {0.0, 0.0}});
+    cs.push_back({{double(x), 90.0}, {0.0, 0.0}});
+  }
+  const Polyline seam = {{30.0, 48.0}, {98.0, 48.0}};
+  const PlateGrid g = choose_plate_grid(w, h, w, 0.25, 8);
+  const auto solve = [&](const std::vector<Polyline>& tears) {
+    Field f(g.nx, g.ny, g.origin_x, g.origin_y, g.step);
+    const std::vector<glm::dvec2> u = solve_plate_direct(build_plate_system(g, cs, tears, PlateOptions{}));
+    for (size_t k = 0; k < u.size(); ++k) f.d[k] = glm::vec2(u[k]);
+    return f;
+  };
+  const Field torn = solve({seam}), whole = solve({});
+  // Across the seam the torn field jumps by what the constraints ask (8 px); the untorn plate
+  // has to bend through it.
+  CHECK(torn.sample(64, 47).y - torn.sample(64, 49).y > 7.5f);
+  CHECK(whole.sample(64, 47).y - whole.sample(64, 49).y < 3.0f);
+  for (const auto& c : cs) CHECK(glm::length(glm::dvec2(torn.sample(float(c.pos.x), float(c.pos.y))) - c.value) < 0.05);
+
+  // Where the constraints ask for no opening (all move by one affine map) the tear changes
+  // nothing: torn and whole plates give that map everywhere, across the seam too.
+  for (auto& c : cs) c.value = glm::dvec2(1.5 + 0.02 * c.pos.x - 0.01 * c.pos.y, -0.5 + 0.015 * c.pos.y);
+  const Field torn_affine = solve({seam});
+  for (int y = 2; y < h; y += 3)
+    for (int x = 2; x < w; x += 5) {
+      const glm::vec2 v = torn_affine.sample(float(x), float(y));
+      REQUIRE(v.x == Approx(1.5 + 0.02 * x - 0.01 * y).margin(1e-3));
+      REQUIRE(v.y == Approx(-0.5 + 0.015 * y).margin(1e-3));
+    }
+}
+
+TEST_CASE("thin plate: a warm start from the last frame converges to the same field", "[gpu][solve]") {
+  ThinPlateSolver solver(test::gpu_context());
+  const auto a = test::scattered_constraints(256, 200, 150, 15.0, 3);
+  auto b = a;
+  for (auto& c : b) c.pos += glm::dvec2(0.6, -0.4);
+  ThinPlateOptions opt;
+  const Field fa = solver.solve(256, 200, a, {}, opt);
+  const Field cold = solver.solve(256, 200, b, {}, opt);
+  ThinPlateOptions warm_opt = opt;
+  warm_opt.multigrid.max_cycles = 3;
+  warm_opt.multigrid.min_cycles = 3;
+  const Field warm = solver.solve(256, 200, b, {}, warm_opt, &fa);
+  CHECK(solver.last_stats().cycles == 3);
+  const auto tps = exact_tps(b, 256, 200);
+  const FieldAccuracy acc_cold = field_accuracy(cold, tps, 256, 200, b);
+  const FieldAccuracy acc_warm = field_accuracy(warm, tps, 256, 200, b);
+  CHECK(acc_warm.max_hull <= 0.1);
+  CHECK(acc_warm.max_constraint <= 0.05);
+  CHECK(acc_warm.rms_central <= acc_cold.rms_central + 0.01);
+}

@@ -1,0 +1,156 @@
+// The `rotowarp warp` command as a user meets it: bad input gets one clear line naming the
+// file, a non-zero exit status and no output file.
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "drawing/drawing_io.h"
+#include "image/flo.h"
+#include "image/image_io.h"
+
+using namespace rw;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Sandbox {
+  fs::path dir;
+  Sandbox() {
+    dir = fs::temp_directory_path() / ("rotowarp_cli_" + std::to_string(::getpid()) + "_" +
+                                       std::to_string(reinterpret_cast<uintptr_t>(this)));
+    fs::create_directories(dir);
+  }
+  ~Sandbox() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+  std::string path(const std::string& name) const { return (dir / name).string(); }
+  void write(const std::string& name, const std::string& text) const { std::ofstream(path(name)) << text; }
+};
+
+struct Run {
+  int status;
+  std::string err;
+};
+
+Run run_rotowarp(const Sandbox& box, const std::string& args) {
+  const std::string err = box.path("stderr.txt");
+  const std::string cmd = std::string(ROTOWARP_BINARY) + " " + args + " 2> " + err + " > /dev/null";
+  const int raw = std::system(cmd.c_str());
+  std::ifstream in(err);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ss.str()};
+}
+
+Drawing face(double dy) {
+  Drawing d;
+  d.width = 64;
+  d.height = 48;
+  d.curves.push_back({"mouth", false, false, {{20, 30 + dy}, {32, 33 + dy}, {44, 30 + dy}}});
+  d.curves.push_back({"eye", true, false, {{20, 15}, {26, 12}, {30, 16}, {24, 18}}});
+  return d;
+}
+
+void make_inputs(const Sandbox& box) {
+  Image im = Image::blank(64, 48);
+  for (int y = 0; y < 48; ++y)
+    for (int x = 0; x < 64; ++x) {
+      uint8_t* p = im.pixel(x, y);
+      p[0] = uint8_t(x * 4);
+      p[1] = uint8_t(y * 5);
+      p[2] = uint8_t((x ^ y) * 8);
+      p[3] = 255;
+    }
+  save_png(box.path("face.png"), im);
+  write_drawing(box.path("a.drawing.json"), face(0));
+  write_drawing(box.path("b.drawing.json"), face(4));
+}
+
+std::string warp_args(const Sandbox& box, const std::string& image, const std::string& from, const std::string& to,
+                      const std::string& out = "out.png") {
+  return "warp --image " + box.path(image) + " --from " + box.path(from) + " --to " + box.path(to) + " -o " +
+         box.path(out);
+}
+
+// One line, naming `file`, exit status 2, and no output.
+void check_refused(const Sandbox& box, const Run& r, const std::string& file, const std::string& what) {
+  INFO(r.err);
+  CHECK(r.status == 2);
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  CHECK(r.err.find(file) != std::string::npos);
+  CHECK(r.err.find(what) != std::string::npos);
+  CHECK_FALSE(fs::exists(box.path("out.png")));
+}
+
+}  // namespace
+
+TEST_CASE("warp command: warps, and writes the field as .flo", "[gpu][cli]") {
+  Sandbox box;
+  make_inputs(box);
+  const Run r = run_rotowarp(box, warp_args(box, "face.png", "a.drawing.json", "b.drawing.json") + " --flow-out " +
+                                      box.path("field.flo"));
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const Image in = load_image(box.path("face.png")), out = load_image(box.path("out.png"));
+  CHECK(out.width == 64);
+  CHECK(out.height == 48);
+  CHECK(out.rgba != in.rgba);
+  int w = 0, h = 0;
+  const std::vector<float> flo = read_flo(box.path("field.flo"), w, h);
+  CHECK(w == 64);
+  CHECK(h == 48);
+  // At the middle of the mouth the output samples the input 4 px higher.
+  CHECK(flo[(size_t(37) * 64 + 32) * 2 + 1] == Approx(-4.0).margin(0.1));
+}
+
+TEST_CASE("warp command: bad input is refused with one line and no output", "[gpu][cli]") {
+  Sandbox box;
+  make_inputs(box);
+  check_refused(box, run_rotowarp(box, warp_args(box, "missing.png", "a.drawing.json", "b.drawing.json")),
+                "missing.png", "");
+  box.write("text.png", "this is not an image at all");
+  check_refused(box, run_rotowarp(box, warp_args(box, "text.png", "a.drawing.json", "b.drawing.json")), "text.png",
+                "PNG or JPEG");
+  box.write("broken.drawing.json", "{ \"format\": \"rotowarp.drawing/1\", \"width\": 64, ");
+  check_refused(box, run_rotowarp(box, warp_args(box, "face.png", "broken.drawing.json", "b.drawing.json")),
+                "broken.drawing.json", "");
+  Drawing extra = face(4);
+  extra.curves.push_back({"brow", false, false, {{10, 5}, {20, 4}}});
+  write_drawing(box.path("extra.drawing.json"), extra);
+  check_refused(box, run_rotowarp(box, warp_args(box, "face.png", "a.drawing.json", "extra.drawing.json")),
+                "a.drawing.json", "brow");
+  box.write("inf.drawing.json",
+            "{\"format\":\"rotowarp.drawing/1\",\"width\":64,\"height\":48,\"curves\":[{\"name\":\"mouth\","
+            "\"points\":[[20,30],[1e999,33],[44,30]]},{\"name\":\"eye\",\"closed\":true,\"points\":[[20,15],[26,12],"
+            "[30,16],[24,18]]}]}");
+  check_refused(box, run_rotowarp(box, warp_args(box, "face.png", "inf.drawing.json", "b.drawing.json")),
+                "inf.drawing.json", "1e999");
+  Drawing other = face(4);
+  other.width = 128;
+  write_drawing(box.path("big.drawing.json"), other);
+  check_refused(box, run_rotowarp(box, warp_args(box, "face.png", "a.drawing.json", "big.drawing.json")),
+                "big.drawing.json", "64x48");
+  // A PNG header that declares 40000 × 40000 pixels (stb would try to allocate 6.4 GB).
+  const unsigned char huge[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13, 'I', 'H', 'D', 'R',
+                                0, 0, 0x9c, 0x40, 0, 0, 0x9c, 0x40, 8, 6, 0, 0, 0, 0, 0, 0, 0};
+  std::ofstream(box.path("huge.png"), std::ios::binary).write(reinterpret_cast<const char*>(huge), sizeof huge);
+  check_refused(box, run_rotowarp(box, warp_args(box, "huge.png", "a.drawing.json", "b.drawing.json")), "huge.png",
+                "40000");
+  check_refused(box, run_rotowarp(box, warp_args(box, "face.png", "a.drawing.json", "b.drawing.json", "out.jpg")),
+                "out.jpg", "png");
+}
+
+TEST_CASE("commands: --help works for each", "[cpu][cli]") {
+  Sandbox box;
+  for (const char* sub : {"", "info", "warp", "bench"}) {
+    INFO(sub);
+    const Run r = run_rotowarp(box, std::string(sub) + " --help");
+    CHECK(r.status == 0);
+  }
+}
