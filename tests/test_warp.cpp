@@ -93,3 +93,21 @@ TEST_CASE("warp: tiled equals untiled exactly", "[gpu][warp]") {
   CHECK(kernel.last_tile_count() > 4);
   CHECK(tiled.rgba == whole.rgba);
 }
+
+TEST_CASE("warp: an 8K image warps within lavapipe's 128 MiB buffers", "[gpu][warp][slow]") {
+  gpu::WarpKernel kernel(test::gpu_context());
+  const int w = 7680, h = 4320;
+  Image in = Image::blank(w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      uint8_t* p = in.pixel(x, y);
+      p[0] = uint8_t(x);
+      p[1] = uint8_t(y);
+      p[2] = uint8_t(x ^ y);
+      p[3] = 255;
+    }
+  const Field f = smooth_field(w, h, 60.0, 25.0f, 8);
+  const Image gpu = kernel.run(in, f, w, h);
+  const Image cpu = warp_ref(in, f, w, h);
+  CHECK(max_channel_difference(cpu, gpu) <= 1);
+}

@@ -84,8 +84,12 @@ Image WarpKernel::run(const Image& in, const Field& field, int out_w, int out_h,
     out_bytes = std::max(out_bytes, uint64_t(b.out_rows) * out_row);
     grid_bytes = std::max(grid_bytes, uint64_t(b.grid_rows) * grid_row);
   }
-  Buffer src(ctx_, in_bytes), grid(ctx_, grid_bytes), dst(ctx_, out_bytes);
-  DescriptorSet set = pipeline_.bind({&src, &grid, &dst});
+  const bool grew = src_.size() < in_bytes || grid_.size() < grid_bytes || dst_.size() < out_bytes;
+  reserve(src_, in_bytes);
+  reserve(grid_, grid_bytes);
+  reserve(dst_, out_bytes);
+  if (grew || !set_.handle()) set_ = pipeline_.bind({&src_, &grid_, &dst_});
+  Buffer &src = src_, &grid = grid_, &dst = dst_;
 
   Image out;
   out.width = out_w;
@@ -111,11 +115,17 @@ Image WarpKernel::run(const Image& in, const Field& field, int out_w, int out_h,
     p.grid_oy = float(field.origin_y);
     p.grid_step = float(field.step);
     Commands cmd(ctx_);
-    cmd.dispatch(pipeline_, set, p, uint32_t(out_w), uint32_t(b.out_rows));
+    cmd.dispatch(pipeline_, set_, p, uint32_t(out_w), uint32_t(b.out_rows));
     cmd.submit_and_wait();
     dst.download(ctx_, &out.rgba[size_t(b.out_y0) * out_row], uint64_t(b.out_rows) * out_row);
   }
   return out;
+}
+
+void WarpKernel::reserve(Buffer& b, uint64_t bytes) {
+  if (b.size() >= bytes) return;
+  set_ = DescriptorSet{};
+  b = Buffer(ctx_, bytes);
 }
 
 }  // namespace rw::gpu

@@ -4,6 +4,7 @@
 // uploads only the source rows its displacements reach and the grid rows it samples.
 #include <cstdint>
 
+#include "gpu/buffer.h"
 #include "gpu/pipeline.h"
 #include "image/image.h"
 #include "solve/field.h"
@@ -23,8 +24,14 @@ class WarpKernel {
   int last_tile_count() const { return tiles_; }
 
  private:
+  // Grows to the largest band seen and is kept: on lavapipe the first write to fresh device
+  // memory page-faults it in (measured: 190 ms to upload 4096² RGBA8 into a new buffer).
+  void reserve(Buffer& b, uint64_t bytes);
+
   const Context& ctx_;
   Pipeline pipeline_;
+  Buffer src_, grid_, dst_;
+  DescriptorSet set_;
   int tiles_ = 0;
 };
 
