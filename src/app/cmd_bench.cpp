@@ -118,10 +118,17 @@ void bench_solve(const gpu::Context& ctx, const std::vector<int>& sizes, const s
       const SolveStats warm_stats = solver.last_stats();
       char nodes[32];
       std::snprintf(nodes, sizeof nodes, "%dx%d", g.nx, g.ny);
+      gpu::PlateSolver& dev = solver.device_solver();
+      const double smooth_ms = dev.time_operation(PLATE_OP_SMOOTH, 0, 20);
+      const double restrict_ms = dev.time_operation(PLATE_OP_RESTRICT, 0, 20);
+      const double prolong_ms = dev.time_operation(PLATE_OP_PROLONG, 0, 20);
       std::printf("%-6d %-5d %-11s %-5.2f | %9.1f %7.1f %6d %-24s | %9.1f %6.1f %6d | %8.4f %8.4f %8.4f %8.4f   %.1fx vs TPS\n",
                   size, grid, nodes, g.step, cold_ms, cold_stats.work_units, cold_stats.cycles,
                   corrections_text(cold_stats).c_str(), warm_ms, warm_stats.work_units, warm_stats.cycles,
                   acc.rms_central, acc.max_hull, acc.max_outside, acc.max_constraint, tps_ms / cold_ms);
+      std::printf("       finest level, one dispatch each: smoothing step %.2f ms (%.1f Mnode/s), restriction %.2f ms, "
+                  "prolongation %.2f ms\n",
+                  smooth_ms, double(g.nx) * g.ny / smooth_ms / 1e3, restrict_ms, prolong_ms);
     }
   }
 }

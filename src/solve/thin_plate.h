@@ -48,6 +48,8 @@ class ThinPlateSolver {
               const std::vector<Polyline>& tears, const ThinPlateOptions& options, const Field* warm = nullptr);
 
   const SolveStats& last_stats() const { return stats_; }
+  // The device solver, for the benchmark's per-kernel timings of the last solve.
+  gpu::PlateSolver& device_solver() { return *solver_; }
   const PlateGrid& last_grid() const { return grid_; }
 
  private:
