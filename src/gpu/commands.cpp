@@ -33,9 +33,16 @@ void Commands::dispatch(const Pipeline& p, const DescriptorSet& set, const void*
     throw std::logic_error(p.name() + ": push constants of " + std::to_string(push_bytes) + " bytes, kernel takes " +
                            std::to_string(p.push_size()));
   if (nx == 0 || ny == 0 || nz == 0) return;
-  vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, p.handle());
+  if (bound_pipeline_ != p.handle()) {
+    vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, p.handle());
+    bound_pipeline_ = p.handle();
+    bound_set_ = VK_NULL_HANDLE;  // layouts may differ between pipelines
+  }
   VkDescriptorSet s = set.handle();
-  vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, p.layout(), 0, 1, &s, 0, nullptr);
+  if (bound_set_ != s) {
+    vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, p.layout(), 0, 1, &s, 0, nullptr);
+    bound_set_ = s;
+  }
   if (push_bytes) vkCmdPushConstants(cmd_, p.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes, push);
   const auto groups = [](uint32_t n, uint32_t local) { return (n + local - 1) / local; };
   vkCmdDispatch(cmd_, groups(nx, p.local_x()), groups(ny, p.local_y()), groups(nz, p.local_z()));

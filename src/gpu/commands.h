@@ -45,6 +45,9 @@ class Commands {
   VkFence fence_ = VK_NULL_HANDLE;
   bool recording_ = true;
   int dispatches_ = 0;
+  // What is bound now: a schedule dispatches one pipeline and set hundreds of times in a row.
+  VkPipeline bound_pipeline_ = VK_NULL_HANDLE;
+  VkDescriptorSet bound_set_ = VK_NULL_HANDLE;
 };
 
 }  // namespace rw::gpu
