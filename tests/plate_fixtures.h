@@ -21,7 +21,7 @@ inline std::vector<PlateConstraint> scattered_constraints(int w, int h, int n, d
     const glm::dvec2 p(u(rng) * (w - 1), u(rng) * (h - 1));
     const double x = p.x / w, y = p.y / h;
     const glm::dvec2 d(std::sin(3.1 * x + 1.3 * y + p1), std::cos(2.7 * y - 1.7 * x + p2) * std::cos(1.1 * x + p3));
-    out.push_back({p, amp * d / std::sqrt(2.0) * 1.0});
+    out.push_back({p, amp * d / std::sqrt(2.0)});
   }
   return out;
 }

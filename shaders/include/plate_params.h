@@ -9,9 +9,6 @@
 #define PLATE_XY 4u   // the cell with corners (i,j), (i+1,j), (i,j+1), (i+1,j+1)
 #define PLATE_EX 8u   // membrane edge (i,j)-(i+1,j)
 #define PLATE_EY 16u  // membrane edge (i,j)-(i,j+1)
-// Every molecule around the node is present (away from borders and tears): the kernels take
-// the constant 13-point stencil instead of summing molecules. Not part of the energy.
-#define PLATE_FULL 32u
 
 // Operations of a multigrid schedule (solve/plate_schedule.h). The same list drives the CPU
 // reference, the per-level dispatches and the single-workgroup kernel of the coarse levels.

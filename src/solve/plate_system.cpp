@@ -133,14 +133,6 @@ std::vector<uint32_t> build_mask(int nx, int ny, const std::vector<Polyline>& te
       if (j + 1 < ny && !cut_y[idx(i, j)]) m |= PLATE_EY;
       mask[idx(i, j)] = m;
     }
-  const uint32_t all = PLATE_XX | PLATE_YY | PLATE_XY | PLATE_EX | PLATE_EY;
-  for (int j = 1; j + 1 < ny; ++j)
-    for (int i = 1; i + 1 < nx; ++i) {
-      const auto has = [&](int a, int b, uint32_t bits) { return (mask[idx(a, b)] & bits) == bits; };
-      if (has(i, j, all) && has(i - 1, j, PLATE_XX | PLATE_XY | PLATE_EX) && has(i + 1, j, PLATE_XX) &&
-          has(i, j - 1, PLATE_YY | PLATE_XY | PLATE_EY) && has(i, j + 1, PLATE_YY) && has(i - 1, j - 1, PLATE_XY))
-        mask[idx(i, j)] |= PLATE_FULL;
-    }
   return mask;
 }
 
