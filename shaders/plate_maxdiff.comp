@@ -25,7 +25,7 @@ void main() {
   }
   partial[lid] = m;
   barrier();
-  for (int s = int(gl_WorkGroupSize.x) / 2; s > 0; s >>= 1) {
+  for (int s = 128; s > 0; s >>= 1) {  // the workgroup is 256 wide (plate.cpp)
     if (lid < s) partial[lid] = max(partial[lid], partial[lid + s]);
     barrier();
   }

@@ -102,6 +102,9 @@ void run_op_node(PlateOp op, PlateLevelDesc L, PlateLevelDesc C, int i, int j) {
     const vec2 au = apply_plate(L, op.u_in, i, j, l1);
     const int k = L.node_offset + n;
     r[k] = f[k] - au;
+  } else if (op.kind == PLATE_OP_APPLY) {
+    float l1;
+    r[L.node_offset + n] = apply_plate(L, op.u_in, i, j, l1);
   } else if (op.kind == PLATE_OP_RESTRICT) {
     const int I = i, J = j;
     vec2 s = vec2(0.0);

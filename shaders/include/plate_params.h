@@ -18,6 +18,14 @@
 #define PLATE_OP_ZERO 3      // u = 0 on the level
 #define PLATE_OP_PROLONG 4   // u[level] (+)= P u[level+1]; arg = 1 adds
 #define PLATE_OP_DIRECT 5    // u = A⁻¹ f on the coarsest level
+#define PLATE_OP_APPLY 6     // r = A u (the conjugate-gradient product)
+
+// plate_vector.comp: the vector steps of preconditioned conjugate gradients on the finest
+// level, z being the preconditioner's output (u, first half).
+#define PLATE_VEC_DOT_RZ 0   // partial sums of r·z
+#define PLATE_VEC_P 1        // p = z + s·p
+#define PLATE_VEC_DOT_PQ 2   // partial sums of p·q
+#define PLATE_VEC_X 3        // x += s·p; r -= s·q
 
 RW_GLSL_NAMESPACE_BEGIN
 // Where one level lives in the shared buffers. Node arrays of all levels are packed one after
@@ -57,6 +65,13 @@ struct PlatePush {
   int pad1;
   int pad2;
 };
+struct PlateVectorParams {
+  int n;      // nodes of the finest level
+  int mode;   // PLATE_VEC_*
+  float s;
+  int pad0;
+};
+
 // plate_maxdiff: the finest level's nodes [i0, i1] × [j0, j1] that lie on the canvas.
 struct PlateRegion {
   int nx;
@@ -72,6 +87,7 @@ RW_GLSL_NAMESPACE_END
 
 #ifdef __cplusplus
 static_assert(sizeof(rw::gpu::glsl::PlateRegion) == 32);
+static_assert(sizeof(rw::gpu::glsl::PlateVectorParams) == 16);
 static_assert(sizeof(rw::gpu::glsl::PlateLevelDesc) == 32);
 static_assert(sizeof(rw::gpu::glsl::PlateOp) == 32);
 static_assert(sizeof(rw::gpu::glsl::PlatePush) == 128);

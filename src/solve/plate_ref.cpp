@@ -151,6 +151,11 @@ void run_op_ref(const PlateSystem& sys, PlateState& st, const PlateOp& op) {
     case PLATE_OP_RESIDUAL:
       plate_residual_ref(L, membrane, st.f[l], st.u[op.u_in][l], st.r[l]);
       break;
+    case PLATE_OP_APPLY: {
+      std::vector<float> l1;
+      plate_apply_ref(L, membrane, st.u[op.u_in][l], st.r[l], l1);
+      break;
+    }
     case PLATE_OP_RESTRICT: {
       const PlateLevel& C = sys.levels[l + 1];
       plate_restrict_ref(L.nx, L.ny, op.arg == 1 ? st.f[l] : st.r[l], C.nx, C.ny, st.f[l + 1]);
@@ -184,6 +189,54 @@ double max_change(const PlateGrid& g, const std::vector<glm::vec2>& a, const std
   return m;
 }
 
+double dot(const std::vector<glm::vec2>& a, const std::vector<glm::vec2>& b) {
+  double s = 0;
+  for (size_t k = 0; k < a.size(); ++k) s += double(a[k].x) * b[k].x + double(a[k].y) * b[k].y;
+  return s;
+}
+
+// Conjugate gradients on the finest level, preconditioned by one cycle from zero (symmetric:
+// the same Chebyshev polynomial before and after, Pᵀ for restriction, an exact coarsest
+// solve). Starts from st.u[0][0] and leaves the solution there. The GPU solver makes the same
+// steps (gpu/kernels/plate.cpp).
+void solve_krylov_ref(const PlateSystem& sys, PlateState& st, const std::vector<PlateOp>& cycle,
+                      const MultigridOptions& opt, SolveStats& stats) {
+  const size_t n = sys.levels[0].nodes();
+  std::vector<glm::vec2> x = st.u[0][0], p(n, glm::vec2(0));
+  run_op_ref(sys, st, PlateOp{PLATE_OP_RESIDUAL, 0, 0, 0, 0, 0, 0, 0});
+  std::vector<glm::vec2> r = st.r[0];
+  stats.work_units += kKrylovStartWork;
+  const double step_work = krylov_step_work(sys, cycle);
+  double rho_prev = 0;
+  while (stats.cycles < opt.max_cycles) {
+    if (stats.cycles >= opt.min_cycles && !stats.corrections.empty() && stats.corrections.back() <= opt.tolerance)
+      break;
+    st.f[0] = r;
+    run_op_ref(sys, st, PlateOp{PLATE_OP_ZERO, 0, 0, 0, 0, 0, 0, 0});
+    for (const PlateOp& op : cycle) run_op_ref(sys, st, op);
+    const std::vector<glm::vec2>& z = st.u[0][0];
+    const double rho = dot(r, z);
+    const float beta = stats.cycles == 0 || rho_prev == 0 ? 0.0f : float(rho / rho_prev);
+    for (size_t k = 0; k < n; ++k) p[k] = z[k] + beta * p[k];
+    st.u[1][0] = p;
+    run_op_ref(sys, st, PlateOp{PLATE_OP_APPLY, 0, 1, 0, 0, 0, 0, 0});
+    const std::vector<glm::vec2>& q = st.r[0];
+    const double pq = dot(p, q);
+    const float alpha = pq > 0 ? float(rho / pq) : 0.0f;
+    const std::vector<glm::vec2> before = x;
+    for (size_t k = 0; k < n; ++k) {
+      x[k] += alpha * p[k];
+      r[k] -= alpha * q[k];
+    }
+    stats.corrections.push_back(max_change(sys.grid, x, before));
+    stats.work_units += step_work;
+    rho_prev = rho;
+    ++stats.cycles;
+  }
+  stats.converged = !stats.corrections.empty() && stats.corrections.back() <= opt.tolerance;
+  st.u[0][0] = x;
+}
+
 }  // namespace
 
 SolveStats solve_plate_ref(const PlateSystem& sys, std::vector<glm::vec2>& u, const MultigridOptions& opt) {
@@ -197,11 +250,16 @@ SolveStats solve_plate_ref(const PlateSystem& sys, std::vector<glm::vec2>& u, co
     stats.work_units += schedule_work(sys, ops);
   };
   if (opt.fmg) {
-    run(plan_fmg(sys, opt.schedule));
+    run(plan_fmg(sys, opt.schedule, !opt.krylov));
   } else {
     st.u[0][0] = u;
   }
   const std::vector<PlateOp> cycle = plan_cycle(sys, opt.schedule);
+  if (opt.krylov) {
+    solve_krylov_ref(sys, st, cycle, opt, stats);
+    u = st.u[0][0];
+    return stats;
+  }
   while (stats.cycles < opt.max_cycles) {
     if (stats.cycles >= opt.min_cycles && !stats.corrections.empty() && stats.corrections.back() <= opt.tolerance)
       break;

@@ -44,21 +44,29 @@ struct ChebyshevStep {
 // The steps of a Chebyshev smoother of the given degree for a spectrum in [lo, hi].
 std::vector<ChebyshevStep> chebyshev_steps(int degree, double lo, double hi);
 
-// The default is a fixed amount of work: full multigrid and three W-cycles from a cold start
-// (53 work units), three W-cycles from a warm start. Measured at 512², 100 constraints moving
-// up to 20 px: one cycle left the field 0.102 px from the exact spline inside the hull, three
-// 0.099 (the rest is the finite plate, not the solver). A fixed schedule gives every frame of
-// an animation the same cost and the same result on every run.
+// The default is a fixed amount of work: full multigrid up to the finest level, then one step
+// of conjugate gradients preconditioned by a W-cycle (20.5 work units) from a cold start; one
+// such step from a warm start (15.3). Measured with `rotowarp bench --cycles 1`, 300
+// constraints moving up to 20 px: within 0.09 px of the exact spline inside the hull at every
+// output size and grid offered, against 0.07–0.15 px for full multigrid and three plain
+// W-cycles (53 work units). A fixed schedule gives every frame of an animation the same cost
+// and the same result on every run.
 struct MultigridOptions {
   ScheduleOptions schedule;
   bool fmg = true;         // start with full multigrid (cold starts); else cycle from u
-  int min_cycles = 3;      // cycles after the FMG pass, at least and at most
-  int max_cycles = 3;
+  // After the FMG pass, conjugate gradients preconditioned by one W-cycle per step rather
+  // than plain cycles: the cycle alone converges at ~0.6 on the canvas, held back by a few
+  // slow modes (the free margin's corners, the jump across a tear) that CG removes. Measured
+  // on the CPU prototype, 128² canvas, 300 constraints: error 0.012 px after FMG and one CG
+  // step (29 WU) against 0.052 after FMG and one plain cycle (28 WU).
+  bool krylov = true;
+  int min_cycles = 1;      // cycles (or CG steps) after the FMG pass, at least and at most
+  int max_cycles = 1;
   double tolerance = 0.0;  // between the two: stop once a cycle changes no canvas node by more (px)
 };
 
 struct SolveStats {
-  int cycles = 0;                   // cycles after the FMG pass
+  int cycles = 0;                   // cycles (or CG steps) after the FMG pass
   double work_units = 0;            // one = one smoothing step on the finest grid
   std::vector<double> corrections;  // max |change| of the FMG pass (if any) and of each cycle, px
   bool converged = false;

@@ -45,7 +45,7 @@ std::vector<PlateOp> plan_cycle(const PlateSystem& sys, const ScheduleOptions& o
   return ops;
 }
 
-std::vector<PlateOp> plan_fmg(const PlateSystem& sys, const ScheduleOptions& o) {
+std::vector<PlateOp> plan_fmg(const PlateSystem& sys, const ScheduleOptions& o, bool finest_cycle) {
   if (o.smooth < 2 || o.smooth % 2) throw std::invalid_argument("plan_fmg: smoothing degree must be even");
   std::vector<PlateOp> ops;
   const int last = int(sys.levels.size()) - 1;
@@ -53,7 +53,7 @@ std::vector<PlateOp> plan_fmg(const PlateSystem& sys, const ScheduleOptions& o) 
   ops.push_back(op(PLATE_OP_DIRECT, last));
   for (int l = last - 1; l >= 0; --l) {
     ops.push_back(op(PLATE_OP_PROLONG, l, 0, 0, 0));
-    plan_level(ops, sys, l, o);
+    if (l > 0 || finest_cycle) plan_level(ops, sys, l, o);
   }
   return ops;
 }
@@ -65,7 +65,8 @@ double schedule_work(const PlateSystem& sys, const std::vector<PlateOp>& ops) {
     const double n = double(sys.levels[p.level].nodes());
     switch (p.kind) {
       case PLATE_OP_SMOOTH:
-      case PLATE_OP_RESIDUAL: w += n / n0; break;
+      case PLATE_OP_RESIDUAL:
+      case PLATE_OP_APPLY: w += n / n0; break;
       case PLATE_OP_RESTRICT:
       case PLATE_OP_PROLONG: w += 0.5 * n / n0; break;
       case PLATE_OP_DIRECT: w += n * n / (13.0 * n0); break;  // a dense product, in stencil-sized units
@@ -73,6 +74,10 @@ double schedule_work(const PlateSystem& sys, const std::vector<PlateOp>& ops) {
     }
   }
   return w;
+}
+
+double krylov_step_work(const PlateSystem& sys, const std::vector<PlateOp>& cycle) {
+  return schedule_work(sys, cycle) + 1.0 + 4 * kVectorWork + 2 * kCopyWork;
 }
 
 }  // namespace rw

@@ -24,13 +24,22 @@ struct ScheduleOptions {
 };
 
 // Full multigrid from scratch: right-hand sides restricted to every level, a direct solve on
-// the coarsest, then up level by level with one cycle each.
-std::vector<PlateOp> plan_fmg(const PlateSystem& sys, const ScheduleOptions& o);
+// the coarsest, then up level by level with one cycle each; without the finest level's cycle
+// when `finest_cycle` is false (conjugate gradients take over there).
+std::vector<PlateOp> plan_fmg(const PlateSystem& sys, const ScheduleOptions& o, bool finest_cycle = true);
 // One cycle on the finest level, from whatever u holds.
 std::vector<PlateOp> plan_cycle(const PlateSystem& sys, const ScheduleOptions& o);
 
 // Work of a schedule in work units: one unit is one smoothing step on the finest grid; a
-// residual costs the same, a transfer half (it touches about half as many taps per node).
+// residual or operator product costs the same, a transfer half (it touches about half as many
+// taps per node), a dot product or vector update over the finest level a quarter, a copy of it
+// a tenth.
 double schedule_work(const PlateSystem& sys, const std::vector<PlateOp>& ops);
+inline constexpr double kVectorWork = 0.25, kCopyWork = 0.1;
+// One step of conjugate gradients preconditioned by `cycle`: the cycle, one operator
+// product, two dot products, two vector updates and two copies.
+double krylov_step_work(const PlateSystem& sys, const std::vector<PlateOp>& cycle);
+// Starting conjugate gradients: the residual of the initial guess and two copies.
+inline constexpr double kKrylovStartWork = 1.0 + 2 * kCopyWork;
 
 }  // namespace rw

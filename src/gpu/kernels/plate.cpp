@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cstring>
+#include <functional>
 
 #include "gpu/commands.h"
 #include "gpu/context.h"
 #include "plate_coarse.spv.h"
 #include "plate_level.spv.h"
 #include "plate_maxdiff.spv.h"
+#include "plate_vector.spv.h"
 #include "plate_params.h"
 
 namespace rw::gpu {
@@ -17,7 +19,7 @@ namespace {
 
 constexpr uint32_t kLevelX = 32, kLevelY = 2;  // plate_level: one node per invocation, along rows
 constexpr uint32_t kCoarseGroup = 256;  // plate_coarse: one workgroup for all coarse nodes
-constexpr uint32_t kReduceGroup = 256;  // plate_maxdiff: must match its shared array
+constexpr uint32_t kReduceGroup = 256;  // plate_maxdiff, plate_vector: must match their shared arrays
 
 template <class T>
 Buffer make_buffer(const Context& ctx, const std::vector<T>& data) {
@@ -33,6 +35,7 @@ struct PlateSolver::DeviceSystem {
   std::vector<glsl::PlateLevelDesc> levels;
   int total = 0;
   Buffer mask, spring_index, spring_table, level_table, ops, inverse, f, u, d, r, snap, diff;
+  Buffer x, pr, p, partial;  // conjugate gradients: solution, residual, direction, dot partials
   DescriptorSet level_set;
 };
 
@@ -41,7 +44,8 @@ PlateSolver::PlateSolver(const Context& ctx, const PlateGpuOptions& options)
       options_(options),
       level_(ctx, PipelineDesc{"plate_level", plate_level_spv, 10, sizeof(glsl::PlatePush), kLevelX, kLevelY, 1, {}}),
       coarse_(ctx, PipelineDesc{"plate_coarse", plate_coarse_spv, 10, sizeof(glsl::PlatePush), kCoarseGroup, 1, 1, {}}),
-      maxdiff_(ctx, PipelineDesc{"plate_maxdiff", plate_maxdiff_spv, 3, sizeof(glsl::PlateRegion), kReduceGroup, 1, 1, {}}) {}
+      maxdiff_(ctx, PipelineDesc{"plate_maxdiff", plate_maxdiff_spv, 3, sizeof(glsl::PlateRegion), kReduceGroup, 1, 1, {}}),
+      vector_(ctx, PipelineDesc{"plate_vector", plate_vector_spv, 6, sizeof(glsl::PlateVectorParams), kReduceGroup, 1, 1, {}}) {}
 
 PlateSolver::~PlateSolver() = default;
 
@@ -69,7 +73,7 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
     spring_table.insert(spring_table.end(), lev.spring_table.begin(), lev.spring_table.end());
     f.insert(f.end(), lev.f.begin(), lev.f.end());
   }
-  const std::vector<PlateOp> fmg = opt.fmg ? plan_fmg(sys, opt.schedule) : std::vector<PlateOp>{};
+  const std::vector<PlateOp> fmg = opt.fmg ? plan_fmg(sys, opt.schedule, !opt.krylov) : std::vector<PlateOp>{};
   const std::vector<PlateOp> cycle = plan_cycle(sys, opt.schedule);
   std::vector<PlateOp> all = fmg;
   all.insert(all.end(), cycle.begin(), cycle.end());
@@ -104,6 +108,11 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
   DescriptorSet coarse_set = coarse_.bind({&dev.mask, &dev.spring_index, &dev.spring_table, &dev.level_table,
                                            &dev.ops, &dev.inverse, &dev.f, &dev.u, &dev.d, &dev.r});
   DescriptorSet diff_set = maxdiff_.bind({&dev.u, &dev.snap, &dev.diff});
+  const PlateGrid& grid = sys.grid;
+  const glsl::PlateRegion region{grid.nx, grid.i0(), grid.j0(), grid.i1(), grid.j1(), 0, 0, 0};
+  const auto record_change = [&](Commands& cmd, const DescriptorSet& set) {
+    cmd.dispatch(maxdiff_, set, region, uint32_t((region.i1 - region.i0 + 1) * (region.j1 - region.j0 + 1)));
+  };
 
   const int coarse_nodes = options_.coarse_nodes >= 0 ? options_.coarse_nodes
                            : ctx_.properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ? 0 : 4096;
@@ -115,11 +124,8 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
   base.half_stride = dev.total;
   base.last_level = L - 1;
 
-  // Records ops [first, first + count) of `all`, then the change of the finest level.
-  const auto record = [&](Commands& cmd, size_t first, size_t count) {
-    cmd.copy(dev.u, dev.snap, n0 * sizeof(glm::vec2));
-    cmd.fill(dev.diff, 0);
-    cmd.barrier();
+  // Records ops [first, first + count) of `all`.
+  const std::function<void(Commands&, size_t, size_t)> record_ops = [&](Commands& cmd, size_t first, size_t count) {
     for (size_t k = first; k < first + count;) {
       const PlateOp& op = all[k];
       if (op.level >= first_coarse) {
@@ -142,9 +148,14 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
       cmd.barrier();
       ++k;
     }
-    const PlateGrid& g = sys.grid;
-    const glsl::PlateRegion region{g.nx, g.i0(), g.j0(), g.i1(), g.j1(), 0, 0, 0};
-    cmd.dispatch(maxdiff_, diff_set, region, uint32_t((region.i1 - region.i0 + 1) * (region.j1 - region.j0 + 1)));
+  };
+  // ... preceded by a snapshot of the finest level and followed by how much they changed it.
+  const auto record = [&](Commands& cmd, size_t first, size_t count) {
+    cmd.copy(dev.u, dev.snap, n0 * sizeof(glm::vec2));
+    cmd.fill(dev.diff, 0);
+    cmd.barrier();
+    record_ops(cmd, first, count);
+    record_change(cmd, diff_set);
   };
   const auto read_change = [&] {
     uint32_t bits = 0;
@@ -161,6 +172,87 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
     cmd.submit_and_wait();
     stats.corrections.push_back(read_change());
     stats.work_units += schedule_work(sys, fmg);
+  }
+  if (opt.krylov) {
+    // Conjugate gradients preconditioned by one cycle from zero, step for step as
+    // solve_krylov_ref (solve/plate_ref.cpp). The cycle and first dot product are recorded
+    // once; the steps that carry this iteration's scalars are recorded each time.
+    const VkDeviceSize bytes = n0 * sizeof(glm::vec2);
+    const uint32_t groups = uint32_t((n0 + kReduceGroup - 1) / kReduceGroup);
+    dev.x = Buffer(ctx_, bytes);
+    dev.pr = Buffer(ctx_, bytes);
+    dev.p = Buffer(ctx_, bytes);
+    dev.partial = Buffer(ctx_, groups * sizeof(float), BufferRole::Readback);
+    DescriptorSet vec_set = vector_.bind({&dev.u, &dev.x, &dev.pr, &dev.p, &dev.r, &dev.partial});
+    DescriptorSet x_diff_set = maxdiff_.bind({&dev.x, &dev.snap, &dev.diff});
+    const auto level_op = [&](Commands& cmd, int kind, int u_in) {
+      glsl::PlatePush p = base;
+      p.fine = dev.levels[0];
+      p.coarse = dev.levels[std::min(1, L - 1)];
+      p.op = PlateOp{kind, 0, u_in, 0, 0, 0.0f, 0.0f, 0};
+      cmd.dispatch(level_, dev.level_set, p, uint32_t(p.fine.nx), uint32_t(p.fine.ny));
+      cmd.barrier();
+    };
+    const auto vector_op = [&](Commands& cmd, int mode, float scalar) {
+      cmd.dispatch(vector_, vec_set, glsl::PlateVectorParams{int(n0), mode, scalar, 0}, uint32_t(n0));
+      cmd.barrier();
+    };
+    const auto read_dot = [&] {
+      std::vector<float> part(groups);
+      dev.partial.download(ctx_, part.data(), groups * sizeof(float));
+      double sum = 0;
+      for (float v : part) sum += v;
+      return sum;
+    };
+    {
+      Commands start(ctx_);
+      start.fill(dev.p, 0);
+      level_op(start, PLATE_OP_RESIDUAL, 0);
+      start.copy(dev.u, dev.x, bytes);
+      start.copy(dev.r, dev.pr, bytes);
+      start.submit_and_wait();
+      stats.work_units += kKrylovStartWork;
+    }
+    Commands precondition(ctx_);
+    precondition.copy(dev.pr, dev.f, bytes);
+    precondition.barrier();
+    level_op(precondition, PLATE_OP_ZERO, 0);
+    record_ops(precondition, fmg.size(), cycle.size());
+    vector_op(precondition, PLATE_VEC_DOT_RZ, 0.0f);
+    dispatches_per_cycle_ = precondition.dispatches();
+    const double step_work = krylov_step_work(sys, cycle);
+    double rho_prev = 0;
+    while (stats.cycles < opt.max_cycles) {
+      if (stats.cycles >= opt.min_cycles && !stats.corrections.empty() && stats.corrections.back() <= opt.tolerance)
+        break;
+      precondition.submit_and_wait();
+      const double rho = read_dot();
+      const float beta = stats.cycles == 0 || rho_prev == 0 ? 0.0f : float(rho / rho_prev);
+      Commands direction(ctx_);
+      vector_op(direction, PLATE_VEC_P, beta);
+      direction.copy(dev.p, dev.u, bytes, 0, VkDeviceSize(dev.total) * sizeof(glm::vec2));
+      direction.barrier();
+      level_op(direction, PLATE_OP_APPLY, 1);
+      vector_op(direction, PLATE_VEC_DOT_PQ, 0.0f);
+      direction.submit_and_wait();
+      const double pq = read_dot();
+      const float alpha = pq > 0 ? float(rho / pq) : 0.0f;
+      Commands update(ctx_);
+      update.copy(dev.x, dev.snap, bytes);
+      update.fill(dev.diff, 0);
+      update.barrier();
+      vector_op(update, PLATE_VEC_X, alpha);
+      record_change(update, x_diff_set);
+      update.submit_and_wait();
+      stats.corrections.push_back(read_change());
+      stats.work_units += step_work;
+      rho_prev = rho;
+      ++stats.cycles;
+    }
+    stats.converged = !stats.corrections.empty() && stats.corrections.back() <= opt.tolerance;
+    u.resize(n0);
+    dev.x.download(ctx_, u.data(), bytes);
+    return stats;
   }
   Commands cyc(ctx_);
   record(cyc, fmg.size(), cycle.size());

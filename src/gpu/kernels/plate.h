@@ -44,7 +44,7 @@ class PlateSolver {
  private:
   const Context& ctx_;
   PlateGpuOptions options_;
-  Pipeline level_, coarse_, maxdiff_;
+  Pipeline level_, coarse_, maxdiff_, vector_;
   int dispatches_per_cycle_ = 0;
   struct DeviceSystem;
   std::unique_ptr<DeviceSystem> dev_;
