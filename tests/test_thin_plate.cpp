@@ -135,6 +135,36 @@ TEST_CASE("thin plate: a tear lets the two sides move apart (direct solve of the
     }
 }
 
+TEST_CASE("thin plate: the GPU solve opens a tear as the direct solve does", "[gpu][solve]") {
+  const int w = 128, h = 96;
+  std::vector<PlateConstraint> cs;
+  for (int x = 40; x <= 88; x += 4) {
+    cs.push_back({{double(x), 45.0}, {0.0, 4.0}});
+    cs.push_back({{double(x), 51.0}, {0.0, -4.0}});
+  }
+  for (int x = 8; x < w; x += 20) {
+    cs.push_back({{double(x), 6.0}, {0.0, 0.0}});
+    cs.push_back({{double(x), 90.0}, {0.0, 0.0}});
+  }
+  const Polyline seam = {{30.0, 48.0}, {98.0, 48.0}};
+  ThinPlateSolver solver(test::gpu_context());
+  ThinPlateOptions opt;
+  opt.grid = w;
+  const Field torn = solver.solve(w, h, cs, {seam}, opt);
+  INFO(solver.last_stats().cycles << " steps");
+  CHECK(solver.last_stats().converged);
+  const PlateGrid g = solver.last_grid();
+  const std::vector<glm::dvec2> exact = solve_plate_direct(build_plate_system(g, cs, {seam}, PlateOptions{}));
+  double worst = 0;
+  for (int j = g.j0(); j <= g.j1(); ++j)
+    for (int i = g.i0(); i <= g.i1(); ++i) {
+      const size_t k = size_t(j) * g.nx + i;
+      worst = std::max(worst, glm::length(glm::dvec2(torn.d[k]) - exact[k]));
+    }
+  CHECK(worst < 0.1);
+  CHECK(torn.sample(64, 47).y - torn.sample(64, 49).y > 7.5f);
+}
+
 TEST_CASE("thin plate: a warm start from the last frame converges to the same field", "[gpu][solve]") {
   ThinPlateSolver solver(test::gpu_context());
   const auto a = test::scattered_constraints(256, 200, 150, 15.0, 3);

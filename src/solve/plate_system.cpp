@@ -254,10 +254,10 @@ PlateSystem build_plate_system(const PlateGrid& grid, const std::vector<PlateCon
       tg.push_back(std::move(q));
     }
     // Tears cut the finest level only. Cutting the rediscretised coarse levels as well made
-    // the cycles diverge (measured: a 68 px seam, the jump across it -92 px after 16 cycles),
-    // because the cubic transfers interpolate across the cut; with the coarse levels whole the
-    // cycles are stable but leave the jump across a tear under-resolved (3.4 px of 8.2 after 16
-    // cycles). Transfers that respect the cut are the open work (README).
+    // plain cycles diverge (measured: a 68 px seam, the jump across it -92 px after 16
+    // cycles), because the cubic transfers interpolate across the cut, and under conjugate
+    // gradients it converges slower than whole coarse levels do (7.2 px of 8.24 after 16
+    // steps, against 8.07). Transfers that respect the cut are the open work (README).
     L.mask = build_mask(L.nx, L.ny, l == 0 ? tg : std::vector<Polyline>{});
   }
 

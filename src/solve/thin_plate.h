@@ -25,6 +25,12 @@ struct ThinPlateOptions {
   double margin = 0.25;   // of the canvas, on every side
   PlateOptions plate;
   MultigridOptions multigrid;
+  // With tears the coarse levels cannot see the cut, and conjugate gradients need many more
+  // steps to open it (measured: a 68 px seam opened to 98 % of its 8.24 px in 16 steps): a
+  // torn plate is solved until a step changes no canvas node by more than tear_tolerance px,
+  // or tear_steps steps.
+  int tear_steps = 40;
+  double tear_tolerance = 0.01;
 };
 
 // The default solve grid: the canvas' own pixels up to 129 a side, capped there beyond
