@@ -42,10 +42,15 @@ struct PlateSolver::DeviceSystem {
 PlateSolver::PlateSolver(const Context& ctx, const PlateGpuOptions& options)
     : ctx_(ctx),
       options_(options),
-      level_(ctx, PipelineDesc{"plate_level", plate_level_spv, 10, sizeof(glsl::PlatePush), kLevelX, kLevelY, 1, {}}),
       coarse_(ctx, PipelineDesc{"plate_coarse", plate_coarse_spv, 10, sizeof(glsl::PlatePush), kCoarseGroup, 1, 1, {}}),
       maxdiff_(ctx, PipelineDesc{"plate_maxdiff", plate_maxdiff_spv, 3, sizeof(glsl::PlateRegion), kReduceGroup, 1, 1, {}}),
-      vector_(ctx, PipelineDesc{"plate_vector", plate_vector_spv, 6, sizeof(glsl::PlateVectorParams), kReduceGroup, 1, 1, {}}) {}
+      vector_(ctx, PipelineDesc{"plate_vector", plate_vector_spv, 6, sizeof(glsl::PlateVectorParams), kReduceGroup, 1, 1, {}}) {
+  // Measured at 225² on lavapipe: a smoothing step took 4.4 ms with the kind in the push
+  // constants (every branch of run_op_node compiled in) and 1.2–1.6 ms with it specialised.
+  for (int kind = 0; kind <= PLATE_OP_APPLY; ++kind)
+    level_.emplace_back(ctx, PipelineDesc{"plate_level", plate_level_spv, 10, sizeof(glsl::PlatePush), kLevelX, kLevelY,
+                                          1, {uint32_t(kind)}});
+}
 
 PlateSolver::~PlateSolver() = default;
 
@@ -103,7 +108,7 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
     dev.u.upload(ctx_, u.data(), n0 * sizeof(glm::vec2));
   }
 
-  dev.level_set = level_.bind({&dev.mask, &dev.spring_index, &dev.spring_table, &dev.level_table, &dev.ops,
+  dev.level_set = level_[0].bind({&dev.mask, &dev.spring_index, &dev.spring_table, &dev.level_table, &dev.ops,
                                          &dev.inverse, &dev.f, &dev.u, &dev.d, &dev.r});
   DescriptorSet coarse_set = coarse_.bind({&dev.mask, &dev.spring_index, &dev.spring_table, &dev.level_table,
                                            &dev.ops, &dev.inverse, &dev.f, &dev.u, &dev.d, &dev.r});
@@ -144,7 +149,7 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
       p.coarse = dev.levels[std::min(op.level + 1, L - 1)];
       p.op = op;
       const glsl::PlateLevelDesc& out = op.kind == PLATE_OP_RESTRICT ? p.coarse : p.fine;
-      cmd.dispatch(level_, dev.level_set, p, uint32_t(out.nx), uint32_t(out.ny));
+      cmd.dispatch(level(op.kind), dev.level_set, p, uint32_t(out.nx), uint32_t(out.ny));
       cmd.barrier();
       ++k;
     }
@@ -190,7 +195,7 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
       p.fine = dev.levels[0];
       p.coarse = dev.levels[std::min(1, L - 1)];
       p.op = PlateOp{kind, 0, u_in, 0, 0, 0.0f, 0.0f, 0};
-      cmd.dispatch(level_, dev.level_set, p, uint32_t(p.fine.nx), uint32_t(p.fine.ny));
+      cmd.dispatch(level(kind), dev.level_set, p, uint32_t(p.fine.nx), uint32_t(p.fine.ny));
       cmd.barrier();
     };
     const auto vector_op = [&](Commands& cmd, int mode, float scalar) {
@@ -287,7 +292,7 @@ double PlateSolver::time_operation(int kind, int level, int count) {
   for (int k = 0; k < count; ++k) {
     p.op.u_in = k % 2;
     p.op.u_out = 1 - k % 2;
-    cmd.dispatch(level_, dev_->level_set, p, uint32_t(out.nx), uint32_t(out.ny));
+    cmd.dispatch(this->level(kind), dev_->level_set, p, uint32_t(out.nx), uint32_t(out.ny));
     cmd.barrier();
   }
   const auto t0 = std::chrono::steady_clock::now();

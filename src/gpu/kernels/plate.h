@@ -44,7 +44,11 @@ class PlateSolver {
  private:
   const Context& ctx_;
   PlateGpuOptions options_;
-  Pipeline level_, coarse_, maxdiff_, vector_;
+  // plate_level specialised for each PLATE_OP_* kind; their descriptor set layouts are
+  // identical, so a set allocated from the first binds with any of them.
+  std::vector<Pipeline> level_;
+  Pipeline coarse_, maxdiff_, vector_;
+  const Pipeline& level(int kind) const { return level_[size_t(kind)]; }
   int dispatches_per_cycle_ = 0;
   struct DeviceSystem;
   std::unique_ptr<DeviceSystem> dev_;
