@@ -5,6 +5,7 @@
 
 #include "gpu/buffer.h"
 #include "gpu/context.h"
+#include "gpu/image.h"
 #include "gpu/vk_error.h"
 
 namespace rw::gpu {
@@ -30,7 +31,7 @@ DescriptorSet& DescriptorSet::operator=(DescriptorSet&& o) noexcept {
 }
 
 Pipeline::Pipeline(const Context& ctx, const PipelineDesc& desc)
-    : name_(desc.name), device_(ctx.device()), buffers_(desc.buffers), push_size_(desc.push_size) {
+    : name_(desc.name), device_(ctx.device()), buffers_(desc.buffers), images_(desc.images), push_size_(desc.push_size) {
   local_[0] = desc.local_x;
   local_[1] = desc.local_y;
   local_[2] = desc.local_z;
@@ -40,11 +41,12 @@ Pipeline::Pipeline(const Context& ctx, const PipelineDesc& desc)
   if (desc.push_size > limits.maxPushConstantsSize)
     throw std::runtime_error(name_ + ": push constants larger than the device allows");
 
-  std::vector<VkDescriptorSetLayoutBinding> bindings(buffers_);
-  for (uint32_t i = 0; i < buffers_; ++i)
-    bindings[i] = {i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
+  std::vector<VkDescriptorSetLayoutBinding> bindings(images_ + buffers_);
+  for (uint32_t i = 0; i < bindings.size(); ++i)
+    bindings[i] = {i, i < images_ ? VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
+                   VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
   VkDescriptorSetLayoutCreateInfo dl{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-  dl.bindingCount = buffers_;
+  dl.bindingCount = uint32_t(bindings.size());
   dl.pBindings = bindings.data();
   VK_CHECK(vkCreateDescriptorSetLayout(device_, &dl, nullptr, &set_layout_));
 
@@ -104,16 +106,17 @@ Pipeline& Pipeline::operator=(Pipeline&& o) noexcept {
     pipeline_ = std::exchange(o.pipeline_, VK_NULL_HANDLE);
     pools_ = std::move(o.pools_);
     buffers_ = o.buffers_;
+    images_ = o.images_;
     push_size_ = o.push_size_;
     for (int i = 0; i < 3; ++i) local_[i] = o.local_[i];
   }
   return *this;
 }
 
-DescriptorSet Pipeline::bind(std::initializer_list<const Buffer*> buffers) {
-  if (buffers.size() != buffers_)
-    throw std::logic_error(name_ + ": bound " + std::to_string(buffers.size()) + " buffers, kernel takes " +
-                           std::to_string(buffers_));
+DescriptorSet Pipeline::bind(std::initializer_list<Resource> resources) {
+  if (resources.size() != images_ + buffers_)
+    throw std::logic_error(name_ + ": bound " + std::to_string(resources.size()) + " resources, kernel takes " +
+                           std::to_string(images_ + buffers_));
   DescriptorSet out;
   out.device_ = device_;
   VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
@@ -125,12 +128,14 @@ DescriptorSet Pipeline::bind(std::initializer_list<const Buffer*> buffers) {
     r = vkAllocateDescriptorSets(device_, &ai, &out.set_);
   }
   if (r == VK_ERROR_OUT_OF_POOL_MEMORY || r == VK_ERROR_FRAGMENTED_POOL) {
-    VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kSetsPerPool * (buffers_ ? buffers_ : 1)};
+    const VkDescriptorPoolSize sizes[2] = {
+        {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kSetsPerPool * (buffers_ ? buffers_ : 1)},
+        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kSetsPerPool * (images_ ? images_ : 1)}};
     VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pci.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
     pci.maxSets = kSetsPerPool;
-    pci.poolSizeCount = 1;
-    pci.pPoolSizes = &size;
+    pci.poolSizeCount = 2;
+    pci.pPoolSizes = sizes;
     VkDescriptorPool pool;
     VK_CHECK(vkCreateDescriptorPool(device_, &pci, nullptr, &pool));
     pools_.push_back(pool);
@@ -140,17 +145,27 @@ DescriptorSet Pipeline::bind(std::initializer_list<const Buffer*> buffers) {
   if (r != VK_SUCCESS) throw VkError(r, "vkAllocateDescriptorSets", __FILE__, __LINE__);
   out.pool_ = ai.descriptorPool;
 
-  std::vector<VkDescriptorBufferInfo> infos;
-  infos.reserve(buffers.size());
-  for (const Buffer* b : buffers) infos.push_back({b->handle(), 0, VK_WHOLE_SIZE});
-  std::vector<VkWriteDescriptorSet> writes(buffers.size());
-  for (uint32_t i = 0; i < writes.size(); ++i) {
+  std::vector<VkDescriptorBufferInfo> infos(resources.size());
+  std::vector<VkDescriptorImageInfo> image_infos(resources.size());
+  std::vector<VkWriteDescriptorSet> writes(resources.size());
+  uint32_t i = 0;
+  for (const Resource& res : resources) {
     writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     writes[i].dstSet = out.set_;
     writes[i].dstBinding = i;
     writes[i].descriptorCount = 1;
-    writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    writes[i].pBufferInfo = &infos[i];
+    if (i < images_) {
+      if (!res.image) throw std::logic_error(name_ + ": binding " + std::to_string(i) + " takes an image");
+      image_infos[i] = {res.image->sampler(), res.image->view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+      writes[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+      writes[i].pImageInfo = &image_infos[i];
+    } else {
+      if (!res.buffer) throw std::logic_error(name_ + ": binding " + std::to_string(i) + " takes a buffer");
+      infos[i] = {res.buffer->handle(), 0, VK_WHOLE_SIZE};
+      writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+      writes[i].pBufferInfo = &infos[i];
+    }
+    ++i;
   }
   vkUpdateDescriptorSets(device_, static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
   return out;

@@ -14,14 +14,16 @@ namespace rw::gpu {
 
 class Buffer;
 class Context;
+class SampledImage;
 
 struct PipelineDesc {
   std::string name;                 // for messages
   std::span<const uint32_t> spirv;  // from the generated <stem>.spv.h
-  uint32_t buffers = 0;             // storage buffers at bindings 0..buffers-1
+  uint32_t buffers = 0;             // storage buffers, at the bindings after the images
   uint32_t push_size = 0;           // bytes of the kernel's push-constant struct
   uint32_t local_x = 64, local_y = 1, local_z = 1;
   std::vector<uint32_t> constants;  // extra specialisation constants, ids 3, 4, ...
+  uint32_t images = 0;              // combined image samplers at bindings 0..images-1
 };
 
 class DescriptorSet {
@@ -51,8 +53,15 @@ class Pipeline {
   Pipeline(const Pipeline&) = delete;
   Pipeline& operator=(const Pipeline&) = delete;
 
-  // A descriptor set with `buffers` bound at 0, 1, ... in order (whole ranges).
-  DescriptorSet bind(std::initializer_list<const Buffer*> buffers);
+  // One resource of a descriptor set: a storage buffer (whole range) or a sampled image.
+  struct Resource {
+    Resource(const Buffer* b) : buffer(b) {}
+    Resource(const SampledImage* i) : image(i) {}
+    const Buffer* buffer = nullptr;
+    const SampledImage* image = nullptr;
+  };
+  // A descriptor set with the resources bound at 0, 1, ... in order.
+  DescriptorSet bind(std::initializer_list<Resource> resources);
 
   VkPipeline handle() const { return pipeline_; }
   VkPipelineLayout layout() const { return layout_; }
@@ -70,7 +79,7 @@ class Pipeline {
   VkPipelineLayout layout_ = VK_NULL_HANDLE;
   VkPipeline pipeline_ = VK_NULL_HANDLE;
   std::vector<VkDescriptorPool> pools_;
-  uint32_t buffers_ = 0;
+  uint32_t buffers_ = 0, images_ = 0;
   uint32_t push_size_ = 0;
   uint32_t local_[3] = {1, 1, 1};
 };
