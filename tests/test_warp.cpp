@@ -45,7 +45,9 @@ int max_channel_difference(const Image& a, const Image& b) {
 }  // namespace
 
 TEST_CASE("warp: GPU matches the CPU reference within 1 LSB", "[gpu][warp]") {
-  gpu::WarpKernel kernel(test::gpu_context());
+  const auto source = GENERATE(gpu::WarpSource::StorageBuffer, gpu::WarpSource::SampledImage);
+  INFO((source == gpu::WarpSource::SampledImage ? "sampled image" : "storage buffer"));
+  gpu::WarpKernel kernel(test::gpu_context(), source);
   struct Case {
     int w, h;
     double step;
@@ -65,7 +67,8 @@ TEST_CASE("warp: GPU matches the CPU reference within 1 LSB", "[gpu][warp]") {
 }
 
 TEST_CASE("warp: zero field is the identity", "[gpu][warp]") {
-  gpu::WarpKernel kernel(test::gpu_context());
+  const auto source = GENERATE(gpu::WarpSource::StorageBuffer, gpu::WarpSource::SampledImage);
+  gpu::WarpKernel kernel(test::gpu_context(), source);
   const Image in = random_image(45, 31, 3);
   const Field f(45, 31, 0, 0, 1);
   CHECK(kernel.run(in, f, 45, 31).rgba == in.rgba);
@@ -84,7 +87,8 @@ TEST_CASE("warp: integer translation moves pixels exactly", "[cpu][warp]") {
 }
 
 TEST_CASE("warp: tiled equals untiled exactly", "[gpu][warp]") {
-  gpu::WarpKernel kernel(test::gpu_context());
+  const auto source = GENERATE(gpu::WarpSource::StorageBuffer, gpu::WarpSource::SampledImage);
+  gpu::WarpKernel kernel(test::gpu_context(), source);
   const Image in = random_image(96, 120, 9);
   const Field f = smooth_field(96, 120, 3.0, 15.0f, 2);
   const Image whole = kernel.run(in, f, 96, 120);

@@ -155,6 +155,11 @@ void bench_warp(const gpu::Context& ctx, int size, int repeat) {
   const double gpu_ms = median_ms(repeat, [&] { kernel.run(in, f, size, size); });
   std::printf("\nwarp %dx%d RGBA8, field on a %dx%d grid, medians of %d runs\n", size, size, n, n, repeat);
   std::printf("  rotowarp storage-buffer warp (upload + kernel + download): %8.1f ms\n", gpu_ms);
+  gpu::WarpKernel sampled(ctx, gpu::WarpSource::SampledImage);
+  sampled.run(in, f, size, size);
+  const double sampled_ms = median_ms(repeat, [&] { sampled.run(in, f, size, size); });
+  std::printf("  rotowarp sampled-image warp (upload + kernel + download):  %8.1f ms   (sampled/storage %.2f)\n",
+              sampled_ms, sampled_ms / gpu_ms);
 #ifdef ROTOWARP_HAVE_OPENCV
   cv::setNumThreads(2);
   cv::Mat src(size, size, CV_8UC4, in.rgba.data()), dst;
@@ -167,8 +172,8 @@ void bench_warp(const gpu::Context& ctx, int size, int repeat) {
     }
   const double cv_ms =
       median_ms(repeat, [&] { cv::remap(src, dst, map, cv::noArray(), cv::INTER_LINEAR, cv::BORDER_REPLICATE); });
-  std::printf("  cv::remap INTER_LINEAR, 2 threads, map precomputed:          %8.1f ms   (rotowarp/OpenCV %.2f)\n",
-              cv_ms, gpu_ms / cv_ms);
+  std::printf("  cv::remap INTER_LINEAR, 2 threads, map precomputed:          %8.1f ms   (rotowarp/OpenCV %.2f, sampled %.2f)\n",
+              cv_ms, gpu_ms / cv_ms, sampled_ms / cv_ms);
 #else
   std::printf("  cv::remap: not built (OpenCV not found)\n");
 #endif

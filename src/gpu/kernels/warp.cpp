@@ -9,6 +9,7 @@
 #include "gpu/context.h"
 #include "io/user_error.h"
 #include "warp.spv.h"
+#include "warp_sampled.spv.h"
 #include "warp_params.h"
 
 namespace rw::gpu {
@@ -48,17 +49,26 @@ Band band_for(const Field& f, int in_h, int y0, int y1) {
 
 }  // namespace
 
-WarpKernel::WarpKernel(const Context& ctx)
+WarpKernel::WarpKernel(const Context& ctx, WarpSource source)
     : ctx_(ctx),
-      pipeline_(ctx, PipelineDesc{"warp", warp_spv, 3, sizeof(glsl::WarpParams), kLocal, kLocal, 1, {}}) {}
+      source_(source),
+      pipeline_(ctx, source == WarpSource::StorageBuffer
+                         ? PipelineDesc{"warp", warp_spv, 3, sizeof(glsl::WarpParams), kLocal, kLocal, 1, {}}
+                         : PipelineDesc{"warp_sampled", warp_sampled_spv, 2, sizeof(glsl::WarpParams), kLocal, kLocal,
+                                        1, {}, 1}) {}
 
 Image WarpKernel::run(const Image& in, const Field& field, int out_w, int out_h, uint64_t max_buffer_bytes) {
   const uint64_t limit = ctx_.properties().limits.maxStorageBufferRange;
+  const uint32_t max_side = ctx_.properties().limits.maxImageDimension2D;
+  if (source_ == WarpSource::SampledImage && uint32_t(in.width) > max_side)
+    throw UserError("warp: the image is " + std::to_string(in.width) + " px wide, over the device's " +
+                    std::to_string(max_side) + " for a sampled image");
   const uint64_t budget = max_buffer_bytes ? std::min<uint64_t>(max_buffer_bytes, limit) : limit;
   const uint64_t in_row = uint64_t(in.width) * 4, out_row = uint64_t(out_w) * 4, grid_row = uint64_t(field.nx) * 8;
   const auto fits = [&](const Band& b) {
     return uint64_t(b.out_rows) * out_row <= budget && uint64_t(b.in_rows) * in_row <= budget &&
-           uint64_t(b.grid_rows) * grid_row <= budget;
+           uint64_t(b.grid_rows) * grid_row <= budget &&
+           (source_ == WarpSource::StorageBuffer || uint32_t(b.in_rows) <= max_side);
   };
 
   // Cut the output into bands greedily: each as tall as the budget allows.
@@ -84,19 +94,34 @@ Image WarpKernel::run(const Image& in, const Field& field, int out_w, int out_h,
     out_bytes = std::max(out_bytes, uint64_t(b.out_rows) * out_row);
     grid_bytes = std::max(grid_bytes, uint64_t(b.grid_rows) * grid_row);
   }
-  const bool grew = src_.size() < in_bytes || grid_.size() < grid_bytes || dst_.size() < out_bytes;
-  reserve(src_, in_bytes);
+  int in_rows_max = 0;
+  for (const Band& b : bands) in_rows_max = std::max(in_rows_max, b.in_rows);
+  const bool sampled = source_ == WarpSource::SampledImage;
+  bool grew = grid_.size() < grid_bytes || dst_.size() < out_bytes;
+  if (sampled && (image_.width() != uint32_t(in.width) || image_.height() < uint32_t(in_rows_max))) {
+    set_ = DescriptorSet{};
+    image_ = SampledImage(ctx_, uint32_t(in.width), uint32_t(in_rows_max));
+    grew = true;
+  }
+  if (!sampled) {
+    grew = grew || src_.size() < in_bytes;
+    reserve(src_, in_bytes);
+  }
   reserve(grid_, grid_bytes);
   reserve(dst_, out_bytes);
-  if (grew || !set_.handle()) set_ = pipeline_.bind({&src_, &grid_, &dst_});
-  Buffer &src = src_, &grid = grid_, &dst = dst_;
+  if (grew || !set_.handle())
+    set_ = sampled ? pipeline_.bind({&image_, &grid_, &dst_}) : pipeline_.bind({&src_, &grid_, &dst_});
+  Buffer &grid = grid_, &dst = dst_;
 
   Image out;
   out.width = out_w;
   out.height = out_h;
   out.rgba.resize(size_t(out_w) * out_h * 4);
   for (const Band& b : bands) {
-    src.upload(ctx_, &in.rgba[size_t(b.in_y0) * in_row], uint64_t(b.in_rows) * in_row);
+    if (sampled)
+      image_.upload(ctx_, &in.rgba[size_t(b.in_y0) * in_row], uint32_t(b.in_rows));
+    else
+      src_.upload(ctx_, &in.rgba[size_t(b.in_y0) * in_row], uint64_t(b.in_rows) * in_row);
     grid.upload(ctx_, &field.d[size_t(b.grid_j0) * field.nx], uint64_t(b.grid_rows) * grid_row);
     glsl::WarpParams p{};
     p.out_w = out_w;

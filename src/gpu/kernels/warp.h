@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "gpu/buffer.h"
+#include "gpu/image.h"
 #include "gpu/pipeline.h"
 #include "image/image.h"
 #include "solve/field.h"
@@ -13,9 +14,19 @@ namespace rw::gpu {
 
 class Context;
 
+// Where the warp reads its source. Measured on lavapipe, 4096² RGBA8, kernel alone: 170 ms
+// from a storage buffer, 219 ms through the sampler (llvmpipe's fixed-point filtering does not
+// pay off with per-pixel coordinates), and the upload into an optimally tiled image costs
+// 190 ms more than into a buffer; so storage buffers are the default, the sampler kept for
+// devices with texture units.
+enum class WarpSource {
+  StorageBuffer,  // four loads and float weights in the shader (warp.comp)
+  SampledImage,   // a linear sampler on an RGBA8 image (warp_sampled.comp)
+};
+
 class WarpKernel {
  public:
-  explicit WarpKernel(const Context& ctx);
+  explicit WarpKernel(const Context& ctx, WarpSource source = WarpSource::StorageBuffer);
 
   // max_buffer_bytes = 0 uses the device's maxStorageBufferRange; tests pass less to force
   // tiling. Throws UserError when one output row alone would need more than that.
@@ -29,8 +40,10 @@ class WarpKernel {
   void reserve(Buffer& b, uint64_t bytes);
 
   const Context& ctx_;
+  WarpSource source_;
   Pipeline pipeline_;
   Buffer src_, grid_, dst_;
+  SampledImage image_;
   DescriptorSet set_;
   int tiles_ = 0;
 };
