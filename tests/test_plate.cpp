@@ -41,7 +41,7 @@ glm::dvec2 sample(const PlateGrid& g, const std::vector<glm::dvec2>& u, glm::dve
 TEST_CASE("plate: interior molecule is the thesis' 13-point stencil", "[cpu][plate]") {
   // Thesis §6.3.3, Fig. 6.6: 20 at the centre, -8 at the four neighbours, 2 at the diagonals,
   // 1 two steps away (with the diagonal OCR error fixed as DESIGN.md says).
-  const PlateGrid g = choose_plate_grid(9, 9, 9, 0.0, 8);
+  const PlateGrid g = choose_plate_grid(9, 9, 9, 0.0, 300);
   PlateOptions o;
   o.membrane = 0;
   const PlateSystem sys = build_plate_system(g, {}, {}, o);
@@ -97,7 +97,7 @@ TEST_CASE("plate: transfers are adjoint and reproduce affine fields", "[cpu][pla
 TEST_CASE("plate: CPU multigrid converges to the direct solve", "[cpu][plate]") {
   const int w = 61, h = 45;
   const auto cs = test::scattered_constraints(w, h, 60, 8.0, 5);
-  const PlateGrid g = choose_plate_grid(w, h, 1000, 0.25, 8);
+  const PlateGrid g = choose_plate_grid(w, h, 1000, 0.25, 300);
   const PlateSystem sys = build_plate_system(g, cs, {}, PlateOptions{});
   const std::vector<glm::dvec2> exact = solve_plate_direct(sys);
   MultigridOptions mo;
@@ -123,7 +123,7 @@ TEST_CASE("plate: GPU multigrid matches the CPU multigrid and the direct solve",
   for (const Case c : {Case{61, 45, 60, 4096}, Case{33, 70, 30, 0}, Case{50, 50, 40, 1 << 30}}) {
     INFO(c.w << "x" << c.h << " coarse_nodes " << c.coarse_nodes);
     const auto cs = test::scattered_constraints(c.w, c.h, c.points, 10.0, 7u + c.w);
-    const PlateGrid g = choose_plate_grid(c.w, c.h, 1000, 0.25, 8);
+    const PlateGrid g = choose_plate_grid(c.w, c.h, 1000, 0.25, 300);
     const PlateSystem sys = build_plate_system(g, cs, {}, PlateOptions{});
     MultigridOptions mo;
     mo.min_cycles = mo.max_cycles = 2;

@@ -109,7 +109,7 @@ TEST_CASE("thin plate: a tear lets the two sides move apart (direct solve of the
     cs.push_back({{double(x), 90.0}, {0.0, 0.0}});
   }
   const Polyline seam = {{30.0, 48.0}, {98.0, 48.0}};
-  const PlateGrid g = choose_plate_grid(w, h, w, 0.25, 8);
+  const PlateGrid g = choose_plate_grid(w, h, w, 0.25, 300);
   const auto solve = [&](const std::vector<Polyline>& tears) {
     Field f(g.nx, g.ny, g.origin_x, g.origin_y, g.step);
     const std::vector<glm::dvec2> u = solve_plate_direct(build_plate_system(g, cs, tears, PlateOptions{}));

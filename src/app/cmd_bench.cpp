@@ -78,7 +78,7 @@ std::string corrections_text(const SolveStats& s) {
 }
 
 void bench_solve(const gpu::Context& ctx, const std::vector<int>& sizes, const std::vector<int>& grids, int points,
-                 int repeat, int fixed_cycles, int gamma, double beta, double tolerance) {
+                 int repeat, int fixed_cycles, int gamma, int gamma_levels, double beta, double tolerance, int coarsest) {
   ThinPlateSolver solver(ctx);
   std::printf("\nthin-plate solve, %d constraints, displacements up to 20 px, medians of %d runs\n", points, repeat);
   std::printf("exact TPS: dense solve in double + per-pixel evaluation on %u threads, vectorised\n",
@@ -109,7 +109,9 @@ void bench_solve(const gpu::Context& ctx, const std::vector<int>& sizes, const s
         opt.multigrid.min_cycles = opt.multigrid.max_cycles = fixed_cycles;
       }
       if (gamma > 0) opt.multigrid.schedule.gamma = gamma;
+      if (gamma_levels > 0) opt.multigrid.schedule.gamma_levels = gamma_levels;
       if (beta > 0) opt.plate.beta = beta;
+      if (coarsest > 0) opt.plate.coarsest_nodes = coarsest;
       if (tolerance > 0) {
         opt.multigrid.min_cycles = 1;
         opt.multigrid.max_cycles = 60;
@@ -204,6 +206,7 @@ void add_bench_command(CLI::App& app) {
   static std::string sizes = "512,1024,2048", grids = "129,257,513";
   static int points = 300, repeat = 5, warp_size = 4096, cycles = -1, gamma = 0;
   static double beta = 0, tolerance = 0;
+  static int gamma_levels = 0, coarsest = 0;
   static bool no_warp = false, no_solve = false;
   cmd->add_option("--sizes", sizes, "Output sizes (square), comma-separated")->capture_default_str();
   cmd->add_option("--grids", grids, "Solve grids (nodes on the long side), comma-separated")->capture_default_str();
@@ -212,7 +215,9 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--warp-size", warp_size, "Side of the warped image")->capture_default_str();
   cmd->add_option("--cycles", cycles, "Run exactly this many cycles after FMG (default: until converged)");
   cmd->add_option("--gamma", gamma, "Coarse visits per cycle below the finest level (1: V, 2: W; default 2)");
+  cmd->add_option("--gamma-levels", gamma_levels, "Levels below the finest that get --gamma visits (deeper: one)");
   cmd->add_option("--beta", beta, "Spring stiffness (default 10)");
+  cmd->add_option("--coarsest", coarsest, "Coarsest level, solved directly: at most this many nodes (default 300)");
   cmd->add_option("--tolerance", tolerance,
                   "Iterate until a step changes no canvas node by more than this (px), at most 60 steps");
   cmd->add_flag("--no-warp", no_warp, "Skip the warp benchmark");
@@ -221,7 +226,7 @@ void add_bench_command(CLI::App& app) {
     gpu::Context ctx;
     std::printf("device: %s (%s)\n", ctx.device_name().c_str(), ctx.driver_info().c_str());
     std::printf("work unit (WU): one smoothing step over the finest grid; residuals count 1, transfers 0.5\n");
-    if (!no_solve) bench_solve(ctx, parse_list(sizes), parse_list(grids), points, repeat, cycles, gamma, beta, tolerance);
+    if (!no_solve) bench_solve(ctx, parse_list(sizes), parse_list(grids), points, repeat, cycles, gamma, gamma_levels, beta, tolerance, coarsest);
     if (!no_warp) bench_warp(ctx, warp_size, repeat);
   });
 }

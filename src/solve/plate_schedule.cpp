@@ -30,7 +30,8 @@ void plan_level(std::vector<PlateOp>& ops, const PlateSystem& sys, int level, co
   ops.push_back(op(PLATE_OP_RESIDUAL, level));
   ops.push_back(op(PLATE_OP_RESTRICT, level));
   ops.push_back(op(PLATE_OP_ZERO, level + 1));
-  const int visits = (level + 1 == last) ? 1 : o.gamma;  // the direct solve needs no second visit
+  // The direct solve needs no second visit.
+  const int visits = (level + 1 == last || level + 1 > o.gamma_levels) ? 1 : o.gamma;
   for (int k = 0; k < visits; ++k) plan_level(ops, sys, level + 1, o);
   ops.push_back(op(PLATE_OP_PROLONG, level, 0, 0, 1));
   plan_smooth(ops, level, o);

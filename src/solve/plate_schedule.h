@@ -21,6 +21,7 @@ struct ScheduleOptions {
   int smooth = 2;               // Chebyshev degree before and after each coarse correction (even)
   double lambda_lo = 1.0 / 16;  // lower end of the smoothed part of D⁻¹A's spectrum (top is 1)
   int gamma = 2;                // coarse visits per cycle below the finest level (2: W-cycle)
+  int gamma_levels = 99;        // ... on levels 1..gamma_levels; deeper levels are visited once
 };
 
 // Full multigrid from scratch: right-hand sides restricted to every level, a direct solve on

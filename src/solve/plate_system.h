@@ -24,8 +24,13 @@ struct PlateOptions {
   // ε of the thesis' membrane term (τ < 1), off by default: the thin plate alone. Degenerate
   // constraint sets are handled by the coarsest solve's pseudo-inverse instead.
   double membrane = 0.0;
-  // The coarsest level has at most this many nodes along its shorter side (solved directly).
-  int coarsest_max = 8;
+  // The coarsest level, solved directly by a dense inverse made on the host for every system,
+  // has at most this many nodes. Measured at 1024², grid 129: with at most 81 nodes (8×8 for a
+  // square canvas) the solve took 90 ms and missed the exact spline by 0.058 px inside the
+  // hull; with 300 (14×14), 57 ms and 0.032 px: the W-cycle's many visits to tiny levels cost
+  // dispatches, and solving a bigger level exactly serves the stiff Galerkin springs better.
+  // The inverse costs O(nodes³) on the host (~2 ms at 200 nodes).
+  int coarsest_nodes = 300;
 };
 
 // Node (i, j) of the finest grid sits at pixel (origin_x + i·step, origin_y + j·step);
@@ -82,8 +87,8 @@ struct PlateSystem {
 
 // The finest grid for a width × height canvas: at most max_nodes nodes along the image's long
 // side, plus a margin of at least margin_fraction of the image on every side, rounded up so
-// that levels nest down to a coarsest grid of 4 to 2·coarsest_max nodes a side.
-PlateGrid choose_plate_grid(int width, int height, int max_nodes, double margin_fraction, int coarsest_max);
+// that levels nest down to a coarsest grid of at most coarsest_nodes nodes.
+PlateGrid choose_plate_grid(int width, int height, int max_nodes, double margin_fraction, int coarsest_nodes);
 
 PlateSystem build_plate_system(const PlateGrid& grid, const std::vector<PlateConstraint>& constraints,
                                const std::vector<Polyline>& tears, const PlateOptions& options);

@@ -33,7 +33,7 @@ ThinPlateSolver::~ThinPlateSolver() = default;
 Field ThinPlateSolver::solve(int width, int height, const std::vector<PlateConstraint>& constraints,
                              const std::vector<Polyline>& tears, const ThinPlateOptions& options, const Field* warm) {
   const int nodes = options.grid > 0 ? options.grid : default_solve_grid(width, height);
-  grid_ = choose_plate_grid(width, height, nodes, options.margin, options.plate.coarsest_max);
+  grid_ = choose_plate_grid(width, height, nodes, options.margin, options.plate.coarsest_nodes);
   Field field(grid_.nx, grid_.ny, grid_.origin_x, grid_.origin_y, grid_.step);
   stats_ = SolveStats{};
   if (constraints.empty()) return field;  // nothing asks for motion: the identity

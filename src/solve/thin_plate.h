@@ -22,7 +22,7 @@ class PlateSolver;
 
 struct ThinPlateOptions {
   int grid = 0;           // at most this many nodes along the canvas' long side; 0: default_solve_grid
-  double margin = 0.25;   // of the canvas, on every side
+  double margin = 0.375;  // of the canvas, on every side (see the header comment)
   PlateOptions plate;
   MultigridOptions multigrid;
   // With tears the coarse levels cannot see the cut, and conjugate gradients need many more
