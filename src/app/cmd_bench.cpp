@@ -101,6 +101,7 @@ void bench_solve(const gpu::Context& ctx, const std::vector<int>& sizes, const s
     });
     std::printf("%-6d exact TPS %.1f ms\n", size, tps_ms);
     const auto next = perturbed(cs, 99u + size);
+
     for (int grid : grids) {
       if (grid > 2 * size) continue;
       ThinPlateOptions opt;
@@ -125,6 +126,14 @@ void bench_solve(const gpu::Context& ctx, const std::vector<int>& sizes, const s
       Field warm;
       const double warm_ms = median_ms(repeat, [&] { warm = solver.solve(size, size, next, {}, opt, &cold); });
       const SolveStats warm_stats = solver.last_stats();
+      // The warm start is held to the cold solve of the same constraints: what it saves must
+      // not cost accuracy.
+      ThinPlateOptions tight = opt;
+      tight.multigrid.min_cycles = 1;
+      tight.multigrid.max_cycles = 30;
+      tight.multigrid.tolerance = 1e-4;
+      const std::vector<float> converged = solver.solve(size, size, next, {}, tight).per_pixel(size, size);
+      const FieldAccuracy warm_acc = field_accuracy(warm, converged, size, size, next);
       char nodes[32];
       std::snprintf(nodes, sizeof nodes, "%dx%d", g.nx, g.ny);
       gpu::PlateSolver& dev = solver.device_solver();
@@ -135,6 +144,9 @@ void bench_solve(const gpu::Context& ctx, const std::vector<int>& sizes, const s
                   size, grid, nodes, g.step, cold_ms, cold_stats.work_units, cold_stats.cycles,
                   corrections_text(cold_stats).c_str(), warm_ms, warm_stats.work_units, warm_stats.cycles,
                   acc.rms_central, acc.max_hull, acc.max_outside, acc.max_constraint, tps_ms / cold_ms);
+      std::printf("       warm start against the converged solve of its constraints: rms80%% %.4f, maxhull %.4f, "
+                  "max %.4f\n",
+                  warm_acc.rms_central, warm_acc.max_hull, std::max(warm_acc.max_hull, warm_acc.max_outside));
       std::printf("       finest level, one dispatch each: smoothing step %.2f ms (%.1f Mnode/s), restriction %.2f ms, "
                   "prolongation %.2f ms\n",
                   smooth_ms, double(g.nx) * g.ny / smooth_ms / 1e3, restrict_ms, prolong_ms);
