@@ -45,11 +45,11 @@ struct ChebyshevStep {
 std::vector<ChebyshevStep> chebyshev_steps(int degree, double lo, double hi);
 
 // The default is a fixed amount of work: full multigrid up to the finest level, then one step
-// of conjugate gradients preconditioned by a W-cycle (20.5 work units) from a cold start; one
-// such step from a warm start (15.3). Measured with `rotowarp bench --cycles 1`, 300
-// constraints moving up to 20 px: within 0.09 px of the exact spline inside the hull at every
-// output size and grid offered, against 0.07–0.15 px for full multigrid and three plain
-// W-cycles (53 work units). A fixed schedule gives every frame of an animation the same cost
+// of conjugate gradients preconditioned by a W-cycle (~21 work units) from a cold start; one
+// such step from a warm start (~15). Measured with `rotowarp bench`, 300 constraints moving up
+// to 20 px: within 0.045 px of the exact spline inside the hull at every output size and grid
+// offered, where full multigrid and three plain W-cycles (53 work units, 81-node coarsest
+// level) left 0.04–0.15 px. A fixed schedule gives every frame of an animation the same cost
 // and the same result on every run.
 struct MultigridOptions {
   ScheduleOptions schedule;
