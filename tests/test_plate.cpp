@@ -74,18 +74,24 @@ TEST_CASE("plate: transfers are adjoint and reproduce affine fields", "[cpu][pla
   std::normal_distribution<float> n(0, 1);
   for (const auto [cnx, cny] : {std::pair{2, 2}, std::pair{3, 5}, std::pair{9, 7}, std::pair{17, 4}}) {
     const int fnx = 2 * cnx - 1, fny = 2 * cny - 1;
+    PlateLevel fine, coarse;
+    fine.nx = fnx;
+    fine.ny = fny;
+    fine.taps.assign(size_t(fnx) * fny, kAllTaps);
+    coarse.nx = cnx;
+    coarse.ny = cny;
     std::vector<glm::vec2> x(size_t(cnx) * cny), y(size_t(fnx) * fny), Px, Pty;
     for (auto& v : x) v = {n(rng), n(rng)};
     for (auto& v : y) v = {n(rng), n(rng)};
-    plate_prolong_ref(cnx, cny, x, fnx, fny, Px, false);
-    plate_restrict_ref(fnx, fny, y, cnx, cny, Pty);
+    plate_prolong_ref(coarse, x, fine, Px, false);
+    plate_restrict_ref(fine, y, coarse, Pty);
     double a = 0, b = 0;
     for (size_t k = 0; k < y.size(); ++k) a += Px[k].x * y[k].x + Px[k].y * y[k].y;
     for (size_t k = 0; k < x.size(); ++k) b += x[k].x * Pty[k].x + x[k].y * Pty[k].y;
     CHECK(a == Approx(b).epsilon(1e-5));
     for (int j = 0; j < cny; ++j)
       for (int i = 0; i < cnx; ++i) x[size_t(j) * cnx + i] = glm::vec2(1 + 2 * i - 3 * j, 0.5f * i);
-    plate_prolong_ref(cnx, cny, x, fnx, fny, Px, false);
+    plate_prolong_ref(coarse, x, fine, Px, false);
     for (int j = 0; j < fny; ++j)
       for (int i = 0; i < fnx; ++i) {
         REQUIRE(Px[size_t(j) * fnx + i].x == Approx(1 + i - 1.5 * j).margin(1e-5));

@@ -17,6 +17,7 @@ layout(std430, binding = 6) PLATE_COHERENT buffer F { vec2 f[]; };
 layout(std430, binding = 7) PLATE_COHERENT buffer U { vec2 u[]; };
 layout(std430, binding = 8) PLATE_COHERENT buffer D { vec2 d[]; };
 layout(std430, binding = 9) PLATE_COHERENT buffer R { vec2 r[]; };
+layout(std430, binding = 10) readonly buffer Taps { uint taps[]; };
 
 layout(push_constant) uniform Push { PlatePush pc; };
 
@@ -81,6 +82,20 @@ float prolong_weight(int fi, int I, int nc) {
   return 0.0;
 }
 
+// 2-D transfer weight between node (fi, fj) of L and node (I, J) of the coarser C, over the
+// taps the node may use (those not across a tear), renormalised (plate_system.cpp).
+float transfer_weight(PlateLevelDesc L, PlateLevelDesc C, int fi, int fj, int I, int J) {
+  const uint t = taps[L.node_offset + fj * L.nx + fi];
+  if (t == 0xFFFFu) return prolong_weight(fi, I, C.nx) * prolong_weight(fj, J, C.ny);
+  const int bx = fi / 2 - 1, by = fj / 2 - 1, tx = I - bx, ty = J - by;
+  if (tx < 0 || tx > 3 || ty < 0 || ty > 3 || ((t >> uint(4 * ty + tx)) & 1u) == 0u) return 0.0;
+  float norm = 0.0;
+  for (int b = 0; b < 4; ++b)
+    for (int a = 0; a < 4; ++a)
+      if (((t >> uint(4 * b + a)) & 1u) != 0u) norm += prolong_weight(fi, bx + a, C.nx) * prolong_weight(fj, by + b, C.ny);
+  return prolong_weight(fi, I, C.nx) * prolong_weight(fj, J, C.ny) / norm;
+}
+
 // The grid an operation writes: the coarse level for a restriction, its own level otherwise.
 ivec2 op_extent(PlateOp op, PlateLevelDesc L, PlateLevelDesc C) {
   return op.kind == PLATE_OP_RESTRICT ? ivec2(C.nx, C.ny) : ivec2(L.nx, L.ny);
@@ -108,30 +123,24 @@ void run_op_node(PlateOp op, PlateLevelDesc L, PlateLevelDesc C, int i, int j) {
   } else if (op.kind == PLATE_OP_RESTRICT) {
     const int I = i, J = j;
     vec2 s = vec2(0.0);
-    for (int fj = max(0, 2 * J - 3); fj <= min(L.ny - 1, 2 * J + 3); ++fj) {
-      const float wy = prolong_weight(fj, J, C.ny);
-      if (wy == 0.0) continue;
+    for (int fj = max(0, 2 * J - 3); fj <= min(L.ny - 1, 2 * J + 3); ++fj)
       for (int fi = max(0, 2 * I - 3); fi <= min(L.nx - 1, 2 * I + 3); ++fi) {
-        const float wx = prolong_weight(fi, I, C.nx);
-        if (wx == 0.0) continue;
+        const float w = transfer_weight(L, C, fi, fj, I, J);
+        if (w == 0.0) continue;
         const int k = L.node_offset + fj * L.nx + fi;
-        s += (wx * wy) * (op.arg == 1 ? f[k] : r[k]);
+        s += w * (op.arg == 1 ? f[k] : r[k]);
       }
-    }
     f[C.node_offset + n] = s;
   } else if (op.kind == PLATE_OP_ZERO) {
     u[op.u_out * pc.half_stride + L.node_offset + n] = vec2(0.0);
     d[L.node_offset + n] = vec2(0.0);
   } else if (op.kind == PLATE_OP_PROLONG) {
     vec2 s = vec2(0.0);
-    for (int J = max(0, j / 2 - 1); J <= min(C.ny - 1, j / 2 + 2); ++J) {
-      const float wy = prolong_weight(j, J, C.ny);
-      if (wy == 0.0) continue;
+    for (int J = max(0, j / 2 - 1); J <= min(C.ny - 1, j / 2 + 2); ++J)
       for (int I = max(0, i / 2 - 1); I <= min(C.nx - 1, i / 2 + 2); ++I) {
-        const float wx = prolong_weight(i, I, C.nx);
-        if (wx != 0.0) s += (wx * wy) * u[op.u_in * pc.half_stride + C.node_offset + J * C.nx + I];
+        const float w = transfer_weight(L, C, i, j, I, J);
+        if (w != 0.0) s += w * u[op.u_in * pc.half_stride + C.node_offset + J * C.nx + I];
       }
-    }
     const int k = op.u_out * pc.half_stride + L.node_offset + n;
     u[k] = op.arg == 1 ? u[k] + s : s;
   } else if (op.kind == PLATE_OP_DIRECT) {

@@ -18,10 +18,10 @@ void for_each_spring(const PlateLevel& L, double beta, Callback&& cb) {
   for (const SpringPatch& p : L.springs) {
     nodes.clear();
     w.clear();
-    for (size_t b = 0; b < p.wy.size(); ++b)
-      for (size_t a = 0; a < p.wx.size(); ++a) {
-        nodes.push_back((p.j0 + int(b)) * L.nx + p.i0 + int(a));
-        w.push_back(double(p.wx[a]) * p.wy[b]);
+    for (int b = 0; b < p.h; ++b)
+      for (int a = 0; a < p.w; ++a) {
+        nodes.push_back((p.j0 + b) * L.nx + p.i0 + a);
+        w.push_back(p.at(a, b));
       }
     cb(beta, nodes, w, glm::dvec2(p.value));
   }

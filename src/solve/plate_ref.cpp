@@ -67,38 +67,34 @@ void plate_smooth_ref(const PlateLevel& L, double membrane, const std::vector<gl
   }
 }
 
-void plate_restrict_ref(int fnx, int fny, const std::vector<glm::vec2>& r, int cnx, int cny,
+void plate_restrict_ref(const PlateLevel& fine, const std::vector<glm::vec2>& r, const PlateLevel& coarse,
                         std::vector<glm::vec2>& f_c) {
+  const int fnx = fine.nx, fny = fine.ny, cnx = coarse.nx, cny = coarse.ny;
   f_c.assign(size_t(cnx) * cny, glm::vec2(0));
   for (int J = 0; J < cny; ++J)
     for (int I = 0; I < cnx; ++I) {
       glm::dvec2 s(0);
-      for (int fj = std::max(0, 2 * J - 3); fj <= std::min(fny - 1, 2 * J + 3); ++fj) {
-        const float wy = prolong_weight(fj, J, cny);
-        if (wy == 0.0f) continue;
+      for (int fj = std::max(0, 2 * J - 3); fj <= std::min(fny - 1, 2 * J + 3); ++fj)
         for (int fi = std::max(0, 2 * I - 3); fi <= std::min(fnx - 1, 2 * I + 3); ++fi) {
-          const float wx = prolong_weight(fi, I, cnx);
-          if (wx != 0.0f) s += double(wx) * wy * glm::dvec2(r[size_t(fj) * fnx + fi]);
+          const float w = transfer_weight(fine, cnx, cny, fi, fj, I, J);
+          if (w != 0.0f) s += double(w) * glm::dvec2(r[size_t(fj) * fnx + fi]);
         }
-      }
       f_c[size_t(J) * cnx + I] = glm::vec2(s);
     }
 }
 
-void plate_prolong_ref(int cnx, int cny, const std::vector<glm::vec2>& e, int fnx, int fny,
+void plate_prolong_ref(const PlateLevel& coarse, const std::vector<glm::vec2>& e, const PlateLevel& fine,
                        std::vector<glm::vec2>& u_f, bool add) {
+  const int fnx = fine.nx, fny = fine.ny, cnx = coarse.nx, cny = coarse.ny;
   u_f.resize(size_t(fnx) * fny);
   for (int fj = 0; fj < fny; ++fj)
     for (int fi = 0; fi < fnx; ++fi) {
       glm::dvec2 s(0);
-      for (int J = std::max(0, fj / 2 - 1); J <= std::min(cny - 1, fj / 2 + 2); ++J) {
-        const float wy = prolong_weight(fj, J, cny);
-        if (wy == 0.0f) continue;
+      for (int J = std::max(0, fj / 2 - 1); J <= std::min(cny - 1, fj / 2 + 2); ++J)
         for (int I = std::max(0, fi / 2 - 1); I <= std::min(cnx - 1, fi / 2 + 2); ++I) {
-          const float wx = prolong_weight(fi, I, cnx);
-          if (wx != 0.0f) s += double(wx) * wy * glm::dvec2(e[size_t(J) * cnx + I]);
+          const float w = transfer_weight(fine, cnx, cny, fi, fj, I, J);
+          if (w != 0.0f) s += double(w) * glm::dvec2(e[size_t(J) * cnx + I]);
         }
-      }
       glm::vec2& out = u_f[size_t(fj) * fnx + fi];
       out = add ? out + glm::vec2(s) : glm::vec2(s);
     }
@@ -157,8 +153,7 @@ void run_op_ref(const PlateSystem& sys, PlateState& st, const PlateOp& op) {
       break;
     }
     case PLATE_OP_RESTRICT: {
-      const PlateLevel& C = sys.levels[l + 1];
-      plate_restrict_ref(L.nx, L.ny, op.arg == 1 ? st.f[l] : st.r[l], C.nx, C.ny, st.f[l + 1]);
+      plate_restrict_ref(L, op.arg == 1 ? st.f[l] : st.r[l], sys.levels[l + 1], st.f[l + 1]);
       break;
     }
     case PLATE_OP_ZERO:
@@ -166,8 +161,7 @@ void run_op_ref(const PlateSystem& sys, PlateState& st, const PlateOp& op) {
       std::fill(st.d[l].begin(), st.d[l].end(), glm::vec2(0));
       break;
     case PLATE_OP_PROLONG: {
-      const PlateLevel& C = sys.levels[l + 1];
-      plate_prolong_ref(C.nx, C.ny, st.u[op.u_in][l + 1], L.nx, L.ny, st.u[op.u_out][l], op.arg == 1);
+      plate_prolong_ref(sys.levels[l + 1], st.u[op.u_in][l + 1], L, st.u[op.u_out][l], op.arg == 1);
       break;
     }
     case PLATE_OP_DIRECT:

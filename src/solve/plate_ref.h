@@ -26,12 +26,12 @@ void plate_residual_ref(const PlateLevel& L, double membrane, const std::vector<
 void plate_smooth_ref(const PlateLevel& L, double membrane, const std::vector<glm::vec2>& f, float a, float b,
                       const std::vector<glm::vec2>& u_in, std::vector<glm::vec2>& d, std::vector<glm::vec2>& u_out);
 
-// f_c = Pᵀ r_f (cubic, plate_system.h).
-void plate_restrict_ref(int fnx, int fny, const std::vector<glm::vec2>& r, int cnx, int cny,
+// f_c = Pᵀ r_f (cubic, cut at tears: transfer_weight in plate_system.h).
+void plate_restrict_ref(const PlateLevel& fine, const std::vector<glm::vec2>& r, const PlateLevel& coarse,
                         std::vector<glm::vec2>& f_c);
 
 // u_f = P e_c (add = false) or u_f += P e_c (add = true).
-void plate_prolong_ref(int cnx, int cny, const std::vector<glm::vec2>& e, int fnx, int fny,
+void plate_prolong_ref(const PlateLevel& coarse, const std::vector<glm::vec2>& e, const PlateLevel& fine,
                        std::vector<glm::vec2>& u_f, bool add);
 
 // u = A⁻¹ f on the coarsest level.

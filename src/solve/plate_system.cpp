@@ -36,6 +36,19 @@ int PlateGrid::i1() const { return std::clamp(int(std::floor((width - 1 - origin
 int PlateGrid::j0() const { return std::clamp(int(std::ceil(-origin_y / step - 1e-9)), 0, ny - 1); }
 int PlateGrid::j1() const { return std::clamp(int(std::floor((height - 1 - origin_y) / step + 1e-9)), j0(), ny - 1); }
 
+float transfer_weight(const PlateLevel& fine, int cnx, int cny, int fi, int fj, int I, int J) {
+  const uint32_t t = fine.taps[size_t(fj) * fine.nx + fi];
+  if (t == kAllTaps) return prolong_weight(fi, I, cnx) * prolong_weight(fj, J, cny);
+  const int bx = fi / 2 - 1, by = fj / 2 - 1, tx = I - bx, ty = J - by;
+  if (tx < 0 || tx > 3 || ty < 0 || ty > 3 || !((t >> (4 * ty + tx)) & 1u)) return 0.0f;
+  float norm = 0;
+  for (int b = 0; b < 4; ++b)
+    for (int a = 0; a < 4; ++a)
+      if ((t >> (4 * b + a)) & 1u)
+        norm += prolong_weight(fi, bx + a, cnx) * prolong_weight(fj, by + b, cny);
+  return prolong_weight(fi, I, cnx) * prolong_weight(fj, J, cny) / norm;
+}
+
 PlateGrid choose_plate_grid(int width, int height, int max_nodes, double margin_fraction, int coarsest_nodes) {
   if (width < 1 || height < 1) throw std::invalid_argument("choose_plate_grid: empty canvas");
   max_nodes = std::max(max_nodes, 2);
@@ -139,26 +152,102 @@ std::vector<uint32_t> build_mask(int nx, int ny, const std::vector<Polyline>& te
   return mask;
 }
 
-// Pᵀ of a 1-D weight vector that starts at fine node f0.
-void restrict_weights(const std::vector<float>& w, int f0, int nc, std::vector<float>& out, int& c0) {
-  const int f1 = f0 + int(w.size()) - 1;
-  int lo = std::max(0, (f0 - 3 + 1) / 2 - 1), hi = std::min(nc - 1, (f1 + 3) / 2 + 1);
-  std::vector<float> c(size_t(hi - lo + 1), 0.0f);
-  for (int I = lo; I <= hi; ++I) {
-    double s = 0;
-    for (int k = 0; k < int(w.size()); ++k) s += double(prolong_weight(f0 + k, I, nc)) * w[k];
-    c[I - lo] = float(s);
-  }
-  int a = 0, b = int(c.size()) - 1;
-  while (a < b && c[a] == 0.0f) ++a;
-  while (b > a && c[b] == 0.0f) --b;
-  out.assign(c.begin() + a, c.begin() + b + 1);
-  c0 = lo + a;
+bool segments_meet(glm::dvec2 a, glm::dvec2 b, glm::dvec2 p, glm::dvec2 q) {
+  const auto orient = [](glm::dvec2 o, glm::dvec2 u, glm::dvec2 v) {
+    const double c = (u.x - o.x) * (v.y - o.y) - (u.y - o.y) * (v.x - o.x);
+    return c > 1e-12 ? 1 : (c < -1e-12 ? -1 : 0);
+  };
+  const int o1 = orient(a, b, p), o2 = orient(a, b, q), o3 = orient(p, q, a), o4 = orient(p, q, b);
+  if (o1 != o2 && o3 != o4) return true;
+  const auto on = [](glm::dvec2 u, glm::dvec2 v, glm::dvec2 w) {
+    return std::min(u.x, v.x) - 1e-12 <= w.x && w.x <= std::max(u.x, v.x) + 1e-12 &&
+           std::min(u.y, v.y) - 1e-12 <= w.y && w.y <= std::max(u.y, v.y) + 1e-12;
+  };
+  return (o1 == 0 && on(a, b, p)) || (o2 == 0 && on(a, b, q)) || (o3 == 0 && on(p, q, a)) || (o4 == 0 && on(p, q, b));
+}
+
+// The taps each node of a level (nx × ny, tears in its grid units) may use toward a coarser
+// level of cnx × cny: those whose segment from the node to the coarse node crosses no tear.
+std::vector<uint32_t> build_taps(int nx, int ny, int cnx, int cny, const std::vector<Polyline>& tears_grid) {
+  std::vector<uint32_t> taps(size_t(nx) * ny, kAllTaps);
+  for (const Polyline& t : tears_grid)
+    for (size_t s = 0; s + 1 < t.size(); ++s) {
+      const glm::dvec2 p = t[s], q = t[s + 1];
+      const int i0 = std::max(0, int(std::floor(std::min(p.x, q.x))) - 4);
+      const int i1 = std::min(nx - 1, int(std::ceil(std::max(p.x, q.x))) + 4);
+      const int j0 = std::max(0, int(std::floor(std::min(p.y, q.y))) - 4);
+      const int j1 = std::min(ny - 1, int(std::ceil(std::max(p.y, q.y))) + 4);
+      for (int j = j0; j <= j1; ++j)
+        for (int i = i0; i <= i1; ++i)
+          for (int b = 0; b < 4; ++b)
+            for (int a = 0; a < 4; ++a) {
+              const int I = i / 2 - 1 + a, J = j / 2 - 1 + b;
+              if (I < 0 || J < 0 || I >= cnx || J >= cny) continue;
+              if (segments_meet(glm::dvec2(i, j), glm::dvec2(2 * I, 2 * J), p, q))
+                taps[size_t(j) * nx + i] &= ~(1u << (4 * b + a));
+            }
+    }
+  // A node cut off from every coarse node it could use keeps them all rather than none.
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      uint32_t& t = taps[size_t(j) * nx + i];
+      if (t == kAllTaps) continue;
+      float kept = 0;
+      for (int b = 0; b < 4; ++b)
+        for (int a = 0; a < 4; ++a)
+          if ((t >> (4 * b + a)) & 1u)
+            kept += std::abs(prolong_weight(i, i / 2 - 1 + a, cnx) * prolong_weight(j, j / 2 - 1 + b, cny));
+      if (kept == 0) t = kAllTaps;
+    }
+  return taps;
+}
+
+// Pᵀ of a spring's patch: its weights carried to the next coarser level by the same transfer
+// the cycle uses, so that the coarse springs are the Galerkin springs.
+SpringPatch restrict_patch(const SpringPatch& p, const PlateLevel& F, const PlateLevel& C) {
+  const int I0 = std::max(0, (p.i0 - 3) / 2 - 1), I1 = std::min(C.nx - 1, (p.i0 + p.w + 2) / 2 + 1);
+  const int J0 = std::max(0, (p.j0 - 3) / 2 - 1), J1 = std::min(C.ny - 1, (p.j0 + p.h + 2) / 2 + 1);
+  const int w = I1 - I0 + 1, h = J1 - J0 + 1;
+  std::vector<double> c(size_t(w) * h, 0.0);
+  for (int b = 0; b < p.h; ++b)
+    for (int a = 0; a < p.w; ++a) {
+      const double v = p.at(a, b);
+      if (v == 0) continue;
+      const int fi = p.i0 + a, fj = p.j0 + b;
+      for (int J = std::max(J0, fj / 2 - 1); J <= std::min(J1, fj / 2 + 2); ++J)
+        for (int I = std::max(I0, fi / 2 - 1); I <= std::min(I1, fi / 2 + 2); ++I)
+          c[size_t(J - J0) * w + (I - I0)] += double(transfer_weight(F, C.nx, C.ny, fi, fj, I, J)) * v;
+    }
+  // Trim rows and columns that came out zero.
+  int a0 = 0, a1 = w - 1, b0 = 0, b1 = h - 1;
+  const auto col_zero = [&](int a) {
+    for (int b = 0; b < h; ++b)
+      if (c[size_t(b) * w + a] != 0) return false;
+    return true;
+  };
+  const auto row_zero = [&](int b) {
+    for (int a = 0; a < w; ++a)
+      if (c[size_t(b) * w + a] != 0) return false;
+    return true;
+  };
+  while (a0 < a1 && col_zero(a0)) ++a0;
+  while (a1 > a0 && col_zero(a1)) --a1;
+  while (b0 < b1 && row_zero(b0)) ++b0;
+  while (b1 > b0 && row_zero(b1)) --b1;
+  SpringPatch q;
+  q.i0 = I0 + a0;
+  q.j0 = J0 + b0;
+  q.w = a1 - a0 + 1;
+  q.h = b1 - b0 + 1;
+  q.value = p.value;
+  for (int b = b0; b <= b1; ++b)
+    for (int a = a0; a <= a1; ++a) q.weights.push_back(float(c[size_t(b) * w + a]));
+  return q;
 }
 
 void build_springs(PlateLevel& L, double beta) {
   int r = 0;
-  for (const SpringPatch& p : L.springs) r = std::max({r, int(p.wx.size()) - 1, int(p.wy.size()) - 1});
+  for (const SpringPatch& p : L.springs) r = std::max({r, p.w - 1, p.h - 1});
   L.spring_radius = r;
   const int side = 2 * r + 1, row = L.row_size();
   L.spring_index.assign(L.nodes(), -1);
@@ -167,10 +256,10 @@ void build_springs(PlateLevel& L, double beta) {
   std::vector<double> acc;  // accumulate in double, store float
   std::vector<glm::dvec2> f(L.nodes(), glm::dvec2(0));
   for (const SpringPatch& p : L.springs) {
-    const int w = int(p.wx.size()), h = int(p.wy.size());
+    const int w = p.w, h = p.h;
     for (int b = 0; b < h; ++b)
       for (int a = 0; a < w; ++a) {
-        const double wn = double(p.wx[a]) * p.wy[b];
+        const double wn = p.at(a, b);
         if (wn == 0) continue;
         const size_t n = size_t(p.j0 + b) * L.nx + (p.i0 + a);
         int& slot = L.spring_index[n];
@@ -181,7 +270,7 @@ void build_springs(PlateLevel& L, double beta) {
         double* s = &acc[size_t(slot) * row + 1];
         for (int bb = 0; bb < h; ++bb)
           for (int aa = 0; aa < w; ++aa) {
-            const double wm = double(p.wx[aa]) * p.wy[bb];
+            const double wm = p.at(aa, bb);
             s[(bb - b + r) * side + (aa - a + r)] += beta * wn * wm;
           }
         f[n] += beta * wn * glm::dvec2(p.value);
@@ -263,12 +352,13 @@ PlateSystem build_plate_system(const PlateGrid& grid, const std::vector<PlateCon
       for (const glm::dvec2& p : t) q.push_back((p - glm::dvec2(grid.origin_x, grid.origin_y)) / h);
       tg.push_back(std::move(q));
     }
-    // Tears cut the finest level only. Cutting the rediscretised coarse levels as well made
-    // plain cycles diverge (measured: a 68 px seam, the jump across it -92 px after 16
-    // cycles), because the cubic transfers interpolate across the cut, and under conjugate
-    // gradients it converges slower than whole coarse levels do (7.2 px of 8.24 after 16
-    // steps, against 8.07). Transfers that respect the cut are the open work (README).
-    L.mask = build_mask(L.nx, L.ny, l == 0 ? tg : std::vector<Polyline>{});
+    // Tears cut every level, and the transfers drop the taps across them (build_taps): with
+    // cuts on every level but transfers that interpolate across them the cycles diverged
+    // (measured: a 68 px seam, the jump across it -92 px after 16 cycles), and with the coarse
+    // levels whole they could not open the seam at all (21 conjugate-gradient steps).
+    L.mask = build_mask(L.nx, L.ny, tg);
+    const int cnx = ((grid.nx - 1) >> (l + 1)) + 1, cny = ((grid.ny - 1) >> (l + 1)) + 1;
+    L.taps = l + 1 < grid.levels ? build_taps(L.nx, L.ny, cnx, cny, tg) : std::vector<uint32_t>(L.nodes(), kAllTaps);
   }
 
   PlateLevel& fine = sys.levels[0];
@@ -282,21 +372,15 @@ PlateSystem build_plate_system(const PlateGrid& grid, const std::vector<PlateCon
     SpringPatch p;
     p.i0 = i0;
     p.j0 = j0;
-    p.wx = {1.0f - fx, fx};
-    p.wy = {1.0f - fy, fy};
+    p.w = p.h = 2;
+    p.weights = {(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy};
     p.value = glm::vec2(c.value);
     fine.springs.push_back(std::move(p));
   }
   for (int l = 1; l < grid.levels; ++l) {
     const PlateLevel& F = sys.levels[l - 1];
     PlateLevel& C = sys.levels[l];
-    for (const SpringPatch& p : F.springs) {
-      SpringPatch q;
-      q.value = p.value;
-      restrict_weights(p.wx, p.i0, C.nx, q.wx, q.i0);
-      restrict_weights(p.wy, p.j0, C.ny, q.wy, q.j0);
-      C.springs.push_back(std::move(q));
-    }
+    for (const SpringPatch& p : F.springs) C.springs.push_back(restrict_patch(p, F, C));
   }
   for (PlateLevel& L : sys.levels) build_springs(L, options.beta);
   sys.coarse_inverse = invert_coarsest(sys.levels.back(), options.membrane);

@@ -57,14 +57,22 @@ using Polyline = std::vector<glm::dvec2>;
 
 struct SpringPatch {
   int i0 = 0, j0 = 0;          // first node of the patch
-  std::vector<float> wx, wy;   // separable weights: w(i0 + a, j0 + b) = wx[a]·wy[b]
+  int w = 0, h = 0;            // its size in nodes
+  std::vector<float> weights;  // h × w, row-major: the weight of node (i0 + a, j0 + b) at b·w + a
   glm::vec2 value{0};
+  float at(int a, int b) const { return weights[size_t(b) * w + a]; }
 };
+
+// Which of its 4×4 cubic-transfer taps a node may use: bit 4·ty + tx stands for the coarse node
+// (i/2 - 1 + tx, j/2 - 1 + ty). Nodes near a tear drop the taps across it, so that
+// interpolation never carries a correction from one side of a cut to the other.
+inline constexpr uint32_t kAllTaps = 0xFFFFu;
 
 struct PlateLevel {
   int nx = 0, ny = 0;
   float plate_w = 1;
   std::vector<uint32_t> mask;          // PLATE_* bits per node
+  std::vector<uint32_t> taps;          // per node, the taps of the transfer to the next coarser level
   std::vector<SpringPatch> springs;    // Galerkin-projected constraints of this level
   // Spring operator S = Σ β w wᵀ as a (2r+1)² stencil per node that some spring touches:
   // spring_index[node] is the stencil's row in spring_table or -1. Each row holds the l1 norm
@@ -98,5 +106,10 @@ PlateSystem build_plate_system(const PlateGrid& grid, const std::vector<PlateCon
 // Cubic rather than linear because a fourth-order operator needs transfers of higher order
 // than linear to converge well (measured: 0.73 per V-cycle with bilinear, 0.33 with cubic).
 float prolong_weight(int f, int I, int nc);
+
+// The 2-D transfer weight between node (fi, fj) of `fine` and node (I, J) of the next coarser
+// level (cnx × cny): the product of the 1-D weights over the taps the node may use, renormalised
+// to sum to one so that constants still interpolate exactly.
+float transfer_weight(const PlateLevel& fine, int cnx, int cny, int fi, int fj, int I, int J);
 
 }  // namespace rw

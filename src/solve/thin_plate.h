@@ -25,10 +25,9 @@ struct ThinPlateOptions {
   double margin = 0.375;  // of the canvas, on every side (see the header comment)
   PlateOptions plate;
   MultigridOptions multigrid;
-  // With tears the coarse levels cannot see the cut, and conjugate gradients need many more
-  // steps to open it (measured: a 68 px seam opened to 98 % of its 8.24 px in 16 steps): a
-  // torn plate is solved until a step changes no canvas node by more than tear_tolerance px,
-  // or tear_steps steps.
+  // A torn plate converges slower (the cut-aware transfers open a 68 px seam to 98 % of its
+  // 8.24 px in one step, but the rest took 11 steps to settle within 0.01 px): it is solved
+  // until a step changes no canvas node by more than tear_tolerance px, or tear_steps steps.
   int tear_steps = 40;
   double tear_tolerance = 0.01;
 };

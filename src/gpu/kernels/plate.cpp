@@ -34,7 +34,7 @@ Buffer make_buffer(const Context& ctx, const std::vector<T>& data) {
 struct PlateSolver::DeviceSystem {
   std::vector<glsl::PlateLevelDesc> levels;
   int total = 0;
-  Buffer mask, spring_index, spring_table, level_table, ops, inverse, f, u, d, r, snap, diff;
+  Buffer mask, spring_index, spring_table, level_table, ops, inverse, f, u, d, r, taps, snap, diff;
   Buffer x, pr, p, partial;  // conjugate gradients: solution, residual, direction, dot partials
   DescriptorSet level_set;
 };
@@ -42,13 +42,13 @@ struct PlateSolver::DeviceSystem {
 PlateSolver::PlateSolver(const Context& ctx, const PlateGpuOptions& options)
     : ctx_(ctx),
       options_(options),
-      coarse_(ctx, PipelineDesc{"plate_coarse", plate_coarse_spv, 10, sizeof(glsl::PlatePush), kCoarseGroup, 1, 1, {}}),
+      coarse_(ctx, PipelineDesc{"plate_coarse", plate_coarse_spv, 11, sizeof(glsl::PlatePush), kCoarseGroup, 1, 1, {}}),
       maxdiff_(ctx, PipelineDesc{"plate_maxdiff", plate_maxdiff_spv, 3, sizeof(glsl::PlateRegion), kReduceGroup, 1, 1, {}}),
       vector_(ctx, PipelineDesc{"plate_vector", plate_vector_spv, 6, sizeof(glsl::PlateVectorParams), kReduceGroup, 1, 1, {}}) {
   // Measured at 225² on lavapipe: a smoothing step took 4.4 ms with the kind in the push
   // constants (every branch of run_op_node compiled in) and 1.2–1.6 ms with it specialised.
   for (int kind = 0; kind <= PLATE_OP_APPLY; ++kind)
-    level_.emplace_back(ctx, PipelineDesc{"plate_level", plate_level_spv, 10, sizeof(glsl::PlatePush), kLevelX, kLevelY,
+    level_.emplace_back(ctx, PipelineDesc{"plate_level", plate_level_spv, 11, sizeof(glsl::PlatePush), kLevelX, kLevelY,
                                           1, {uint32_t(kind)}});
 }
 
@@ -58,7 +58,7 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
   const int L = int(sys.levels.size());
   dev_ = std::make_unique<DeviceSystem>();
   DeviceSystem& dev = *dev_;
-  std::vector<uint32_t> mask;
+  std::vector<uint32_t> mask, taps;
   std::vector<int32_t> spring_index;
   std::vector<float> spring_table;
   std::vector<glm::vec2> f;
@@ -74,6 +74,7 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
     dev.levels.push_back(desc);
     dev.total += int(lev.nodes());
     mask.insert(mask.end(), lev.mask.begin(), lev.mask.end());
+    taps.insert(taps.end(), lev.taps.begin(), lev.taps.end());
     spring_index.insert(spring_index.end(), lev.spring_index.begin(), lev.spring_index.end());
     spring_table.insert(spring_table.end(), lev.spring_table.begin(), lev.spring_table.end());
     f.insert(f.end(), lev.f.begin(), lev.f.end());
@@ -85,6 +86,7 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
 
   const size_t n0 = sys.levels[0].nodes();
   dev.mask = make_buffer(ctx_, mask);
+  dev.taps = make_buffer(ctx_, taps);
   dev.spring_index = make_buffer(ctx_, spring_index);
   dev.spring_table = make_buffer(ctx_, spring_table);
   dev.level_table = make_buffer(ctx_, dev.levels);
@@ -109,9 +111,9 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
   }
 
   dev.level_set = level_[0].bind({&dev.mask, &dev.spring_index, &dev.spring_table, &dev.level_table, &dev.ops,
-                                         &dev.inverse, &dev.f, &dev.u, &dev.d, &dev.r});
+                                         &dev.inverse, &dev.f, &dev.u, &dev.d, &dev.r, &dev.taps});
   DescriptorSet coarse_set = coarse_.bind({&dev.mask, &dev.spring_index, &dev.spring_table, &dev.level_table,
-                                           &dev.ops, &dev.inverse, &dev.f, &dev.u, &dev.d, &dev.r});
+                                           &dev.ops, &dev.inverse, &dev.f, &dev.u, &dev.d, &dev.r, &dev.taps});
   DescriptorSet diff_set = maxdiff_.bind({&dev.u, &dev.snap, &dev.diff});
   const PlateGrid& grid = sys.grid;
   const glsl::PlateRegion region{grid.nx, grid.i0(), grid.j0(), grid.i1(), grid.j1(), 0, 0, 0};
