@@ -123,24 +123,51 @@ void run_op_node(PlateOp op, PlateLevelDesc L, PlateLevelDesc C, int i, int j) {
   } else if (op.kind == PLATE_OP_RESTRICT) {
     const int I = i, J = j;
     vec2 s = vec2(0.0);
-    for (int fj = max(0, 2 * J - 3); fj <= min(L.ny - 1, 2 * J + 3); ++fj)
-      for (int fi = max(0, 2 * I - 3); fi <= min(L.nx - 1, 2 * I + 3); ++fi) {
-        const float w = transfer_weight(L, C, fi, fj, I, J);
-        if (w == 0.0) continue;
-        const int k = L.node_offset + fj * L.nx + fi;
-        s += w * (op.arg == 1 ? f[k] : r[k]);
+    if ((mask_at(C, I, J) & PLATE_CUT_TAPS) == 0u) {
+      // No tear near: the separable cubic weights, as before cuts existed.
+      for (int fj = max(0, 2 * J - 3); fj <= min(L.ny - 1, 2 * J + 3); ++fj) {
+        const float wy = prolong_weight(fj, J, C.ny);
+        if (wy == 0.0) continue;
+        for (int fi = max(0, 2 * I - 3); fi <= min(L.nx - 1, 2 * I + 3); ++fi) {
+          const float wx = prolong_weight(fi, I, C.nx);
+          if (wx == 0.0) continue;
+          const int k = L.node_offset + fj * L.nx + fi;
+          s += (wx * wy) * (op.arg == 1 ? f[k] : r[k]);
+        }
       }
+    } else {
+      for (int fj = max(0, 2 * J - 3); fj <= min(L.ny - 1, 2 * J + 3); ++fj)
+        for (int fi = max(0, 2 * I - 3); fi <= min(L.nx - 1, 2 * I + 3); ++fi) {
+          const float w = transfer_weight(L, C, fi, fj, I, J);
+          if (w == 0.0) continue;
+          const int k = L.node_offset + fj * L.nx + fi;
+          s += w * (op.arg == 1 ? f[k] : r[k]);
+        }
+    }
     f[C.node_offset + n] = s;
   } else if (op.kind == PLATE_OP_ZERO) {
     u[op.u_out * pc.half_stride + L.node_offset + n] = vec2(0.0);
     d[L.node_offset + n] = vec2(0.0);
   } else if (op.kind == PLATE_OP_PROLONG) {
     vec2 s = vec2(0.0);
-    for (int J = max(0, j / 2 - 1); J <= min(C.ny - 1, j / 2 + 2); ++J)
-      for (int I = max(0, i / 2 - 1); I <= min(C.nx - 1, i / 2 + 2); ++I) {
-        const float w = transfer_weight(L, C, i, j, I, J);
-        if (w != 0.0) s += w * u[op.u_in * pc.half_stride + C.node_offset + J * C.nx + I];
+    if (taps[L.node_offset + n] == 0xFFFFu) {
+      // No tear near: the separable cubic weights. A branch, not a select, so that lavapipe
+      // skips the cut path for whole groups of lanes.
+      for (int J = max(0, j / 2 - 1); J <= min(C.ny - 1, j / 2 + 2); ++J) {
+        const float wy = prolong_weight(j, J, C.ny);
+        if (wy == 0.0) continue;
+        for (int I = max(0, i / 2 - 1); I <= min(C.nx - 1, i / 2 + 2); ++I) {
+          const float wx = prolong_weight(i, I, C.nx);
+          if (wx != 0.0) s += (wx * wy) * u[op.u_in * pc.half_stride + C.node_offset + J * C.nx + I];
+        }
       }
+    } else {
+      for (int J = max(0, j / 2 - 1); J <= min(C.ny - 1, j / 2 + 2); ++J)
+        for (int I = max(0, i / 2 - 1); I <= min(C.nx - 1, i / 2 + 2); ++I) {
+          const float w = transfer_weight(L, C, i, j, I, J);
+          if (w != 0.0) s += w * u[op.u_in * pc.half_stride + C.node_offset + J * C.nx + I];
+        }
+    }
     const int k = op.u_out * pc.half_stride + L.node_offset + n;
     u[k] = op.arg == 1 ? u[k] + s : s;
   } else if (op.kind == PLATE_OP_DIRECT) {

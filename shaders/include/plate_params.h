@@ -9,6 +9,9 @@
 #define PLATE_XY 4u   // the cell with corners (i,j), (i+1,j), (i,j+1), (i+1,j+1)
 #define PLATE_EX 8u   // membrane edge (i,j)-(i+1,j)
 #define PLATE_EY 16u  // membrane edge (i,j)-(i,j+1)
+// Not part of the energy: some node of the finer level has a tap to this node cut by a tear,
+// so the restriction here has to look at the fine nodes' taps (the rest take the fast path).
+#define PLATE_CUT_TAPS 32u
 
 // Operations of a multigrid schedule (solve/plate_schedule.h). The same list drives the CPU
 // reference, the per-level dispatches and the single-workgroup kernel of the coarse levels.

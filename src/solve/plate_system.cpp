@@ -382,6 +382,16 @@ PlateSystem build_plate_system(const PlateGrid& grid, const std::vector<PlateCon
     PlateLevel& C = sys.levels[l];
     for (const SpringPatch& p : F.springs) C.springs.push_back(restrict_patch(p, F, C));
   }
+  for (int l = 0; l + 1 < grid.levels; ++l) {
+    const PlateLevel& F = sys.levels[l];
+    PlateLevel& C = sys.levels[l + 1];
+    for (int j = 0; j < F.ny; ++j)
+      for (int i = 0; i < F.nx; ++i)
+        if (F.taps[size_t(j) * F.nx + i] != kAllTaps)
+          for (int J = std::max(0, j / 2 - 1); J <= std::min(C.ny - 1, j / 2 + 2); ++J)
+            for (int I = std::max(0, i / 2 - 1); I <= std::min(C.nx - 1, i / 2 + 2); ++I)
+              C.mask[size_t(J) * C.nx + I] |= PLATE_CUT_TAPS;
+  }
   for (PlateLevel& L : sys.levels) build_springs(L, options.beta);
   sys.coarse_inverse = invert_coarsest(sys.levels.back(), options.membrane);
   return sys;
