@@ -173,11 +173,9 @@ TEST_CASE("thin plate: a warm start from the last frame converges to the same fi
   ThinPlateOptions opt;
   const Field fa = solver.solve(256, 200, a, {}, opt);
   const Field cold = solver.solve(256, 200, b, {}, opt);
-  ThinPlateOptions warm_opt = opt;
-  warm_opt.multigrid.max_cycles = 3;
-  warm_opt.multigrid.min_cycles = 3;
-  const Field warm = solver.solve(256, 200, b, {}, warm_opt, &fa);
-  CHECK(solver.last_stats().cycles == 3);
+  const Field warm = solver.solve(256, 200, b, {}, opt, &fa);
+  CHECK(solver.last_stats().cycles == opt.multigrid.warm_cycles);
+  CHECK(solver.last_stats().work_units < 10.0);
   const auto tps = exact_tps(b, 256, 200);
   const FieldAccuracy acc_cold = field_accuracy(cold, tps, 256, 200, b);
   const FieldAccuracy acc_warm = field_accuracy(warm, tps, 256, 200, b);

@@ -243,11 +243,8 @@ SolveStats solve_plate_ref(const PlateSystem& sys, std::vector<glm::vec2>& u, co
     stats.corrections.push_back(max_change(sys.grid, st.u[0][0], before));
     stats.work_units += schedule_work(sys, ops);
   };
-  if (opt.fmg) {
-    run(plan_fmg(sys, opt.schedule, !opt.krylov));
-  } else {
-    st.u[0][0] = u;
-  }
+  if (!opt.fmg) st.u[0][0] = u;
+  run(opt.fmg ? plan_fmg(sys, opt.schedule, !opt.krylov) : plan_warm(sys, opt.schedule));
   const std::vector<PlateOp> cycle = plan_cycle(sys, opt.schedule);
   if (opt.krylov) {
     solve_krylov_ref(sys, st, cycle, opt, stats);

@@ -45,15 +45,17 @@ struct ChebyshevStep {
 std::vector<ChebyshevStep> chebyshev_steps(int degree, double lo, double hi);
 
 // The default is a fixed amount of work: full multigrid up to the finest level, then one step
-// of conjugate gradients preconditioned by a W-cycle (~21 work units) from a cold start; one
-// such step from a warm start (~15). Measured with `rotowarp bench`, 300 constraints moving up
+// of conjugate gradients preconditioned by a W-cycle (~21 work units) from a cold start; the
+// correction of plan_warm from a warm start (~10; within 0.05 px of the converged solve inside
+// the hull when every point moved by up to 1 px). Measured with `rotowarp bench`, 300 constraints moving up
 // to 20 px: within 0.045 px of the exact spline inside the hull at every output size and grid
 // offered, where full multigrid and three plain W-cycles (53 work units, 81-node coarsest
 // level) left 0.04–0.15 px. A fixed schedule gives every frame of an animation the same cost
 // and the same result on every run.
 struct MultigridOptions {
   ScheduleOptions schedule;
-  bool fmg = true;         // start with full multigrid (cold starts); else cycle from u
+  bool fmg = true;         // start with full multigrid (cold starts); else u is a warm start
+  int warm_cycles = 0;     // cycles (or CG steps) after a warm start's correction (plan_warm)
   // After the FMG pass, conjugate gradients preconditioned by one W-cycle per step rather
   // than plain cycles: the cycle alone converges at ~0.6 on the canvas, held back by a few
   // slow modes (the free margin's corners, the jump across a tear) that CG removes. Measured

@@ -59,6 +59,30 @@ std::vector<PlateOp> plan_fmg(const PlateSystem& sys, const ScheduleOptions& o, 
   return ops;
 }
 
+std::vector<PlateOp> plan_warm(const PlateSystem& sys, const ScheduleOptions& o) {
+  if (o.smooth < 2 || o.smooth % 2) throw std::invalid_argument("plan_warm: smoothing degree must be even");
+  std::vector<PlateOp> ops;
+  const int last = int(sys.levels.size()) - 1;
+  if (last == 0) {
+    ops.push_back(op(PLATE_OP_DIRECT, 0));
+    return ops;
+  }
+  ops.push_back(op(PLATE_OP_RESIDUAL, 0));
+  ops.push_back(op(PLATE_OP_RESTRICT, 0, 0, 0, 0));
+  for (int l = 1; l < last; ++l) ops.push_back(op(PLATE_OP_RESTRICT, l, 0, 0, 1));
+  ops.push_back(op(PLATE_OP_DIRECT, last));
+  for (int l = last - 1; l >= 1; --l) {
+    ops.push_back(op(PLATE_OP_PROLONG, l, 0, 0, 0));
+    plan_level(ops, sys, l, o);
+  }
+  ops.push_back(op(PLATE_OP_PROLONG, 0, 0, 0, 1));
+  // Measured without this smoothing: 7.6 instead of 9.6 work units and the same accuracy for
+  // one frame, but then nothing would ever damp the finest level's rough error, which frame
+  // after frame of an animation could only pile up.
+  plan_smooth(ops, 0, o);
+  return ops;
+}
+
 double schedule_work(const PlateSystem& sys, const std::vector<PlateOp>& ops) {
   const double n0 = double(sys.levels[0].nodes());
   double w = 0;

@@ -28,6 +28,10 @@ struct ScheduleOptions {
 // the coarsest, then up level by level with one cycle each; without the finest level's cycle
 // when `finest_cycle` is false (conjugate gradients take over there).
 std::vector<PlateOp> plan_fmg(const PlateSystem& sys, const ScheduleOptions& o, bool finest_cycle = true);
+// A warm start's correction: the residual of u restricted to the next coarser level, that
+// level's correction found by full multigrid, added to u by prolongation, then one smoothing.
+// It never touches the finest right-hand side, so conjugate-gradient steps may follow.
+std::vector<PlateOp> plan_warm(const PlateSystem& sys, const ScheduleOptions& o);
 // One cycle on the finest level, from whatever u holds.
 std::vector<PlateOp> plan_cycle(const PlateSystem& sys, const ScheduleOptions& o);
 

@@ -40,15 +40,16 @@ Field ThinPlateSolver::solve(int width, int height, const std::vector<PlateConst
 
   const PlateSystem sys = build_plate_system(grid_, constraints, tears, options.plate);
   MultigridOptions mg = options.multigrid;
-  if (!tears.empty()) {
-    mg.max_cycles = std::max(mg.max_cycles, options.tear_steps);
-    mg.tolerance = std::max(mg.tolerance, options.tear_tolerance);
-  }
   std::vector<glm::vec2> u;
   if (warm && warm->nx == field.nx && warm->ny == field.ny && warm->step == field.step &&
       warm->origin_x == field.origin_x && warm->origin_y == field.origin_y) {
     u = warm->d;
     mg.fmg = false;
+    mg.min_cycles = mg.max_cycles = mg.warm_cycles;
+  }
+  if (!tears.empty()) {
+    mg.max_cycles = std::max(mg.max_cycles, options.tear_steps);
+    mg.tolerance = std::max(mg.tolerance, options.tear_tolerance);
   }
   stats_ = solver_->solve(sys, u, mg);
   field.d = std::move(u);

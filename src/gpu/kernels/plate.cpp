@@ -79,7 +79,7 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
     spring_table.insert(spring_table.end(), lev.spring_table.begin(), lev.spring_table.end());
     f.insert(f.end(), lev.f.begin(), lev.f.end());
   }
-  const std::vector<PlateOp> fmg = opt.fmg ? plan_fmg(sys, opt.schedule, !opt.krylov) : std::vector<PlateOp>{};
+  const std::vector<PlateOp> fmg = opt.fmg ? plan_fmg(sys, opt.schedule, !opt.krylov) : plan_warm(sys, opt.schedule);
   const std::vector<PlateOp> cycle = plan_cycle(sys, opt.schedule);
   std::vector<PlateOp> all = fmg;
   all.insert(all.end(), cycle.begin(), cycle.end());
@@ -173,7 +173,7 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
   };
 
   SolveStats stats;
-  if (opt.fmg) {
+  {
     Commands cmd(ctx_);
     record(cmd, 0, fmg.size());
     cmd.submit_and_wait();
