@@ -109,6 +109,18 @@ TEST_CASE("warp command: warps, and writes the field as .flo", "[gpu][cli]") {
   CHECK(flo[(size_t(37) * 64 + 32) * 2 + 1] == Approx(-4.0).margin(0.1));
 }
 
+TEST_CASE("warp command: the same inputs give the same bytes", "[gpu][cli]") {
+  Sandbox box;
+  make_inputs(box);
+  REQUIRE(run_rotowarp(box, warp_args(box, "face.png", "a.drawing.json", "b.drawing.json", "one.png")).status == 0);
+  REQUIRE(run_rotowarp(box, warp_args(box, "face.png", "a.drawing.json", "b.drawing.json", "two.png")).status == 0);
+  const auto bytes = [&](const std::string& name) {
+    std::ifstream in(box.path(name), std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  CHECK(bytes("one.png") == bytes("two.png"));
+}
+
 TEST_CASE("warp command: bad input is refused with one line and no output", "[gpu][cli]") {
   Sandbox box;
   make_inputs(box);
