@@ -42,7 +42,6 @@ struct PlateSolver::DeviceSystem {
 PlateSolver::PlateSolver(const Context& ctx, const PlateGpuOptions& options)
     : ctx_(ctx),
       options_(options),
-      coarse_(ctx, PipelineDesc{"plate_coarse", plate_coarse_spv, 11, sizeof(glsl::PlatePush), kCoarseGroup, 1, 1, {}}),
       maxdiff_(ctx, PipelineDesc{"plate_maxdiff", plate_maxdiff_spv, 3, sizeof(glsl::PlateRegion), kReduceGroup, 1, 1, {}}),
       vector_(ctx, PipelineDesc{"plate_vector", plate_vector_spv, 6, sizeof(glsl::PlateVectorParams), kReduceGroup, 1, 1, {}}) {
   // Measured at 225² on lavapipe: a smoothing step took 4.4 ms with the kind in the push
@@ -112,19 +111,24 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
 
   dev.level_set = level_[0].bind({&dev.mask, &dev.spring_index, &dev.spring_table, &dev.level_table, &dev.ops,
                                          &dev.inverse, &dev.f, &dev.u, &dev.d, &dev.r, &dev.taps});
-  DescriptorSet coarse_set = coarse_.bind({&dev.mask, &dev.spring_index, &dev.spring_table, &dev.level_table,
-                                           &dev.ops, &dev.inverse, &dev.f, &dev.u, &dev.d, &dev.r, &dev.taps});
+  const int coarse_nodes = options_.coarse_nodes >= 0 ? options_.coarse_nodes
+                           : ctx_.properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ? 0 : 4096;
+  int first_coarse = L;
+  while (first_coarse > 0 && int(sys.levels[first_coarse - 1].nodes()) <= coarse_nodes) --first_coarse;
+  DescriptorSet coarse_set;
+  if (first_coarse < L) {
+    if (!coarse_)
+      coarse_ = std::make_unique<Pipeline>(
+          ctx_, PipelineDesc{"plate_coarse", plate_coarse_spv, 11, sizeof(glsl::PlatePush), kCoarseGroup, 1, 1, {}});
+    coarse_set = coarse_->bind({&dev.mask, &dev.spring_index, &dev.spring_table, &dev.level_table, &dev.ops,
+                                &dev.inverse, &dev.f, &dev.u, &dev.d, &dev.r, &dev.taps});
+  }
   DescriptorSet diff_set = maxdiff_.bind({&dev.u, &dev.snap, &dev.diff});
   const PlateGrid& grid = sys.grid;
   const glsl::PlateRegion region{grid.nx, grid.i0(), grid.j0(), grid.i1(), grid.j1(), 0, 0, 0};
   const auto record_change = [&](Commands& cmd, const DescriptorSet& set) {
     cmd.dispatch(maxdiff_, set, region, uint32_t((region.i1 - region.i0 + 1) * (region.j1 - region.j0 + 1)));
   };
-
-  const int coarse_nodes = options_.coarse_nodes >= 0 ? options_.coarse_nodes
-                           : ctx_.properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ? 0 : 4096;
-  int first_coarse = L;
-  while (first_coarse > 0 && int(sys.levels[first_coarse - 1].nodes()) <= coarse_nodes) --first_coarse;
 
   glsl::PlatePush base{};
   base.membrane = float(sys.options.membrane);
@@ -141,7 +145,7 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
         glsl::PlatePush p = base;
         p.op_first = int(k);
         p.op_count = int(end - k);
-        cmd.dispatch(coarse_, coarse_set, p, coarse_.local_x());
+        cmd.dispatch(*coarse_, coarse_set, p, coarse_->local_x());
         cmd.barrier();
         k = end;
         continue;

@@ -47,7 +47,8 @@ class PlateSolver {
   // plate_level specialised for each PLATE_OP_* kind; their descriptor set layouts are
   // identical, so a set allocated from the first binds with any of them.
   std::vector<Pipeline> level_;
-  Pipeline coarse_, maxdiff_, vector_;
+  std::unique_ptr<Pipeline> coarse_;  // made on first use: it is the largest shader to compile
+  Pipeline maxdiff_, vector_;
   const Pipeline& level(int kind) const { return level_[size_t(kind)]; }
   int dispatches_per_cycle_ = 0;
   struct DeviceSystem;
