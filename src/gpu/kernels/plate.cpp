@@ -4,6 +4,9 @@
 #include <chrono>
 #include <cstring>
 #include <functional>
+#include <mutex>
+#include <optional>
+#include <thread>
 
 #include "gpu/commands.h"
 #include "gpu/context.h"
@@ -46,9 +49,26 @@ PlateSolver::PlateSolver(const Context& ctx, const PlateGpuOptions& options)
       vector_(ctx, PipelineDesc{"plate_vector", plate_vector_spv, 6, sizeof(glsl::PlateVectorParams), kReduceGroup, 1, 1, {}}) {
   // Measured at 225² on lavapipe: a smoothing step took 4.4 ms with the kind in the push
   // constants (every branch of run_op_node compiled in) and 1.2–1.6 ms with it specialised.
-  for (int kind = 0; kind <= PLATE_OP_APPLY; ++kind)
-    level_.emplace_back(ctx, PipelineDesc{"plate_level", plate_level_spv, 11, sizeof(glsl::PlatePush), kLevelX, kLevelY,
-                                          1, {uint32_t(kind)}});
+  // The variants compile on two threads (pipeline creation is thread-safe): on lavapipe each
+  // is a JIT compilation of tens of milliseconds, paid by every command-line run.
+  const int kinds = PLATE_OP_APPLY + 1;
+  std::vector<std::optional<Pipeline>> made(static_cast<size_t>(kinds));
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  const auto make = [&](int first) {
+    for (int kind = first; kind < kinds; kind += 2) try {
+        made[size_t(kind)].emplace(ctx, PipelineDesc{"plate_level", plate_level_spv, 11, sizeof(glsl::PlatePush),
+                                                     kLevelX, kLevelY, 1, {uint32_t(kind)}});
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+  };
+  std::thread other(make, 1);
+  make(0);
+  other.join();
+  if (failure) std::rethrow_exception(failure);
+  for (auto& p : made) level_.push_back(std::move(*p));
 }
 
 PlateSolver::~PlateSolver() = default;
