@@ -171,13 +171,13 @@ void bench_warp(const gpu::Context& ctx, int size, int repeat) {
     for (int i = 0; i < n; ++i)
       f.at(i, j) = 12.0f * glm::vec2(std::sin(i * 0.05f + j * 0.02f), std::cos(j * 0.04f - i * 0.03f));
   gpu::WarpKernel kernel(ctx);
-  kernel.run(in, f, size, size);  // first run compiles the pipeline
-  const double gpu_ms = median_ms(repeat, [&] { kernel.run(in, f, size, size); });
+  Image out = kernel.run(in, f, size, size);  // the first run compiles the pipeline
+  const double gpu_ms = median_ms(repeat, [&] { kernel.run(in, f, out); });
   std::printf("\nwarp %dx%d RGBA8, field on a %dx%d grid, medians of %d runs\n", size, size, n, n, repeat);
-  std::printf("  rotowarp storage-buffer warp (upload + kernel + download): %8.1f ms\n", gpu_ms);
+  std::printf("  rotowarp storage-buffer warp (upload + kernel + download into a kept image): %8.1f ms\n", gpu_ms);
   gpu::WarpKernel sampled(ctx, gpu::WarpSource::SampledImage);
-  sampled.run(in, f, size, size);
-  const double sampled_ms = median_ms(repeat, [&] { sampled.run(in, f, size, size); });
+  sampled.run(in, f, out);
+  const double sampled_ms = median_ms(repeat, [&] { sampled.run(in, f, out); });
   std::printf("  rotowarp sampled-image warp (upload + kernel + download):  %8.1f ms   (sampled/storage %.2f)\n",
               sampled_ms, sampled_ms / gpu_ms);
 #ifdef ROTOWARP_HAVE_OPENCV

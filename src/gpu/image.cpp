@@ -76,13 +76,15 @@ SampledImage& SampledImage::operator=(SampledImage&& o) noexcept {
     width_ = o.width_;
     height_ = o.height_;
     sampled_layout_ = o.sampled_layout_;
+    staging_ = std::move(o.staging_);
   }
   return *this;
 }
 
 void SampledImage::upload(const Context& ctx, const uint8_t* rgba, uint32_t rows) {
   const VkDeviceSize bytes = VkDeviceSize(width_) * rows * 4;
-  Buffer staging(ctx, bytes, BufferRole::Upload);
+  if (!staging_ || staging_->size() < bytes) staging_ = std::make_unique<Buffer>(ctx, bytes, BufferRole::Upload);
+  Buffer& staging = *staging_;
   std::memcpy(staging.mapped(), rgba, bytes);
 
   VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};

@@ -5,8 +5,11 @@
 #include <vulkan/vulkan.h>
 
 #include <cstdint>
+#include <memory>
 
 namespace rw::gpu {
+
+class Buffer;
 
 class Context;
 
@@ -37,6 +40,9 @@ class SampledImage {
   VkSampler sampler_ = VK_NULL_HANDLE;
   uint32_t width_ = 0, height_ = 0;
   bool sampled_layout_ = false;
+  // Kept between uploads: fresh host memory is page-faulted in on first touch, which costs more
+  // than the copy (190 ms for 4096² RGBA8 measured on this machine).
+  std::unique_ptr<Buffer> staging_;
 };
 
 }  // namespace rw::gpu

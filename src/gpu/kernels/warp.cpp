@@ -58,6 +58,15 @@ WarpKernel::WarpKernel(const Context& ctx, WarpSource source)
                                         1, {}, 1}) {}
 
 Image WarpKernel::run(const Image& in, const Field& field, int out_w, int out_h, uint64_t max_buffer_bytes) {
+  Image out;
+  out.width = out_w;
+  out.height = out_h;
+  run(in, field, out, max_buffer_bytes);
+  return out;
+}
+
+void WarpKernel::run(const Image& in, const Field& field, Image& out, uint64_t max_buffer_bytes) {
+  const int out_w = out.width, out_h = out.height;
   const uint64_t limit = ctx_.properties().limits.maxStorageBufferRange;
   const uint32_t max_side = ctx_.properties().limits.maxImageDimension2D;
   if (source_ == WarpSource::SampledImage && uint32_t(in.width) > max_side)
@@ -113,9 +122,6 @@ Image WarpKernel::run(const Image& in, const Field& field, int out_w, int out_h,
     set_ = sampled ? pipeline_.bind({&image_, &grid_, &dst_}) : pipeline_.bind({&src_, &grid_, &dst_});
   Buffer &grid = grid_, &dst = dst_;
 
-  Image out;
-  out.width = out_w;
-  out.height = out_h;
   out.rgba.resize(size_t(out_w) * out_h * 4);
   for (const Band& b : bands) {
     if (sampled)
@@ -144,7 +150,6 @@ Image WarpKernel::run(const Image& in, const Field& field, int out_w, int out_h,
     cmd.submit_and_wait();
     dst.download(ctx_, &out.rgba[size_t(b.out_y0) * out_row], uint64_t(b.out_rows) * out_row);
   }
-  return out;
 }
 
 void WarpKernel::reserve(Buffer& b, uint64_t bytes) {

@@ -31,6 +31,10 @@ class WarpKernel {
   // max_buffer_bytes = 0 uses the device's maxStorageBufferRange; tests pass less to force
   // tiling. Throws UserError when one output row alone would need more than that.
   Image run(const Image& in, const Field& field, int out_w, int out_h, uint64_t max_buffer_bytes = 0);
+  // The same into `out` (its width and height give the output size), reusing its pixels when it
+  // is already that size: a fresh 4096² image costs ~180 ms of page faults on this machine,
+  // more than the warp, so a caller warping frame after frame should keep one.
+  void run(const Image& in, const Field& field, Image& out, uint64_t max_buffer_bytes = 0);
 
   int last_tile_count() const { return tiles_; }
 
