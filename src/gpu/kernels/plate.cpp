@@ -24,11 +24,20 @@ constexpr uint32_t kLevelX = 32, kLevelY = 2;  // plate_level: one node per invo
 constexpr uint32_t kCoarseGroup = 256;  // plate_coarse: one workgroup for all coarse nodes
 constexpr uint32_t kReduceGroup = 256;  // plate_maxdiff, plate_vector: must match their shared arrays
 
+// Buffers are kept from solve to solve and only grow: fresh host-visible memory is
+// page-faulted in on first touch, which on this machine costs more than the upload itself.
+bool reserve(const Context& ctx, Buffer& b, size_t bytes, BufferRole role = BufferRole::DeviceLocal) {
+  bytes = std::max<size_t>(bytes, 4);
+  if (b && b.size() >= bytes) return false;
+  b = Buffer(ctx, bytes, role);
+  return true;
+}
+
 template <class T>
-Buffer make_buffer(const Context& ctx, const std::vector<T>& data) {
-  Buffer b(ctx, std::max<size_t>(data.size() * sizeof(T), 4));
+bool reserve_upload(const Context& ctx, Buffer& b, const std::vector<T>& data) {
+  const bool grew = reserve(ctx, b, data.size() * sizeof(T));
   b.upload(ctx, data.data(), data.size() * sizeof(T));
-  return b;
+  return grew;
 }
 
 }  // namespace
@@ -75,8 +84,10 @@ PlateSolver::~PlateSolver() = default;
 
 SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u, const MultigridOptions& opt) {
   const int L = int(sys.levels.size());
-  dev_ = std::make_unique<DeviceSystem>();
+  if (!dev_) dev_ = std::make_unique<DeviceSystem>();
   DeviceSystem& dev = *dev_;
+  dev.levels.clear();
+  dev.total = 0;
   std::vector<uint32_t> mask, taps;
   std::vector<int32_t> spring_index;
   std::vector<float> spring_table;
@@ -104,19 +115,20 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
   all.insert(all.end(), cycle.begin(), cycle.end());
 
   const size_t n0 = sys.levels[0].nodes();
-  dev.mask = make_buffer(ctx_, mask);
-  dev.taps = make_buffer(ctx_, taps);
-  dev.spring_index = make_buffer(ctx_, spring_index);
-  dev.spring_table = make_buffer(ctx_, spring_table);
-  dev.level_table = make_buffer(ctx_, dev.levels);
-  dev.ops = make_buffer(ctx_, all);
-  dev.inverse = make_buffer(ctx_, sys.coarse_inverse);
-  dev.f = make_buffer(ctx_, f);
-  dev.u = Buffer(ctx_, sizeof(glm::vec2) * 2 * size_t(dev.total));
-  dev.d = Buffer(ctx_, sizeof(glm::vec2) * size_t(dev.total));
-  dev.r = Buffer(ctx_, sizeof(glm::vec2) * size_t(dev.total));
-  dev.snap = Buffer(ctx_, sizeof(glm::vec2) * n0);
-  dev.diff = Buffer(ctx_, 4);
+  bool grew = false;
+  grew |= reserve_upload(ctx_, dev.mask, mask);
+  grew |= reserve_upload(ctx_, dev.taps, taps);
+  grew |= reserve_upload(ctx_, dev.spring_index, spring_index);
+  grew |= reserve_upload(ctx_, dev.spring_table, spring_table);
+  grew |= reserve_upload(ctx_, dev.level_table, dev.levels);
+  grew |= reserve_upload(ctx_, dev.ops, all);
+  grew |= reserve_upload(ctx_, dev.inverse, sys.coarse_inverse);
+  grew |= reserve_upload(ctx_, dev.f, f);
+  grew |= reserve(ctx_, dev.u, sizeof(glm::vec2) * 2 * size_t(dev.total));
+  grew |= reserve(ctx_, dev.d, sizeof(glm::vec2) * size_t(dev.total));
+  grew |= reserve(ctx_, dev.r, sizeof(glm::vec2) * size_t(dev.total));
+  grew |= reserve(ctx_, dev.snap, sizeof(glm::vec2) * n0);
+  grew |= reserve(ctx_, dev.diff, 4);
   {
     Commands init(ctx_);
     init.fill(dev.u, 0);
@@ -129,8 +141,9 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
     dev.u.upload(ctx_, u.data(), n0 * sizeof(glm::vec2));
   }
 
-  dev.level_set = level_[0].bind({&dev.mask, &dev.spring_index, &dev.spring_table, &dev.level_table, &dev.ops,
-                                         &dev.inverse, &dev.f, &dev.u, &dev.d, &dev.r, &dev.taps});
+  if (grew || !dev.level_set.handle())
+    dev.level_set = level_[0].bind({&dev.mask, &dev.spring_index, &dev.spring_table, &dev.level_table, &dev.ops,
+                                    &dev.inverse, &dev.f, &dev.u, &dev.d, &dev.r, &dev.taps});
   const int coarse_nodes = options_.coarse_nodes >= 0 ? options_.coarse_nodes
                            : ctx_.properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ? 0 : 4096;
   int first_coarse = L;
@@ -210,10 +223,10 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
     // once; the steps that carry this iteration's scalars are recorded each time.
     const VkDeviceSize bytes = n0 * sizeof(glm::vec2);
     const uint32_t groups = uint32_t((n0 + kReduceGroup - 1) / kReduceGroup);
-    dev.x = Buffer(ctx_, bytes);
-    dev.pr = Buffer(ctx_, bytes);
-    dev.p = Buffer(ctx_, bytes);
-    dev.partial = Buffer(ctx_, groups * sizeof(float), BufferRole::Readback);
+    reserve(ctx_, dev.x, bytes);
+    reserve(ctx_, dev.pr, bytes);
+    reserve(ctx_, dev.p, bytes);
+    reserve(ctx_, dev.partial, groups * sizeof(float), BufferRole::Readback);
     DescriptorSet vec_set = vector_.bind({&dev.u, &dev.x, &dev.pr, &dev.p, &dev.r, &dev.partial});
     DescriptorSet x_diff_set = maxdiff_.bind({&dev.x, &dev.snap, &dev.diff});
     const auto level_op = [&](Commands& cmd, int kind, int u_in) {
