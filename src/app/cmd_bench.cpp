@@ -12,6 +12,7 @@
 #include "gpu/kernels/plate.h"
 #include "gpu/kernels/warp.h"
 #include "solve/field_accuracy.h"
+#include "solve/plate_ref.h"
 #include "solve/thin_plate.h"
 #include "solve/tps_exact.h"
 
@@ -65,6 +66,18 @@ std::vector<PlateConstraint> perturbed(const std::vector<PlateConstraint>& cs, u
     c.value += 0.05 * d;
   }
   return out;
+}
+
+// |f − A u| / |f| over the finest level, on the host (plate_ref.h), for the figure only.
+double relative_residual(const PlateSystem& sys, const Field& field) {
+  std::vector<glm::vec2> r;
+  plate_residual_ref(sys.levels[0], sys.options.membrane, sys.levels[0].f, field.d, r);
+  double rr = 0, ff = 0;
+  for (size_t k = 0; k < r.size(); ++k) {
+    rr += double(r[k].x) * r[k].x + double(r[k].y) * r[k].y;
+    ff += double(sys.levels[0].f[k].x) * sys.levels[0].f[k].x + double(sys.levels[0].f[k].y) * sys.levels[0].f[k].y;
+  }
+  return ff > 0 ? std::sqrt(rr / ff) : 0.0;
 }
 
 std::string corrections_text(const SolveStats& s) {
@@ -123,6 +136,7 @@ void bench_solve(const gpu::Context& ctx, const std::vector<int>& sizes, const s
       const SolveStats cold_stats = solver.last_stats();
       const PlateGrid g = solver.last_grid();
       const FieldAccuracy acc = field_accuracy(cold, tps_pixels, size, size, cs);
+      const double residual = relative_residual(build_plate_system(g, cs, {}, opt.plate), cold);
       Field warm;
       const double warm_ms = median_ms(repeat, [&] { warm = solver.solve(size, size, next, {}, opt, &cold); });
       const SolveStats warm_stats = solver.last_stats();
@@ -144,6 +158,7 @@ void bench_solve(const gpu::Context& ctx, const std::vector<int>& sizes, const s
                   size, grid, nodes, g.step, cold_ms, cold_stats.work_units, cold_stats.cycles,
                   corrections_text(cold_stats).c_str(), warm_ms, warm_stats.work_units, warm_stats.cycles,
                   acc.rms_central, acc.max_hull, acc.max_outside, acc.max_constraint, tps_ms / cold_ms);
+      std::printf("       relative residual of the cold solve |f - A u| / |f| on the finest level: %.2e\n", residual);
       std::printf("       warm start against the converged solve of its constraints: rms80%% %.4f, maxhull %.4f, "
                   "max %.4f\n",
                   warm_acc.rms_central, warm_acc.max_hull, std::max(warm_acc.max_hull, warm_acc.max_outside));
