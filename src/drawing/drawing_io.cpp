@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/atomic_file.h"
+#include "io/read_file.h"
 #include "io/user_error.h"
 
 namespace rw {
@@ -20,21 +21,8 @@ using nlohmann::json;
 constexpr std::string_view format_tag = "rotowarp.drawing/1";
 
 std::string read_text(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  // The size is checked before reading so that a huge file (or /dev/zero) is refused, not loaded.
-  const std::uintmax_t size = fs::file_size(path, ec);
-  if (ec) throw file_error(path, "cannot read: " + ec.message());
-  if (size > max_drawing_file_bytes) {
-    throw file_error(path, "file is " + std::to_string(size) + " bytes, over the limit of " +
-                               std::to_string(max_drawing_file_bytes) + " for a drawing");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw file_error(path, "cannot open for reading");
-  std::string text(static_cast<std::size_t>(size), '\0');
-  in.read(text.data(), static_cast<std::streamsize>(size));
-  if (in.gcount() != static_cast<std::streamsize>(size)) throw file_error(path, "read failed");
-  return text;
+  const std::vector<uint8_t> bytes = read_file(path, max_drawing_file_bytes, "a drawing");
+  return std::string(bytes.begin(), bytes.end());
 }
 
 // nlohmann's messages start with "[json.exception.parse_error.101] "; the user needs the rest.

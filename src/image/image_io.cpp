@@ -9,28 +9,12 @@
 #include <stb_image_write.h>
 
 #include "io/atomic_file.h"
+#include "io/read_file.h"
 #include "io/user_error.h"
 
 namespace rw {
 namespace {
 
-std::vector<uint8_t> read_bytes(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  // The size is checked before reading so that a huge file (or /dev/zero) is refused, not loaded.
-  const std::uintmax_t size = fs::file_size(path, ec);
-  if (ec) throw file_error(path, "cannot read: " + ec.message());
-  if (size > max_image_file_bytes) {
-    throw file_error(path, "file is " + std::to_string(size) + " bytes, over the limit of " +
-                               std::to_string(max_image_file_bytes) + " for an image");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw file_error(path, "cannot open for reading");
-  std::vector<uint8_t> bytes(static_cast<std::size_t>(size));
-  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size));
-  if (in.gcount() != static_cast<std::streamsize>(size)) throw file_error(path, "read failed");
-  return bytes;
-}
 
 bool is_png(const std::vector<uint8_t>& b) {
   static constexpr uint8_t signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
@@ -89,7 +73,7 @@ DeclaredSize jpeg_size(const std::vector<uint8_t>& b, const std::string& path) {
 }  // namespace
 
 Image load_image(const std::string& path, const ImageLimits& limits) {
-  const std::vector<uint8_t> bytes = read_bytes(path);
+  const std::vector<uint8_t> bytes = read_file(path, max_image_file_bytes, "an image");
   if (bytes.empty()) throw file_error(path, "file is empty");
   // Checked here rather than left to stb so the message says what was expected.
   const bool png = is_png(bytes);
