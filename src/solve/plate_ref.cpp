@@ -202,9 +202,7 @@ void solve_krylov_ref(const PlateSystem& sys, PlateState& st, const std::vector<
   stats.work_units += kKrylovStartWork;
   const double step_work = krylov_step_work(sys, cycle);
   double rho_prev = 0;
-  while (stats.cycles < opt.max_cycles) {
-    if (stats.cycles >= opt.min_cycles && !stats.corrections.empty() && stats.corrections.back() <= opt.tolerance)
-      break;
+  while (!done_cycling(stats, opt)) {
     st.f[0] = r;
     run_op_ref(sys, st, PlateOp{PLATE_OP_ZERO, 0, 0, 0, 0, 0, 0, 0});
     for (const PlateOp& op : cycle) run_op_ref(sys, st, op);
@@ -227,7 +225,7 @@ void solve_krylov_ref(const PlateSystem& sys, PlateState& st, const std::vector<
     rho_prev = rho;
     ++stats.cycles;
   }
-  stats.converged = !stats.corrections.empty() && stats.corrections.back() <= opt.tolerance;
+  stats.converged = met_tolerance(stats, opt);
   st.u[0][0] = x;
 }
 
@@ -251,13 +249,11 @@ SolveStats solve_plate_ref(const PlateSystem& sys, std::vector<glm::vec2>& u, co
     u = st.u[0][0];
     return stats;
   }
-  while (stats.cycles < opt.max_cycles) {
-    if (stats.cycles >= opt.min_cycles && !stats.corrections.empty() && stats.corrections.back() <= opt.tolerance)
-      break;
+  while (!done_cycling(stats, opt)) {
     run(cycle);
     ++stats.cycles;
   }
-  stats.converged = !stats.corrections.empty() && stats.corrections.back() <= opt.tolerance;
+  stats.converged = met_tolerance(stats, opt);
   u = st.u[0][0];
   return stats;
 }

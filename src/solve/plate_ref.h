@@ -74,6 +74,15 @@ struct SolveStats {
   bool converged = false;
 };
 
+// Whether the last pass met the tolerance, and whether to stop before another cycle: the one
+// stopping rule of every solver (CPU, GPU, plain cycles or conjugate gradients).
+inline bool met_tolerance(const SolveStats& s, const MultigridOptions& o) {
+  return !s.corrections.empty() && s.corrections.back() <= o.tolerance;
+}
+inline bool done_cycling(const SolveStats& s, const MultigridOptions& o) {
+  return s.cycles >= o.max_cycles || (s.cycles >= o.min_cycles && met_tolerance(s, o));
+}
+
 // Runs one schedule operation on the CPU. State: per level, u (two halves), d, r and f.
 struct PlateState {
   std::vector<std::vector<glm::vec2>> u[2], d, r, f;

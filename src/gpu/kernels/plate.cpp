@@ -46,6 +46,7 @@ bool reserve_upload(const Context& ctx, Buffer& b, const std::vector<T>& data) {
 struct PlateSolver::DeviceSystem {
   std::vector<glsl::PlateLevelDesc> levels;
   int total = 0;
+  float membrane = 0;
   Buffer mask, spring_index, spring_table, level_table, ops, inverse, f, u, d, r, taps, snap, diff;
   Buffer x, pr, p, partial;  // conjugate gradients: solution, residual, direction, dot partials
   DescriptorSet level_set;
@@ -88,6 +89,7 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
   DeviceSystem& dev = *dev_;
   dev.levels.clear();
   dev.total = 0;
+  dev.membrane = float(sys.options.membrane);
   std::vector<uint32_t> mask, taps;
   std::vector<int32_t> spring_index;
   std::vector<float> spring_table;
@@ -183,13 +185,7 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
         k = end;
         continue;
       }
-      glsl::PlatePush p = base;
-      p.fine = dev.levels[op.level];
-      p.coarse = dev.levels[std::min(op.level + 1, L - 1)];
-      p.op = op;
-      const glsl::PlateLevelDesc& out = op.kind == PLATE_OP_RESTRICT ? p.coarse : p.fine;
-      cmd.dispatch(level(op.kind), dev.level_set, p, uint32_t(out.nx), uint32_t(out.ny));
-      cmd.barrier();
+      record_op(cmd, op);
       ++k;
     }
   };
@@ -230,12 +226,7 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
     DescriptorSet vec_set = vector_.bind({&dev.u, &dev.x, &dev.pr, &dev.p, &dev.r, &dev.partial});
     DescriptorSet x_diff_set = maxdiff_.bind({&dev.x, &dev.snap, &dev.diff});
     const auto level_op = [&](Commands& cmd, int kind, int u_in) {
-      glsl::PlatePush p = base;
-      p.fine = dev.levels[0];
-      p.coarse = dev.levels[std::min(1, L - 1)];
-      p.op = PlateOp{kind, 0, u_in, 0, 0, 0.0f, 0.0f, 0};
-      cmd.dispatch(level(kind), dev.level_set, p, uint32_t(p.fine.nx), uint32_t(p.fine.ny));
-      cmd.barrier();
+      record_op(cmd, PlateOp{kind, 0, u_in, 0, 0, 0.0f, 0.0f, 0});
     };
     const auto vector_op = [&](Commands& cmd, int mode, float scalar) {
       cmd.dispatch(vector_, vec_set, glsl::PlateVectorParams{int(n0), mode, scalar, 0}, uint32_t(n0));
@@ -266,9 +257,7 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
     dispatches_per_cycle_ = precondition.dispatches();
     const double step_work = krylov_step_work(sys, cycle);
     double rho_prev = 0;
-    while (stats.cycles < opt.max_cycles) {
-      if (stats.cycles >= opt.min_cycles && !stats.corrections.empty() && stats.corrections.back() <= opt.tolerance)
-        break;
+    while (!done_cycling(stats, opt)) {
       precondition.submit_and_wait();
       const double rho = read_dot();
       const float beta = stats.cycles == 0 || rho_prev == 0 ? 0.0f : float(rho / rho_prev);
@@ -293,7 +282,7 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
       rho_prev = rho;
       ++stats.cycles;
     }
-    stats.converged = !stats.corrections.empty() && stats.corrections.back() <= opt.tolerance;
+    stats.converged = met_tolerance(stats, opt);
     u.resize(n0);
     dev.x.download(ctx_, u.data(), bytes);
     return stats;
@@ -302,38 +291,39 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
   record(cyc, fmg.size(), cycle.size());
   dispatches_per_cycle_ = cyc.dispatches();
   const double cycle_work = schedule_work(sys, cycle);
-  while (stats.cycles < opt.max_cycles) {
-    if (stats.cycles >= opt.min_cycles && !stats.corrections.empty() && stats.corrections.back() <= opt.tolerance)
-      break;
+  while (!done_cycling(stats, opt)) {
     cyc.submit_and_wait();
     stats.corrections.push_back(read_change());
     stats.work_units += cycle_work;
     ++stats.cycles;
   }
-  stats.converged = !stats.corrections.empty() && stats.corrections.back() <= opt.tolerance;
+  stats.converged = met_tolerance(stats, opt);
   u.resize(n0);
   dev.u.download(ctx_, u.data(), n0 * sizeof(glm::vec2));
   return stats;
+}
+
+void PlateSolver::record_op(Commands& cmd, const PlateOp& op) const {
+  const DeviceSystem& dev = *dev_;
+  const int last = int(dev.levels.size()) - 1;
+  glsl::PlatePush p{};
+  p.membrane = dev.membrane;
+  p.half_stride = dev.total;
+  p.last_level = last;
+  p.fine = dev.levels[size_t(op.level)];
+  p.coarse = dev.levels[size_t(std::min(op.level + 1, last))];
+  p.op = op;
+  const glsl::PlateLevelDesc& out = op.kind == PLATE_OP_RESTRICT ? p.coarse : p.fine;
+  cmd.dispatch(level(op.kind), dev.level_set, p, uint32_t(out.nx), uint32_t(out.ny));
+  cmd.barrier();
 }
 
 double PlateSolver::time_operation(int kind, int level, int count) {
   if (!dev_) throw std::logic_error("PlateSolver: nothing solved yet");
   const int last = int(dev_->levels.size()) - 1;
   level = std::clamp(level, 0, kind == PLATE_OP_RESTRICT || kind == PLATE_OP_PROLONG ? last - 1 : last);
-  glsl::PlatePush p{};
-  p.fine = dev_->levels[level];
-  p.coarse = dev_->levels[std::min(level + 1, last)];
-  p.half_stride = dev_->total;
-  p.last_level = last;
-  p.op = PlateOp{kind, level, 0, 1, 0, 0.0f, 0.0f, 0};
-  const glsl::PlateLevelDesc& out = kind == PLATE_OP_RESTRICT ? p.coarse : p.fine;
   Commands cmd(ctx_);
-  for (int k = 0; k < count; ++k) {
-    p.op.u_in = k % 2;
-    p.op.u_out = 1 - k % 2;
-    cmd.dispatch(this->level(kind), dev_->level_set, p, uint32_t(out.nx), uint32_t(out.ny));
-    cmd.barrier();
-  }
+  for (int k = 0; k < count; ++k) record_op(cmd, PlateOp{kind, level, k % 2, 1 - k % 2, 0, 0.0f, 0.0f, 0});
   const auto t0 = std::chrono::steady_clock::now();
   cmd.submit_and_wait();
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / count;

@@ -15,6 +15,7 @@
 
 namespace rw::gpu {
 
+class Commands;
 class Context;
 
 struct PlateGpuOptions {
@@ -50,6 +51,8 @@ class PlateSolver {
   std::unique_ptr<Pipeline> coarse_;  // made on first use: it is the largest shader to compile
   Pipeline maxdiff_, vector_;
   const Pipeline& level(int kind) const { return level_[size_t(kind)]; }
+  // Records one operation of the last system uploaded as a dispatch of plate_level.
+  void record_op(Commands& cmd, const PlateOp& op) const;
   int dispatches_per_cycle_ = 0;
   struct DeviceSystem;
   std::unique_ptr<DeviceSystem> dev_;
