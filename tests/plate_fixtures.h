@@ -26,4 +26,24 @@ inline std::vector<PlateConstraint> scattered_constraints(int w, int h, int n, d
   return out;
 }
 
+// Lips on a 128 × 96 canvas: points just above a horizontal seam move up, points just below
+// move down, far anchors hold the rest still; the seam is the tear between them.
+struct LipSeam {
+  int w = 128, h = 96;
+  std::vector<PlateConstraint> constraints;
+  Polyline seam = {{30.0, 48.0}, {98.0, 48.0}};
+};
+inline LipSeam lip_seam() {
+  LipSeam c;
+  for (int x = 40; x <= 88; x += 4) {
+    c.constraints.push_back({{double(x), 45.0}, {0.0, 4.0}});
+    c.constraints.push_back({{double(x), 51.0}, {0.0, -4.0}});
+  }
+  for (int x = 8; x < c.w; x += 20) {
+    c.constraints.push_back({{double(x), 6.0}, {0.0, 0.0}});
+    c.constraints.push_back({{double(x), 90.0}, {0.0, 0.0}});
+  }
+  return c;
+}
+
 }  // namespace rw::test

@@ -138,6 +138,12 @@ TEST_CASE("plate: GPU multigrid matches the CPU multigrid and the direct solve",
     gpu::PlateSolver s(test::gpu_context(), gpu::PlateGpuOptions{c.coarse_nodes});
     s.solve(sys, gpu, mo);
     CHECK(max_diff(cpu, gpu) <= 1e-4);
+    // The plain W-cycles (no conjugate gradients) take the other path through both solvers.
+    MultigridOptions plain = mo;
+    plain.krylov = false;
+    solve_plate_ref(sys, cpu, plain);
+    s.solve(sys, gpu, plain);
+    CHECK(max_diff(cpu, gpu) <= 1e-4);
 
     mo.min_cycles = 0;
     mo.max_cycles = 40;

@@ -94,21 +94,12 @@ TEST_CASE("thin plate: fewer than three non-collinear constraints give a finite,
 }
 
 TEST_CASE("thin plate: a tear lets the two sides move apart (direct solve of the energy)", "[cpu][solve]") {
-  // Lips: points just above a horizontal seam move up, points just below move down; the seam
-  // is a tear. Far anchors keep the rest still. The field is solved on the canvas' own pixels.
-  // This holds the discrete energy to the behaviour a tear must have; the multigrid does not
-  // yet converge on torn plates (plate_system.cpp), so it is checked on the direct solve.
-  const int w = 128, h = 96;
-  std::vector<PlateConstraint> cs;
-  for (int x = 40; x <= 88; x += 4) {
-    cs.push_back({{double(x), 45.0}, {0.0, 4.0}});
-    cs.push_back({{double(x), 51.0}, {0.0, -4.0}});
-  }
-  for (int x = 8; x < w; x += 20) {
-    cs.push_back({{double(x), 6.0}, {0.0, 0.0}});
-    cs.push_back({{double(x), 90.0}, {0.0, 0.0}});
-  }
-  const Polyline seam = {{30.0, 48.0}, {98.0, 48.0}};
+  // The field is solved on the canvas' own pixels. This holds the discrete energy itself to the
+  // behaviour a tear must have; the GPU multigrid is held to this solve below.
+  test::LipSeam lips = test::lip_seam();
+  const int w = lips.w, h = lips.h;
+  std::vector<PlateConstraint>& cs = lips.constraints;
+  const Polyline& seam = lips.seam;
   const PlateGrid g = choose_plate_grid(w, h, w, 0.25, 300);
   const auto solve = [&](const std::vector<Polyline>& tears) {
     Field f(g.nx, g.ny, g.origin_x, g.origin_y, g.step);
@@ -136,17 +127,10 @@ TEST_CASE("thin plate: a tear lets the two sides move apart (direct solve of the
 }
 
 TEST_CASE("thin plate: the GPU solve opens a tear as the direct solve does", "[gpu][solve]") {
-  const int w = 128, h = 96;
-  std::vector<PlateConstraint> cs;
-  for (int x = 40; x <= 88; x += 4) {
-    cs.push_back({{double(x), 45.0}, {0.0, 4.0}});
-    cs.push_back({{double(x), 51.0}, {0.0, -4.0}});
-  }
-  for (int x = 8; x < w; x += 20) {
-    cs.push_back({{double(x), 6.0}, {0.0, 0.0}});
-    cs.push_back({{double(x), 90.0}, {0.0, 0.0}});
-  }
-  const Polyline seam = {{30.0, 48.0}, {98.0, 48.0}};
+  const test::LipSeam lips = test::lip_seam();
+  const int w = lips.w, h = lips.h;
+  const std::vector<PlateConstraint>& cs = lips.constraints;
+  const Polyline& seam = lips.seam;
   ThinPlateSolver solver(test::gpu_context());
   ThinPlateOptions opt;
   opt.grid = w;
