@@ -119,25 +119,32 @@ bool segment_meets_cell(glm::dvec2 p, glm::dvec2 q, int i, int j) {
   return true;
 }
 
+// fn(p, q, i, j) for every tear segment p→q (grid units) and every node of an nx × ny grid
+// within `pad` nodes of its bounding box: tears are tested against what is near them only.
+template <class Fn>
+void for_nodes_near_tears(const std::vector<Polyline>& tears_grid, int nx, int ny, int pad, Fn&& fn) {
+  for (const Polyline& t : tears_grid)
+    for (size_t s = 0; s + 1 < t.size(); ++s) {
+      const glm::dvec2 p = t[s], q = t[s + 1];
+      const int i0 = std::max(0, int(std::floor(std::min(p.x, q.x))) - pad);
+      const int i1 = std::min(nx - 1, int(std::ceil(std::max(p.x, q.x))) + pad);
+      const int j0 = std::max(0, int(std::floor(std::min(p.y, q.y))) - pad);
+      const int j1 = std::min(ny - 1, int(std::ceil(std::max(p.y, q.y))) + pad);
+      for (int j = j0; j <= j1; ++j)
+        for (int i = i0; i <= i1; ++i) fn(p, q, i, j);
+    }
+}
+
 std::vector<uint32_t> build_mask(int nx, int ny, const std::vector<Polyline>& tears_grid) {
   const auto idx = [nx](int i, int j) { return size_t(j) * nx + i; };
   // Which edges and cells the tears cut, found near each tear segment only.
   std::vector<uint8_t> cut_x(size_t(nx) * ny, 0), cut_y(size_t(nx) * ny, 0), cut_cell(size_t(nx) * ny, 0);
-  for (const Polyline& t : tears_grid)
-    for (size_t s = 0; s + 1 < t.size(); ++s) {
-      const glm::dvec2 p = t[s], q = t[s + 1];
-      const int i0 = std::max(0, int(std::floor(std::min(p.x, q.x))) - 1);
-      const int i1 = std::min(nx - 1, int(std::ceil(std::max(p.x, q.x))) + 1);
-      const int j0 = std::max(0, int(std::floor(std::min(p.y, q.y))) - 1);
-      const int j1 = std::min(ny - 1, int(std::ceil(std::max(p.y, q.y))) + 1);
-      for (int j = j0; j <= j1; ++j)
-        for (int i = i0; i <= i1; ++i) {
-          const glm::dvec2 a(i, j);
-          if (i + 1 < nx && segment_cuts_edge(a, a + glm::dvec2(1, 0), p, q)) cut_x[idx(i, j)] = 1;
-          if (j + 1 < ny && segment_cuts_edge(a, a + glm::dvec2(0, 1), p, q)) cut_y[idx(i, j)] = 1;
-          if (i + 1 < nx && j + 1 < ny && segment_meets_cell(p, q, i, j)) cut_cell[idx(i, j)] = 1;
-        }
-    }
+  for_nodes_near_tears(tears_grid, nx, ny, 1, [&](glm::dvec2 p, glm::dvec2 q, int i, int j) {
+    const glm::dvec2 a(i, j);
+    if (i + 1 < nx && segment_cuts_edge(a, a + glm::dvec2(1, 0), p, q)) cut_x[idx(i, j)] = 1;
+    if (j + 1 < ny && segment_cuts_edge(a, a + glm::dvec2(0, 1), p, q)) cut_y[idx(i, j)] = 1;
+    if (i + 1 < nx && j + 1 < ny && segment_meets_cell(p, q, i, j)) cut_cell[idx(i, j)] = 1;
+  });
   std::vector<uint32_t> mask(size_t(nx) * ny, 0);
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
@@ -170,23 +177,16 @@ bool segments_meet(glm::dvec2 a, glm::dvec2 b, glm::dvec2 p, glm::dvec2 q) {
 // level of cnx × cny: those whose segment from the node to the coarse node crosses no tear.
 std::vector<uint32_t> build_taps(int nx, int ny, int cnx, int cny, const std::vector<Polyline>& tears_grid) {
   std::vector<uint32_t> taps(size_t(nx) * ny, kAllTaps);
-  for (const Polyline& t : tears_grid)
-    for (size_t s = 0; s + 1 < t.size(); ++s) {
-      const glm::dvec2 p = t[s], q = t[s + 1];
-      const int i0 = std::max(0, int(std::floor(std::min(p.x, q.x))) - 4);
-      const int i1 = std::min(nx - 1, int(std::ceil(std::max(p.x, q.x))) + 4);
-      const int j0 = std::max(0, int(std::floor(std::min(p.y, q.y))) - 4);
-      const int j1 = std::min(ny - 1, int(std::ceil(std::max(p.y, q.y))) + 4);
-      for (int j = j0; j <= j1; ++j)
-        for (int i = i0; i <= i1; ++i)
-          for (int b = 0; b < 4; ++b)
-            for (int a = 0; a < 4; ++a) {
-              const int I = i / 2 - 1 + a, J = j / 2 - 1 + b;
-              if (I < 0 || J < 0 || I >= cnx || J >= cny) continue;
-              if (segments_meet(glm::dvec2(i, j), glm::dvec2(2 * I, 2 * J), p, q))
-                taps[size_t(j) * nx + i] &= ~(1u << (4 * b + a));
-            }
-    }
+  // A tap reaches at most three nodes away (to 2·(i/2 + 2)), so nodes within 4 of a segment
+  // are all the ones whose taps it can cross.
+  for_nodes_near_tears(tears_grid, nx, ny, 4, [&](glm::dvec2 p, glm::dvec2 q, int i, int j) {
+    for (int b = 0; b < 4; ++b)
+      for (int a = 0; a < 4; ++a) {
+        const int I = i / 2 - 1 + a, J = j / 2 - 1 + b;
+        if (I < 0 || J < 0 || I >= cnx || J >= cny) continue;
+        if (segments_meet(glm::dvec2(i, j), glm::dvec2(2 * I, 2 * J), p, q)) taps[size_t(j) * nx + i] &= ~(1u << (4 * b + a));
+      }
+  });
   // A node cut off from every coarse node it could use keeps them all rather than none.
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
