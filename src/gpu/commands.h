@@ -35,6 +35,9 @@ class Commands {
             VkDeviceSize dst_offset = 0);
   void fill(Buffer& dst, uint32_t value);
 
+  // For commands this class does not wrap (image layouts and copies, gpu/image.cpp).
+  VkCommandBuffer handle() const { return cmd_; }
+
   // Ends the recording on first use, submits, waits.
   void submit_and_wait();
   int dispatches() const { return dispatches_; }

@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "gpu/buffer.h"
+#include "gpu/commands.h"
 #include "gpu/context.h"
 #include "gpu/vk_error.h"
 
@@ -87,15 +88,8 @@ void SampledImage::upload(const Context& ctx, const uint8_t* rgba, uint32_t rows
   Buffer& staging = *staging_;
   std::memcpy(staging.mapped(), rgba, bytes);
 
-  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-  ai.commandPool = ctx.command_pool();
-  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-  ai.commandBufferCount = 1;
-  VkCommandBuffer cmd;
-  VK_CHECK(vkAllocateCommandBuffers(device_, &ai, &cmd));
-  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-  bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-  VK_CHECK(vkBeginCommandBuffer(cmd, &bi));
+  Commands commands(ctx);
+  const VkCommandBuffer cmd = commands.handle();
 
   VkImageMemoryBarrier to_dst{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
   to_dst.srcAccessMask = sampled_layout_ ? VK_ACCESS_SHADER_READ_BIT : 0;
@@ -119,19 +113,7 @@ void SampledImage::upload(const Context& ctx, const uint8_t* rgba, uint32_t rows
   to_read.newLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
   vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 0, nullptr, 0,
                        nullptr, 1, &to_read);
-  VK_CHECK(vkEndCommandBuffer(cmd));
-
-  VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-  VkFence fence;
-  VK_CHECK(vkCreateFence(device_, &fi, nullptr, &fence));
-  VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-  si.commandBufferCount = 1;
-  si.pCommandBuffers = &cmd;
-  const VkResult r = vkQueueSubmit(ctx.queue(), 1, &si, fence);
-  if (r == VK_SUCCESS) vkWaitForFences(device_, 1, &fence, VK_TRUE, UINT64_MAX);
-  vkDestroyFence(device_, fence, nullptr);
-  vkFreeCommandBuffers(device_, ctx.command_pool(), 1, &cmd);
-  if (r != VK_SUCCESS) throw VkError(r, "vkQueueSubmit", __FILE__, __LINE__);
+  commands.submit_and_wait();
   sampled_layout_ = true;
 }
 

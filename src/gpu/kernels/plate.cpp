@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstring>
-#include <functional>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -171,7 +170,7 @@ SolveStats PlateSolver::solve(const PlateSystem& sys, std::vector<glm::vec2>& u,
   base.last_level = L - 1;
 
   // Records ops [first, first + count) of `all`.
-  const std::function<void(Commands&, size_t, size_t)> record_ops = [&](Commands& cmd, size_t first, size_t count) {
+  const auto record_ops = [&](Commands& cmd, size_t first, size_t count) {
     for (size_t k = first; k < first + count;) {
       const PlateOp& op = all[k];
       if (op.level >= first_coarse) {
