@@ -3,6 +3,8 @@
 // else (a driver failure, a bug) exit status 1.
 #include <CLI/CLI.hpp>
 
+#include <malloc.h>
+
 #include <iostream>
 
 #include "app/commands.h"
@@ -10,6 +12,12 @@
 #include "io/user_error.h"
 
 int main(int argc, char** argv) {
+  // Keep freed memory in the heap instead of handing big blocks back to the kernel: every solve
+  // and frame allocates the same large arrays again, and each fresh page is a page fault
+  // (measured at 1024², grid 129: packing one solve's arrays took 7.4 ms with glibc's default
+  // thresholds and 0.3 ms with these).
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   CLI::App app{"rotowarp: animate a still image with the expressions of a driving video, controlled by line drawings"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "rotowarp 0.1.0");
