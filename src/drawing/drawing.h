@@ -17,6 +17,9 @@ struct Curve {
   bool tear = false;
   // One point is a point feature, not a curve.
   std::vector<glm::dvec2> points;
+  // Indices of the points `rotowarp snap` found to be corners (thesis §3.2), ascending; empty
+  // when nobody looked. Tracking keeps them as anchors.
+  std::vector<int> corners;
 };
 
 struct Drawing {

@@ -136,6 +136,14 @@ void check_drawing(const Drawing& d, const std::string& path) {
       throw file_error(path,
                        place + ": a closed curve needs at least 3 points, it has " + std::to_string(c.points.size()));
     }
+    for (std::size_t j = 0; j < c.corners.size(); ++j) {
+      const int k = c.corners[j];
+      const std::string at = place + ".corners[" + std::to_string(j) + "]";
+      if (k < 0 || std::size_t(k) >= c.points.size())
+        throw file_error(path, at + ": " + std::to_string(k) + " is not a point index (the curve has " +
+                                   std::to_string(c.points.size()) + " points)");
+      if (j > 0 && k <= c.corners[j - 1]) throw file_error(path, at + ": corner indices must be ascending");
+    }
     for (std::size_t j = 0; j < c.points.size(); ++j) {
       for (int k = 0; k < 2; ++k) {
         const double v = c.points[j][k];
@@ -191,6 +199,23 @@ Curve read_curve(const json& jc, std::size_t index, std::size_t& total, const st
       p[k] = v.get<double>();
     }
     c.points.push_back(p);
+  }
+  const auto corners = jc.find("corners");
+  if (corners != jc.end()) {
+    if (!corners->is_array()) {
+      throw file_error(path, place + ".corners: not an array (it is " + describe(*corners) + ")");
+    }
+    if (corners->size() > c.points.size()) {
+      throw file_error(path, place + ".corners: more corners than points");
+    }
+    for (std::size_t j = 0; j < corners->size(); ++j) {
+      const json& v = (*corners)[j];
+      if (!v.is_number_integer()) {
+        throw file_error(path, place + ".corners[" + std::to_string(j) + "]: not an integer (it is " + describe(v) + ")");
+      }
+      const long long k = v.get<long long>();
+      c.corners.push_back(k < 0 || k > (1 << 30) ? -1 : int(k));
+    }
   }
   return c;
 }
@@ -273,6 +298,11 @@ void write_drawing(const std::string& path, const Drawing& d) {
     out << (i == 0 ? "\n" : ",\n") << "    {\"name\": " << quote_name(c.name)
         << ", \"closed\": " << (c.closed ? "true" : "false");
     if (c.tear) out << ", \"tear\": true";
+    if (!c.corners.empty()) {
+      out << ", \"corners\": [";
+      for (std::size_t j = 0; j < c.corners.size(); ++j) out << (j == 0 ? "" : ", ") << c.corners[j];
+      out << "]";
+    }
     out << ", \"points\": [";
     for (std::size_t j = 0; j < c.points.size(); ++j) {
       out << (j == 0 ? "[" : ", [") << format_number(c.points[j].x) << ", " << format_number(c.points[j].y) << "]";

@@ -1,13 +1,13 @@
 #include "warp/warp_job.h"
 
 #include <chrono>
-#include <filesystem>
 
 #include "drawing/drawing_io.h"
 #include "drawing/resample.h"
 #include "gpu/kernels/warp.h"
 #include "image/flo.h"
 #include "image/image_io.h"
+#include "io/output_path.h"
 #include "io/user_error.h"
 #include "solve/thin_plate.h"
 
@@ -17,20 +17,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
-
-std::string lower_extension(const std::string& path) {
-  std::string e = std::filesystem::path(path).extension().string();
-  for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return e;
-}
-
-void check_output_path(const std::string& path, const std::string& extension, const char* what) {
-  if (lower_extension(path) != extension)
-    throw file_error(path, std::string(what) + " must be a " + extension + " file");
-  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-  if (!parent.empty() && !std::filesystem::is_directory(parent))
-    throw file_error(path, "the folder " + parent.string() + " does not exist");
-}
 
 }  // namespace
 

@@ -1,0 +1,12 @@
+#pragma once
+// Checks on an output path made before any work, so that a run which would fail at the end
+// (wrong extension, missing folder) fails at once and writes nothing.
+#include <string>
+
+namespace rw {
+
+// Throws "path: <what> must be a <extension> file" or "path: the folder ... does not exist".
+// `extension` is lower case with its dot (".png"); the path's is compared case-insensitively.
+void check_output_path(const std::string& path, const std::string& extension, const char* what);
+
+}  // namespace rw
