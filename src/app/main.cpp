@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "rotowarp 0.1.0");
   rw::app::add_info_command(app);
   rw::app::add_warp_command(app);
+  rw::app::add_snap_command(app);
   rw::app::add_bench_command(app);
   try {
     app.parse(argc, argv);
