@@ -42,6 +42,8 @@ target_compile_options(rotowarp_core PRIVATE -Wall -Wextra -Wno-missing-field-in
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
 add_executable(rotowarp ${APP_SOURCES})
 target_link_libraries(rotowarp PRIVATE rotowarp_core CLI11::CLI11)
+# The benchmarks' default inputs.
+target_compile_definitions(rotowarp PRIVATE ROTOWARP_ASSETS_DIR="${CMAKE_SOURCE_DIR}/assets")
 target_compile_options(rotowarp PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
 
 if(ROTOWARP_OPENCV)

@@ -3,6 +3,7 @@
 // (190), antialiased by 4×4 supersampling so its edge sits where the formula says, with
 // optional Gaussian noise; and the distance from a point to the true edge.
 #include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
 
 #include <algorithm>
 #include <cmath>

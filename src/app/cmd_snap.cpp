@@ -18,7 +18,8 @@ void add_snap_command(CLI::App& app) {
   cmd->add_flag("--fixed-ends", s.fixed_ends, "Hold the end points of open curves where they are");
   cmd->add_option("--spacing", job.options.spacing, "Pixels between the points curves are resampled to")
       ->capture_default_str();
-  cmd->add_option("--sigma", job.options.sigma, "Gaussian smoothing of the image before Sobel (px)")->capture_default_str();
+  cmd->add_option("--sigma", job.options.sigma,
+                  "Gaussian smoothing of the image before Sobel, px (default: noise/5 within [1, 2], from the image)");
   cmd->add_option("--neighbourhood", s.neighbourhood, "Side of the square each point may move in per pass (odd)")
       ->capture_default_str();
   cmd->add_option("--max-iterations", s.max_iterations, "Passes at most per curve")->capture_default_str();
@@ -40,9 +41,10 @@ void add_snap_command(CLI::App& app) {
       unconverged += c.converged ? 0 : 1;
     }
     std::fprintf(stderr,
-                 "rotowarp snap: %dx%d, %zu curves, %zu points, at most %d passes, %zu corners; edges %.1f ms, "
-                 "snake %.1f ms -> %s\n",
-                 r.width, r.height, r.curves.size(), points, passes, corners, r.edge_ms, r.snake_ms, job.output.c_str());
+                 "rotowarp snap: %dx%d (noise %.1f, smoothing %.2f px), %zu curves, %zu points, at most %d passes, "
+                 "%zu corners; edges %.1f ms, snake %.1f ms -> %s\n",
+                 r.width, r.height, r.noise, r.sigma, r.curves.size(), points, passes, corners, r.edge_ms, r.snake_ms,
+                 job.output.c_str());
     for (const SnapCurveReport& c : r.curves)
       if (!c.converged)
         std::fprintf(stderr, "rotowarp snap: warning: %s still moved after %d passes (raise --max-iterations)\n",

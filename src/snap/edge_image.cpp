@@ -7,23 +7,38 @@ namespace rw {
 
 namespace {
 
-// One pass of the sampled Gaussian along x or y, replicating borders. Plain loops that the
-// compiler vectorises: at 512² the whole edge image takes about a millisecond on one core,
-// less than one upload and readback on lavapipe.
-void gaussian(const std::vector<float>& in, std::vector<float>& out, int w, int h, bool along_x,
-              const std::vector<float>& k) {
+// The sampled Gaussian along x, then along y, replicating borders: along x through a padded
+// copy of each row, along y as a weighted sum of whole rows, so that both inner loops run over
+// contiguous floats and vectorise (measured at 512², σ = 2, the whole edge image: 16.7 ms with
+// the border clamp in the inner loop, 2.0 ms like this; `rotowarp bench snap`).
+void gaussian_x(const std::vector<float>& in, std::vector<float>& out, int w, int h, const std::vector<float>& k) {
   const int r = int(k.size() / 2);
   out.resize(in.size());
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      float s = 0;
-      for (int t = -r; t <= r; ++t) {
-        const int xx = along_x ? std::clamp(x + t, 0, w - 1) : x;
-        const int yy = along_x ? y : std::clamp(y + t, 0, h - 1);
-        s += k[size_t(t + r)] * in[size_t(yy) * w + xx];
-      }
-      out[size_t(y) * w + x] = s;
+  std::vector<float> row(size_t(w + 2 * r));
+  for (int y = 0; y < h; ++y) {
+    const float* src = &in[size_t(y) * w];
+    for (int x = -r; x < w + r; ++x) row[size_t(x + r)] = src[std::clamp(x, 0, w - 1)];
+    float* dst = &out[size_t(y) * w];
+    for (int x = 0; x < w; ++x) dst[x] = 0.0f;
+    for (int t = 0; t <= 2 * r; ++t) {
+      const float kt = k[size_t(t)];
+      const float* s = &row[size_t(t)];
+      for (int x = 0; x < w; ++x) dst[x] += kt * s[x];
     }
+  }
+}
+
+void gaussian_y(const std::vector<float>& in, std::vector<float>& out, int w, int h, const std::vector<float>& k) {
+  const int r = int(k.size() / 2);
+  out.assign(in.size(), 0.0f);
+  for (int y = 0; y < h; ++y) {
+    float* dst = &out[size_t(y) * w];
+    for (int t = -r; t <= r; ++t) {
+      const float kt = k[size_t(t + r)];
+      const float* s = &in[size_t(std::clamp(y + t, 0, h - 1)) * w];
+      for (int x = 0; x < w; ++x) dst[x] += kt * s[x];
+    }
+  }
 }
 
 std::vector<float> gaussian_taps(double sigma) {
@@ -51,8 +66,8 @@ EdgeImage edge_image(const Image& image, double sigma) {
   }
   if (sigma > 0) {
     const std::vector<float> k = gaussian_taps(sigma);
-    gaussian(gray, tmp, w, h, true, k);
-    gaussian(tmp, smooth, w, h, false, k);
+    gaussian_x(gray, tmp, w, h, k);
+    gaussian_y(tmp, smooth, w, h, k);
   } else {
     smooth = gray;
   }
@@ -70,5 +85,29 @@ EdgeImage edge_image(const Image& image, double sigma) {
   }
   return e;
 }
+
+double estimate_noise(const Image& image) {
+  const int w = image.width, h = image.height;
+  if (w < 3 || h < 3) return 0.0;
+  std::vector<float> g(size_t(w) * h);
+  for (size_t k = 0; k < g.size(); ++k) {
+    const uint8_t* p = &image.rgba[k * 4];
+    g[k] = 0.299f * p[0] + 0.587f * p[1] + 0.114f * p[2];
+  }
+  double sum = 0;
+  for (int y = 1; y + 1 < h; ++y) {
+    const float* a = &g[size_t(y - 1) * w];
+    const float* b = &g[size_t(y) * w];
+    const float* c = &g[size_t(y + 1) * w];
+    double row = 0;
+    for (int x = 1; x + 1 < w; ++x)
+      row += std::abs((a[x - 1] - 2 * a[x] + a[x + 1]) - 2 * (b[x - 1] - 2 * b[x] + b[x + 1]) +
+                      (c[x - 1] - 2 * c[x] + c[x + 1]));
+    sum += row;
+  }
+  return std::sqrt(M_PI / 2) / (6.0 * double(w - 2) * double(h - 2)) * sum;
+}
+
+double smoothing_for_noise(double noise) { return std::clamp(noise / 5.0, 1.0, 2.0); }
 
 }  // namespace rw

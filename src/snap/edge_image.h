@@ -23,4 +23,19 @@ struct EdgeImage {
 // pixels, so the image's own border is no edge.
 EdgeImage edge_image(const Image& image, double sigma = 1.0);
 
+// The standard deviation of the image's noise in gray levels, by Immerkær's estimator ("Fast
+// noise variance estimation", CVIU 1996): the mean absolute response to the mask
+// [1 −2 1; −2 4 −2; 1 −2 1], which cancels smooth image structure, times √(π/2) / 6.
+// Measured: 0.2 on a clean synthetic disc, 10.2 on it with σ = 10 noise added, 2.4 on the
+// bundled astronaut photograph.
+double estimate_noise(const Image& image);
+
+// The smoothing the snake's edge image gets for an image of this noise: noise / 5 px, within
+// [1, 2]. Measured (tests/test_snake.cpp shapes started 3–5 px off, and the astronaut's eye and
+// mouth): with σ = 10 noise, smoothing by 1 or 1.5 px left points trapped on noise up to 8 px
+// from the edge and 2 px left none; on the photograph 2 px blurred its 8 px tall eye into one
+// blob the contour collapsed into (1.4 px from hand-placed edge points on average, the mouth
+// 6.4), and 1 px kept it (0.3 and 1.3).
+double smoothing_for_noise(double noise);
+
 }  // namespace rw

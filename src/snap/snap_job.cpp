@@ -19,6 +19,10 @@ double ms_since(Clock::time_point t) { return std::chrono::duration<double, std:
 
 }  // namespace
 
+double snap_sigma(const Image& image, const SnapOptions& o) {
+  return o.sigma >= 0 ? o.sigma : smoothing_for_noise(estimate_noise(image));
+}
+
 Drawing snap_drawing(const EdgeImage& edges, const Drawing& rough, const SnapOptions& o,
                      std::vector<SnapCurveReport>* reports) {
   Drawing out = rough;
@@ -64,7 +68,7 @@ SnapReport run_snap_job(const SnapJob& job) {
     throw UserError("--neighbourhood must be odd and in [3, 15]");
   if (s.max_iterations < 1) throw UserError("--max-iterations must be at least 1");
   if (!(job.options.spacing >= 1)) throw UserError("--spacing must be at least 1 px");
-  if (!(job.options.sigma >= 0 && job.options.sigma <= 10)) throw UserError("--sigma must be in [0, 10]");
+  if (!(job.options.sigma <= 10)) throw UserError("--sigma must be at most 10 px (or negative: from the noise)");
   if (job.overlay_scale < 1 || job.overlay_scale > 16) throw UserError("--overlay-scale must be in [1, 16]");
 
   SnapReport rep;
@@ -79,7 +83,9 @@ SnapReport run_snap_job(const SnapJob& job) {
   rep.load_ms = ms_since(t0);
 
   t0 = Clock::now();
-  const EdgeImage edges = edge_image(image, job.options.sigma);
+  rep.noise = estimate_noise(image);
+  rep.sigma = job.options.sigma >= 0 ? job.options.sigma : smoothing_for_noise(rep.noise);
+  const EdgeImage edges = edge_image(image, rep.sigma);
   rep.edge_ms = ms_since(t0);
   t0 = Clock::now();
   const Drawing snapped = snap_drawing(edges, rough, job.options, &rep.curves);

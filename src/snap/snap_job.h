@@ -16,12 +16,13 @@ struct SnapOptions {
   // neighbourhood moves a point one pixel per pass, and at 5 px the curvature estimate
   // |vᵢ₋₁ − 2vᵢ + vᵢ₊₁| of a 60 px circle (0.4 px) is still above the pixel rounding.
   double spacing = 5.0;
-  // Smoothing of the edge image (edge_image.h). Measured on the synthetic shapes of
-  // tests/test_snake.cpp started 4 px off their edge, with σ = 10 gray-level noise: σ = 1 left
-  // points trapped on noise up to 6.6 px away, σ = 1.5 up to 5.7 px (ellipse), σ = 2 none (all
-  // within 0.5 px after the sub-pixel step): the edge must reach the points where they start.
-  double sigma = 2.0;
+  // Smoothing of the edge image in px; below 0, chosen from the image's noise
+  // (smoothing_for_noise in edge_image.h).
+  double sigma = -1.0;
 };
+
+// The smoothing a snap of this image uses.
+double snap_sigma(const Image& image, const SnapOptions& options);
 
 struct SnapCurveReport {
   std::string name;
@@ -46,6 +47,7 @@ struct SnapJob {
 
 struct SnapReport {
   int width = 0, height = 0;
+  double noise = 0, sigma = 0;  // the image's estimated noise (gray levels), the smoothing used
   std::vector<SnapCurveReport> curves;
   double load_ms = 0, edge_ms = 0, snake_ms = 0, write_ms = 0;
 };
