@@ -281,3 +281,25 @@ TEST_CASE("check_same_canvas names both sizes", "[cpu]") {
                       "face.drawing.json: drawing is 512x256 but the image is 640x480");
   REQUIRE_THROWS_AS(rw::check_same_canvas(d, 512, 257, "x"), rw::UserError);
 }
+
+TEST_CASE("drawing corners round-trip and are checked", "[cpu]") {
+  TempDir dir;
+  rw::Drawing d;
+  d.width = d.height = 64;
+  d.curves.push_back({"square", true, false, {{10, 10}, {20, 10}, {20, 20}, {10, 20}}, {0, 2}});
+  d.curves.push_back({"line", false, false, {{1, 1}, {5, 5}}, {}});
+  rw::write_drawing(dir.file("c.json"), d);
+  const rw::Drawing back = rw::read_drawing(dir.file("c.json"));
+  CHECK(back.curves[0].corners == std::vector<int>{0, 2});
+  CHECK(back.curves[1].corners.empty());
+  int n = 0;
+  const auto reject = [&](const std::string& curves, const std::string& place) {
+    require_rejected(dir.write(std::to_string(n++) + ".json", with_curves(curves)), place);
+  };
+  const std::string pts = R"("points": [[1, 2], [3, 4], [5, 6]])";
+  reject(R"({"name": "a", "corners": 1, )" + pts + "}", R"(curves[0] ("a").corners: not an array)");
+  reject(R"({"name": "a", "corners": [1.5], )" + pts + "}", R"(curves[0] ("a").corners[0]: not an integer)");
+  reject(R"({"name": "a", "corners": [3], )" + pts + "}", R"(curves[0] ("a").corners[0]: 3 is not a point index)");
+  reject(R"({"name": "a", "corners": [2, 1], )" + pts + "}", R"(curves[0] ("a").corners[1]: corner indices must be ascending)");
+  reject(R"({"name": "a", "corners": [0, 1, 2, 2], )" + pts + "}", R"(curves[0] ("a").corners: more corners than points)");
+}

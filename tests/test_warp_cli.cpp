@@ -12,41 +12,15 @@
 #include "drawing/drawing_io.h"
 #include "image/flo.h"
 #include "image/image_io.h"
+#include "cli_sandbox.h"
 
 using namespace rw;
 namespace fs = std::filesystem;
+using test::Run;
+using test::Sandbox;
+using test::run_rotowarp;
 
 namespace {
-
-struct Sandbox {
-  fs::path dir;
-  Sandbox() {
-    dir = fs::temp_directory_path() / ("rotowarp_cli_" + std::to_string(::getpid()) + "_" +
-                                       std::to_string(reinterpret_cast<uintptr_t>(this)));
-    fs::create_directories(dir);
-  }
-  ~Sandbox() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-  std::string path(const std::string& name) const { return (dir / name).string(); }
-  void write(const std::string& name, const std::string& text) const { std::ofstream(path(name)) << text; }
-};
-
-struct Run {
-  int status;
-  std::string err;
-};
-
-Run run_rotowarp(const Sandbox& box, const std::string& args) {
-  const std::string err = box.path("stderr.txt");
-  const std::string cmd = std::string(ROTOWARP_BINARY) + " " + args + " 2> " + err + " > /dev/null";
-  const int raw = std::system(cmd.c_str());
-  std::ifstream in(err);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ss.str()};
-}
 
 Drawing face(double dy) {
   Drawing d;
@@ -78,14 +52,8 @@ std::string warp_args(const Sandbox& box, const std::string& image, const std::s
          box.path(out);
 }
 
-// One line, naming `file`, exit status 2, and no output.
 void check_refused(const Sandbox& box, const Run& r, const std::string& file, const std::string& what) {
-  INFO(r.err);
-  CHECK(r.status == 2);
-  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
-  CHECK(r.err.find(file) != std::string::npos);
-  CHECK(r.err.find(what) != std::string::npos);
-  CHECK_FALSE(fs::exists(box.path("out.png")));
+  test::check_refused(box, r, file, what, {"out.png"});
 }
 
 }  // namespace
@@ -160,7 +128,7 @@ TEST_CASE("warp command: bad input is refused with one line and no output", "[gp
 
 TEST_CASE("commands: --help works for each", "[cpu][cli]") {
   Sandbox box;
-  for (const char* sub : {"", "info", "warp", "bench"}) {
+  for (const char* sub : {"", "info", "warp", "snap", "bench", "bench snap"}) {
     INFO(sub);
     const Run r = run_rotowarp(box, std::string(sub) + " --help");
     CHECK(r.status == 0);

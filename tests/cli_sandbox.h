@@ -1,0 +1,61 @@
+#pragma once
+// Running the rotowarp binary as a user would, in a folder of its own, for the command tests.
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+#include <string>
+
+namespace rw::test {
+
+namespace fs = std::filesystem;
+
+struct Sandbox {
+  fs::path dir;
+  Sandbox() {
+    dir = fs::temp_directory_path() / ("rotowarp_cli_" + std::to_string(::getpid()) + "_" +
+                                       std::to_string(reinterpret_cast<uintptr_t>(this)));
+    fs::create_directories(dir);
+  }
+  ~Sandbox() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+  std::string path(const std::string& name) const { return (dir / name).string(); }
+  void write(const std::string& name, const std::string& text) const { std::ofstream(path(name)) << text; }
+};
+
+struct Run {
+  int status;
+  std::string err;
+};
+
+inline Run run_rotowarp(const Sandbox& box, const std::string& args) {
+  const std::string err = box.path("stderr.txt");
+  const std::string cmd = std::string(ROTOWARP_BINARY) + " " + args + " 2> " + err + " > /dev/null";
+  const int raw = std::system(cmd.c_str());
+  std::ifstream in(err);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ss.str()};
+}
+
+// One line, naming `file` and saying `what`, exit status 2, and none of `outputs` written.
+inline void check_refused(const Sandbox& box, const Run& r, const std::string& file, const std::string& what,
+                          std::initializer_list<const char*> outputs) {
+  INFO(r.err);
+  CHECK(r.status == 2);
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  CHECK(r.err.find(file) != std::string::npos);
+  CHECK(r.err.find(what) != std::string::npos);
+  for (const char* out : outputs) CHECK_FALSE(fs::exists(box.path(out)));
+}
+
+}  // namespace rw::test
