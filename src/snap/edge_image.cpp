@@ -41,6 +41,8 @@ void gaussian_y(const std::vector<float>& in, std::vector<float>& out, int w, in
   }
 }
 
+}  // namespace
+
 std::vector<float> gaussian_taps(double sigma) {
   const int r = std::max(1, int(std::ceil(3 * sigma)));
   std::vector<float> k(size_t(2 * r + 1));
@@ -50,7 +52,6 @@ std::vector<float> gaussian_taps(double sigma) {
   return k;
 }
 
-}  // namespace
 
 EdgeImage edge_image(const Image& image, double sigma) {
   const int w = image.width, h = image.height;

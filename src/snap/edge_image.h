@@ -23,6 +23,10 @@ struct EdgeImage {
 // pixels, so the image's own border is no edge.
 EdgeImage edge_image(const Image& image, double sigma = 1.0);
 
+// The smoothing's taps: the Gaussian of standard deviation sigma sampled at −r..r,
+// r = max(1, ⌈3σ⌉), normalised to sum 1.
+std::vector<float> gaussian_taps(double sigma);
+
 // The standard deviation of the image's noise in gray levels, by Immerkær's estimator ("Fast
 // noise variance estimation", CVIU 1996): the mean absolute response to the mask
 // [1 −2 1; −2 4 −2; 1 −2 1], which cancels smooth image structure, times √(π/2) / 6.
