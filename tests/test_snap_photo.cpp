@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include "drawing/drawing_io.h"
+#include "drawing/resample.h"
 #include "image/image_io.h"
 #include "snake_fixtures.h"
 #include "snap/edge_image.h"
@@ -42,4 +43,28 @@ TEST_CASE("snap: a rough eye and mouth on the astronaut land on their edges", "[
     CHECK(after <= 1.5);
     CHECK(after < 0.75 * before);
   }
+}
+
+TEST_CASE("snap: a contour that comes back to an earlier state stops there", "[cpu][snap]") {
+  // The head outline on hair: from pass 13 on, three of its 96 points moved every pass, back
+  // and forth, so the moved-points rule alone would run it to the cap.
+  const Image image = load_image(ROTOWARP_ASSETS "/astronaut.png");
+  const Drawing d = read_drawing(ROTOWARP_ASSETS "/astronaut.drawing.json");
+  const SnapOptions opt;
+  const EdgeImage edges = edge_image(image, snap_sigma(image, opt));
+  const Curve& head = *d.find("head");
+  const int count = point_count_for_length(curve_length(head.points, true), true, opt.spacing);
+  const SnakeResult r = snap_curve(edges, resample_by_arc_length(head.points, true, count), true, opt.snake);
+  INFO(r.iterations << " passes");
+  CHECK(r.cycled);
+  CHECK(r.converged);
+  CHECK(r.iterations < 50);
+  CHECK(r.moved.back() >= opt.snake.min_moved);
+  // Started again from where it stopped, it is back in its cycle within 8 passes.
+  SnakeOptions pixels = opt.snake;
+  pixels.subpixel = false;
+  const SnakeResult once = snap_curve(edges, resample_by_arc_length(head.points, true, count), true, pixels);
+  const SnakeResult twice = snap_curve(edges, once.points, true, pixels);
+  CHECK(twice.converged);
+  CHECK(twice.iterations <= 9);
 }

@@ -166,6 +166,8 @@ SnakeResult snap_curve(const EdgeImage& edges, const std::vector<glm::dvec2>& po
   };
 
   SnakeResult res;
+  constexpr size_t kHistory = 8;
+  std::vector<std::vector<glm::ivec2>> history;
   while (res.iterations < o.max_iterations && movable > 0) {
     const double dbar = mean_spacing(v, closed);
     int moved = 0;
@@ -190,6 +192,12 @@ SnakeResult snap_curve(const EdgeImage& edges, const std::vector<glm::dvec2>& po
       res.converged = true;
       break;
     }
+    if (std::find(history.begin(), history.end(), v) != history.end()) {
+      res.converged = res.cycled = true;
+      break;
+    }
+    if (history.size() == kHistory) history.erase(history.begin());
+    history.push_back(v);
   }
   if (movable == 0) {
     find_corners();

@@ -22,6 +22,9 @@
 // - β is worked out afresh after every pass from the contour as it now is; a corner that the
 //   points slid past does not stay flagged.
 // - A curve with fewer movable points than the stopping threshold stops when none moved.
+// - A pass that brings the contour back to where it was within the last 8 passes also stops it:
+//   the passes are deterministic, so it would cycle for ever (measured: the astronaut's head
+//   outline, 96 points on hair, moved exactly 3 points a pass from pass 13 to the cap of 300).
 #include <cstddef>
 #include <vector>
 
@@ -50,7 +53,8 @@ struct SnakeResult {
   std::vector<int> corners;  // indices of the points flagged as corners after the last pass
   int iterations = 0;        // passes run
   std::vector<int> moved;    // points moved in each pass
-  bool converged = false;    // stopped by the moved-points threshold, not the cap
+  bool converged = false;    // stopped by the moved-points threshold or a cycle, not the cap
+  bool cycled = false;       // ... by a cycle: the last pass repeated an earlier contour
 };
 
 // Snaps one curve. `held` lists points that never move (besides the ends with fixed_ends).
