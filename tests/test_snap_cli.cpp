@@ -73,11 +73,7 @@ TEST_CASE("snap command: --fixed-ends holds the ends of open curves; runs repeat
   const Drawing rough = read_drawing(box.path("rough.drawing.json")), a = read_drawing(box.path("a.drawing.json"));
   CHECK(a.curves[1].points.front() == rough.curves[1].points.front());
   CHECK(a.curves[1].points.back() == rough.curves[1].points.back());
-  const auto bytes = [&](const std::string& name) {
-    std::ifstream in(box.path(name), std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-  };
-  CHECK(bytes("a.drawing.json") == bytes("b.drawing.json"));
+  CHECK(box.bytes("a.drawing.json") == box.bytes("b.drawing.json"));
 }
 
 TEST_CASE("snap command: bad input is refused with one line and no output", "[cpu][cli][snap]") {

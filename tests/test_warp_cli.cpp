@@ -82,11 +82,7 @@ TEST_CASE("warp command: the same inputs give the same bytes", "[gpu][cli]") {
   make_inputs(box);
   REQUIRE(run_rotowarp(box, warp_args(box, "face.png", "a.drawing.json", "b.drawing.json", "one.png")).status == 0);
   REQUIRE(run_rotowarp(box, warp_args(box, "face.png", "a.drawing.json", "b.drawing.json", "two.png")).status == 0);
-  const auto bytes = [&](const std::string& name) {
-    std::ifstream in(box.path(name), std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-  };
-  CHECK(bytes("one.png") == bytes("two.png"));
+  CHECK(box.bytes("one.png") == box.bytes("two.png"));
 }
 
 TEST_CASE("warp command: bad input is refused with one line and no output", "[gpu][cli]") {

@@ -7,6 +7,7 @@
 #include <random>
 #include <thread>
 
+#include "app/bench_timing.h"
 #include "app/commands.h"
 #include "gpu/context.h"
 #include "gpu/kernels/plate.h"
@@ -24,22 +25,6 @@
 namespace rw::app {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
-
-template <class F>
-double median_ms(int repeat, F&& f) {
-  std::vector<double> t;
-  for (int k = 0; k < repeat; ++k) {
-    const auto t0 = Clock::now();
-    f();
-    t.push_back(ms_since(t0));
-  }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
-}
 
 // 300 points over the central 80 %, displaced by a smooth random field of up to 20 px.
 std::vector<PlateConstraint> bench_constraints(int size, int n, uint32_t seed) {

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "app/bench_timing.h"
 #include "app/commands.h"
 #include "drawing/drawing_io.h"
 #include "drawing/resample.h"
@@ -15,23 +16,6 @@
 
 namespace rw::app {
 
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-template <class F>
-double median_ms(int repeat, F&& f) {
-  std::vector<double> t;
-  for (int k = 0; k < repeat; ++k) {
-    const auto t0 = Clock::now();
-    f();
-    t.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-  }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
-}
-
-}  // namespace
 
 void add_bench_snap_command(CLI::App& bench) {
   auto* cmd = bench.add_subcommand("snap", "Benchmark the edge image and the snake (one core)");
