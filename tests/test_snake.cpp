@@ -126,6 +126,25 @@ TEST_CASE("snake: a nearly uniform neighbourhood measures its edge term from max
   for (const CandidateEnergy& k : c) CHECK(k.cont + k.curv == 0.0);
 }
 
+TEST_CASE("snake: the end of an open curve is scored against its one neighbour, without curvature", "[cpu][snap]") {
+  const EdgeImage e = ramp_edges(9, 9);
+  const std::vector<glm::ivec2> v = {{2, 4}, {5, 4}, {7, 6}};
+  const std::vector<CandidateEnergy> c = snake_candidates(e, v, false, 0, 3.0, 1.0, SnakeOptions{});
+  // E_cont = |3 − |c − (5, 4)||: 0 at (2, 4) itself, largest at (1, 3) and (1, 5): √17 − 3.
+  double largest = 0;
+  for (const CandidateEnergy& k : c) largest = std::max(largest, std::abs(3.0 - glm::length(glm::dvec2(k.pos - v[1]))));
+  CHECK(largest == Approx(std::sqrt(17.0) - 3));
+  for (const CandidateEnergy& k : c) {
+    CHECK(k.curv == 0.0);
+    CHECK(k.cont == Approx(std::abs(3.0 - glm::length(glm::dvec2(k.pos - v[1]))) / largest));
+  }
+  // The closed curve through the same points scores curvature at its first point.
+  const std::vector<CandidateEnergy> closed = snake_candidates(e, v, true, 0, 3.0, 1.0, SnakeOptions{});
+  double curv = 0;
+  for (const CandidateEnergy& k : closed) curv = std::max(curv, k.curv);
+  CHECK(curv == 1.0);
+}
+
 TEST_CASE("snake: candidates outside the image are not scored", "[cpu][snap]") {
   const EdgeImage e = ramp_edges(6, 6);
   const std::vector<glm::ivec2> v = {{0, 0}, {2, 0}, {4, 1}};
