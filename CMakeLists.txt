@@ -18,6 +18,9 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+# Video decoding (src/video); Debian ships FFmpeg with pkg-config files, not CMake configs.
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 
@@ -37,6 +40,8 @@ target_include_directories(rotowarp_core PUBLIC
 target_include_directories(rotowarp_core SYSTEM PUBLIC ${STB_INCLUDE_DIR})
 target_link_libraries(rotowarp_core PUBLIC
   Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json Eigen3::Eigen Threads::Threads)
+# Private: no public header exposes FFmpeg (video/frame_source.h is a pimpl).
+target_link_libraries(rotowarp_core PRIVATE PkgConfig::FFMPEG)
 target_compile_options(rotowarp_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
 
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
@@ -61,7 +66,8 @@ if(ROTOWARP_TESTS)
   include(Catch)
   file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
   add_executable(rotowarp_tests ${TEST_SOURCES})
-  target_link_libraries(rotowarp_tests PRIVATE rotowarp_core Catch2::Catch2)
+  # FFmpeg directly too: the video tests encode their input clips with it.
+  target_link_libraries(rotowarp_tests PRIVATE rotowarp_core Catch2::Catch2 PkgConfig::FFMPEG)
   target_compile_definitions(rotowarp_tests PRIVATE
     ROTOWARP_ASSETS="${CMAKE_SOURCE_DIR}/assets"
     ROTOWARP_BINARY="$<TARGET_FILE:rotowarp>")

@@ -9,6 +9,7 @@ packages=(
   glslang-tools spirv-tools
   libglm-dev libstb-dev nlohmann-json3-dev libcli11-dev catch2 libeigen3-dev
   libopencv-dev
+  libavformat-dev libavcodec-dev libswscale-dev libavutil-dev
 )
 
 sudo=""
