@@ -1,0 +1,97 @@
+#include "track/block_match.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace rw {
+
+namespace {
+
+glm::ivec2 centre(glm::dvec2 p) { return glm::ivec2(int(std::lround(p.x)), int(std::lround(p.y))); }
+
+// Mean and Σ(x − mean)² of the block centred at c, read with edge repetition; two passes so
+// that a low-contrast block keeps its variance (one-pass sums of squares of 0–255 values lose
+// it in the rounding).
+void block_stats(const GrayFrame& f, glm::ivec2 c, int r, double& mean, double& ss) {
+  double s = 0;
+  for (int y = -r; y <= r; ++y)
+    for (int x = -r; x <= r; ++x) s += f.clamped(c.x + x, c.y + y);
+  const double n = double((2 * r + 1) * (2 * r + 1));
+  mean = s / n;
+  ss = 0;
+  for (int y = -r; y <= r; ++y)
+    for (int x = -r; x <= r; ++x) {
+      const double d = f.clamped(c.x + x, c.y + y) - mean;
+      ss += d * d;
+    }
+}
+
+void check(const BlockMatchOptions& o) {
+  if (o.block < 1 || o.block % 2 == 0) throw std::invalid_argument("block matching: the block side must be odd");
+  if (o.search < 1 || o.search % 2 == 0) throw std::invalid_argument("block matching: the search side must be odd");
+}
+
+}  // namespace
+
+double parabola_peak(double l, double c, double r) {
+  const double den = l - 2 * c + r;
+  if (!(den < 0)) return 0.0;  // not a maximum
+  return std::clamp(0.5 * (l - r) / den, -0.5, 0.5);
+}
+
+std::vector<double> correlation_window(const GrayFrame& prev, const GrayFrame& next, glm::dvec2 point,
+                                       const BlockMatchOptions& o) {
+  check(o);
+  const int r = o.block / 2, s = o.search / 2;
+  const glm::ivec2 c = centre(point);
+  double tmean, tss;
+  block_stats(prev, c, r, tmean, tss);
+  const double flat = o.min_std * o.min_std * double(o.block) * o.block;
+  std::vector<double> out;
+  out.reserve(size_t(o.search) * size_t(o.search));
+  for (int dy = -s; dy <= s; ++dy)
+    for (int dx = -s; dx <= s; ++dx) {
+      const glm::ivec2 d = c + glm::ivec2(dx, dy);
+      double hmean, hss;
+      block_stats(next, d, r, hmean, hss);
+      double cross = 0;
+      for (int y = -r; y <= r; ++y)
+        for (int x = -r; x <= r; ++x)
+          cross += (prev.clamped(c.x + x, c.y + y) - tmean) * (next.clamped(d.x + x, d.y + y) - hmean);
+      out.push_back(tss >= flat && hss >= flat ? cross / std::sqrt(tss * hss) : 0.0);
+    }
+  return out;
+}
+
+std::vector<BlockMatch> block_match_ref(const GrayFrame& prev, const GrayFrame& next,
+                                        const std::vector<glm::dvec2>& points, const BlockMatchOptions& o) {
+  check(o);
+  const int r = o.block / 2, s = o.search / 2, side = o.search;
+  const double n = double(o.block) * o.block;
+  std::vector<BlockMatch> out;
+  out.reserve(points.size());
+  for (const glm::dvec2& p : points) {
+    BlockMatch m;
+    double tmean, tss;
+    block_stats(prev, centre(p), r, tmean, tss);
+    const double flat = o.min_std * o.min_std * n;
+    m.trackable = tss >= flat;
+    if (m.trackable) {
+      const std::vector<double> c = correlation_window(prev, next, p, o);
+      int best = 0;
+      for (int k = 1; k < int(c.size()); ++k)
+        if (c[size_t(k)] > c[size_t(best)]) best = k;  // ties: the first in scan order
+      const int bx = best % side, by = best / side;
+      m.peak = glm::ivec2(bx - s, by - s);
+      m.confidence = c[size_t(best)];
+      m.offset = glm::dvec2(m.peak);
+      if (bx > 0 && bx + 1 < side) m.offset.x += parabola_peak(c[size_t(best - 1)], c[size_t(best)], c[size_t(best + 1)]);
+      if (by > 0 && by + 1 < side)
+        m.offset.y += parabola_peak(c[size_t(best - side)], c[size_t(best)], c[size_t(best + side)]);
+    }
+    out.push_back(m);
+  }
+  return out;
+}
+
+}  // namespace rw

@@ -1,0 +1,49 @@
+#pragma once
+// Block matching (thesis §4.1.1, after Litwinowicz et al.): each point's block in frame k−1
+// is found again in frame k by the variance-normalised correlation of the thesis' equation 4,
+//   C(δ) = Σ (f − f̄)(h_δ − h̄_δ) / √(Σ (f − f̄)² · Σ (h_δ − h̄_δ)²),
+// the same measure as OpenCV's TM_CCOEFF_NORMED, over every whole-pixel offset δ of the search
+// window; the best offset is refined to sub-pixel by a parabola through it and its two
+// neighbours along x and along y.
+//
+// Choices the thesis leaves open:
+// - Blocks are centred on the pixel nearest the point, and pixels beyond the frame repeat its
+//   edge pixels, so a point at the border is still matched.
+// - A block whose standard deviation is under min_std gray levels has no pattern to find: it
+//   is reported untrackable (the tracker then leaves the point to the flow) instead of matched
+//   at random. A candidate block that flat scores 0.
+// - The peak's value is its confidence; a peak on the window's edge gets no sub-pixel step
+//   (the motion may go on beyond the window).
+#include <vector>
+
+#include <glm/vec2.hpp>
+
+#include "track/gray_frame.h"
+
+namespace rw {
+
+struct BlockMatchOptions {
+  int block = 13;         // block side in px, odd
+  int search = 9;         // search window side in px, odd: offsets up to ±search/2
+  double min_std = 2.0;   // gray levels
+};
+
+struct BlockMatch {
+  glm::ivec2 peak{0};         // best whole-pixel offset
+  glm::dvec2 offset{0.0};     // with the sub-pixel step
+  double confidence = 0;      // C at the peak, in [−1, 1]
+  bool trackable = false;
+};
+
+// Matches for every point, on the CPU: the reference the device kernel is held to.
+std::vector<BlockMatch> block_match_ref(const GrayFrame& prev, const GrayFrame& next,
+                                        const std::vector<glm::dvec2>& points, const BlockMatchOptions& options);
+
+// C(δ) for one point over its whole window, row by row (δy outer), as block_match_ref scores it.
+std::vector<double> correlation_window(const GrayFrame& prev, const GrayFrame& next, glm::dvec2 point,
+                                       const BlockMatchOptions& options);
+
+// The sub-pixel offset of a parabola's vertex through (−1, l), (0, c), (1, r), within ±0.5.
+double parabola_peak(double l, double c, double r);
+
+}  // namespace rw
