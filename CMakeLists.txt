@@ -66,8 +66,11 @@ if(ROTOWARP_TESTS)
   include(Catch)
   file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
   add_executable(rotowarp_tests ${TEST_SOURCES})
-  # FFmpeg directly too: the video tests encode their input clips with it.
-  target_link_libraries(rotowarp_tests PRIVATE rotowarp_core Catch2::Catch2 PkgConfig::FFMPEG)
+  # FFmpeg directly too: the video tests encode their input clips with it. OpenCV is the outside
+  # truth some tests compare with (cv::matchTemplate); required here so that they never skip.
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+  target_include_directories(rotowarp_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(rotowarp_tests PRIVATE rotowarp_core Catch2::Catch2 PkgConfig::FFMPEG ${OpenCV_LIBS})
   target_compile_definitions(rotowarp_tests PRIVATE
     ROTOWARP_ASSETS="${CMAKE_SOURCE_DIR}/assets"
     ROTOWARP_BINARY="$<TARGET_FILE:rotowarp>")

@@ -1,4 +1,5 @@
-// Block matching's CPU reference (track/block_match.h) against motions known exactly.
+// Block matching's CPU reference (track/block_match.h) against motions known exactly, and
+// against OpenCV's implementation of the same measure.
 #include <catch2/catch.hpp>
 
 #include <glm/geometric.hpp>
@@ -6,6 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "track/block_match.h"
 
@@ -120,4 +124,41 @@ TEST_CASE("block matching: sizes are configurable; blocks at the frame border re
   CHECK_THROWS_AS(block_match_ref(a, b, {{25, 25}}, o), std::invalid_argument);
   CHECK(parabola_peak(0.5, 1.0, 0.5) == 0.0);
   CHECK(parabola_peak(0.0, 1.0, 0.5) == Approx(1.0 / 6));
+}
+
+TEST_CASE("block matching: the same best offset as OpenCV's TM_CCOEFF_NORMED", "[cpu][track]") {
+  // cv::matchTemplate on the point's window (block + search − 1 pixels a side) against its
+  // block, for points whose windows lie inside the frame (OpenCV does not repeat edges).
+  const BlockMatchOptions o;
+  const int r = o.block / 2, s = o.search / 2;
+  int same = 0, total = 0;
+  double worst = 0;
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> shift(-4.4, 4.4);
+  for (uint32_t seed = 1; seed <= 10; ++seed) {
+    const glm::dvec2 motion(shift(rng), shift(rng));
+    const GrayFrame a = texture(96, 80, 0, 0, seed), b = texture(96, 80, motion.x, motion.y, seed);
+    cv::Mat ma(a.height, a.width, CV_32F, const_cast<float*>(a.v.data()));
+    cv::Mat mb(b.height, b.width, CV_32F, const_cast<float*>(b.v.data()));
+    std::vector<glm::dvec2> pts;
+    for (int k = 0; k < 30; ++k)
+      pts.push_back({std::uniform_real_distribution<double>(r + s + 1, a.width - r - s - 2)(rng),
+                     std::uniform_real_distribution<double>(r + s + 1, a.height - r - s - 2)(rng)});
+    const std::vector<BlockMatch> m = block_match_ref(a, b, pts, o);
+    for (size_t k = 0; k < pts.size(); ++k) {
+      const int cx = int(std::lround(pts[k].x)), cy = int(std::lround(pts[k].y));
+      cv::Mat result;
+      cv::matchTemplate(mb(cv::Rect(cx - r - s, cy - r - s, o.block + o.search - 1, o.block + o.search - 1)),
+                        ma(cv::Rect(cx - r, cy - r, o.block, o.block)), result, cv::TM_CCOEFF_NORMED);
+      cv::Point best;
+      double peak;
+      cv::minMaxLoc(result, nullptr, &peak, nullptr, &best);
+      ++total;
+      if (glm::ivec2(best.x - s, best.y - s) == m[k].peak) ++same;
+      worst = std::max(worst, std::abs(peak - m[k].confidence));
+    }
+  }
+  INFO(same << " of " << total << " points agree; peak values differ by at most " << worst);
+  CHECK(same >= 0.99 * total);
+  CHECK(worst < 1e-4);
 }
