@@ -9,8 +9,8 @@
 #include "app/commands.h"
 #include "drawing/drawing_io.h"
 #include "drawing/resample.h"
-#include "gpu/buffer.h"
 #include "gpu/context.h"
+#include "gpu/kernels/edge.h"
 #include "image/image_io.h"
 #include "snap/snap_job.h"
 
@@ -39,17 +39,18 @@ void add_bench_snap_command(CLI::App& bench) {
     std::printf("  noise estimate (Immerkaer), smoothing %.2f px:           %8.3f ms\n", sigma, noise_ms);
     std::printf("  edge image (gray, Gaussian, Sobel):                        %8.3f ms\n", edge_ms);
     {
-      // What the edge image would cost on the device before any kernel runs: the image up and
-      // the magnitudes back.
       gpu::Context ctx;
-      gpu::Buffer up(ctx, image.rgba.size(), gpu::BufferRole::DeviceLocal), down(ctx, edges.mag.size());
-      std::vector<uint8_t> back(edges.mag.size());
-      const double trip_ms = median_ms(repeat, [&] {
-        up.upload(ctx, image.rgba.data(), image.rgba.size());
-        down.download(ctx, back.data(), back.size());
-      });
-      std::printf("  for comparison, the image to %s and its magnitudes back: %8.3f ms\n", ctx.device_name().c_str(),
-                  trip_ms);
+      const auto t0 = BenchClock::now();
+      gpu::EdgeKernel kernel(ctx);
+      EdgeImage on_device;
+      kernel.run(image, sigma, on_device);  // compiles the pipeline for this radius
+      const double first_ms = ms_since(t0);
+      const double device_ms = median_ms(repeat, [&] { kernel.run(image, sigma, on_device); });
+      std::printf("  the same on %s: %.3f ms (the first call, compiling its pipeline: %.0f ms)\n",
+                  ctx.device_name().c_str(), device_ms, first_ms);
+      size_t differ = 0;
+      for (size_t k = 0; k < edges.mag.size(); ++k) differ += edges.mag[k] != on_device.mag[k];
+      std::printf("  pixels where the two differ: %zu of %zu\n", differ, edges.mag.size());
     }
     // The longest curve, resampled to 40 points.
     const Curve* longest = &rough.curves.front();

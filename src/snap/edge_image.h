@@ -15,12 +15,17 @@ struct EdgeImage {
   uint8_t at(int x, int y) const { return mag[size_t(y) * size_t(width) + size_t(x)]; }
 };
 
-// Gray (Rec. 601 luma of RGB; alpha ignored), smoothed by the 5-tap binomial [1 4 6 4 1]/16
-// along x and y (σ = 1 px: light enough to keep a step edge's peak on the pixels beside it,
-// and it cuts the gradient noise of σ = 10 gray-level noise about fivefold), then Sobel.
-// The magnitude is |Sobel| / 4, i.e. I(x+1) − I(x−1) on a ramp: a full-contrast step between
-// two pixels would read 255; it is rounded and clamped to 255. Borders replicate the edge
-// pixels, so the image's own border is no edge.
+// Gray (Rec. 601 luma of RGB; alpha ignored), smoothed along x and y by the sampled Gaussian
+// of gaussian_taps(sigma) (none for sigma 0), then Sobel with its [1 2 1] weights. The
+// magnitude is |Sobel| (8 times the slope of a ramp in gray levels per pixel, the 8-bit scale
+// of OpenCV's Sobel), rounded and clamped to 255. Borders replicate the edge pixels, so the
+// image's own border is no edge.
+//
+// Where it runs: here for `rotowarp snap`, one image: 1.8 ms at 512² on one core against
+// 1.1–1.5 ms for gpu::EdgeKernel on lavapipe (kernels/edge.h), whose device start-up and
+// pipeline compilation (60–200 ms per smoothing radius) a single image never earns back. The
+// tracker, which needs an edge image every frame, uses the kernel. `rotowarp bench snap`
+// prints both.
 EdgeImage edge_image(const Image& image, double sigma = 1.0);
 
 // The smoothing's taps: the Gaussian of standard deviation sigma sampled at −r..r,
