@@ -1,0 +1,143 @@
+#include "track/tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <glm/geometric.hpp>
+
+#include "snap/edge_image.h"
+
+namespace rw {
+
+namespace {
+
+// The rectangle around every point, for the flow.
+Region region_of(const std::vector<Curve>& curves, int w, int h, int margin) {
+  double x0 = w, y0 = h, x1 = 0, y1 = 0;
+  for (const Curve& c : curves)
+    for (const glm::dvec2& p : c.points) {
+      x0 = std::min(x0, p.x);
+      y0 = std::min(y0, p.y);
+      x1 = std::max(x1, p.x);
+      y1 = std::max(y1, p.y);
+    }
+  Region r;
+  r.x0 = std::clamp(int(std::floor(x0)) - margin, 0, w);
+  r.y0 = std::clamp(int(std::floor(y0)) - margin, 0, h);
+  r.x1 = std::clamp(int(std::ceil(x1)) + margin + 1, r.x0, w);
+  r.y1 = std::clamp(int(std::ceil(y1)) + margin + 1, r.y0, h);
+  return r;
+}
+
+// Frame b with its brightness and contrast inside r matched to a's (mean and standard deviation).
+// Horn–Schunck assumes brightness constancy, and a global change breaks it everywhere at once:
+// measured on the synthetic sequence of tests/test_tracker.cpp, a ±8 % gain swing made the flow
+// carry points up to 18 px off (on the head outline, where bright background meets hair) and
+// back as the gain swung back; matched first, the flow follows the motion alone.
+GrayFrame match_brightness(const GrayFrame& a, const GrayFrame& b, const Region& r) {
+  double sa = 0, sb = 0, qa = 0, qb = 0, n = 0;
+  for (int y = r.y0; y < r.y1; ++y)
+    for (int x = r.x0; x < r.x1; ++x) {
+      const double va = a.at(x, y), vb = b.at(x, y);
+      sa += va;
+      sb += vb;
+      qa += va * va;
+      qb += vb * vb;
+      ++n;
+    }
+  if (n < 2) return b;
+  const double ma = sa / n, mb = sb / n;
+  const double da = std::sqrt(std::max(0.0, qa / n - ma * ma)), db = std::sqrt(std::max(0.0, qb / n - mb * mb));
+  const double gain = db > 1e-6 ? da / db : 1.0;
+  GrayFrame out = b;
+  for (float& v : out.v) v = float(ma + gain * (v - mb));
+  return out;
+}
+
+}  // namespace
+
+std::vector<int> Tracker::anchors(const Curve& c) {
+  const int n = int(c.points.size());
+  if (n == 0) return {};
+  if (!c.closed) return n == 1 ? std::vector<int>{0} : std::vector<int>{0, n - 1};
+  return c.corners;
+}
+
+Tracker::Tracker(const Drawing& frame0, const Image& first, const TrackOptions& options)
+    : options_(options), prev_(to_gray(first)) {
+  if (frame0.width != first.width || frame0.height != first.height)
+    throw std::invalid_argument("Tracker: the drawing and the first frame differ in size");
+  frame_.index = 0;
+  frame_.curves = frame0.curves;
+  for (const Curve& c : frame_.curves) {
+    frame_.confidence.emplace_back(c.points.size(), 1.0);
+    frame_.source.emplace_back(c.points.size(), PointSource::Frame0);
+  }
+}
+
+const TrackedFrame& Tracker::step(const Image& next_image) {
+  if (next_image.width != prev_.width || next_image.height != prev_.height)
+    throw std::invalid_argument("Tracker: a frame of another size");
+  const GrayFrame next = to_gray(next_image);
+  // The flow only where the curves are, with room for how far they may move.
+  const Region region = region_of(frame_.curves, next.width, next.height, options_.match.block);
+  const FlowField flow = horn_schunck(prev_, match_brightness(prev_, next, region), options_.flow, &region);
+
+  std::vector<glm::dvec2> anchor_points;
+  std::vector<std::pair<size_t, int>> anchor_of;  // (curve, point) of each anchor
+  for (size_t c = 0; c < frame_.curves.size(); ++c)
+    for (int k : anchors(frame_.curves[c])) {
+      anchor_points.push_back(frame_.curves[c].points[size_t(k)]);
+      anchor_of.emplace_back(c, k);
+    }
+  const std::vector<BlockMatch> matches = block_match_ref(prev_, next, anchor_points, options_.match);
+
+  for (size_t c = 0; c < frame_.curves.size(); ++c) {
+    Curve& curve = frame_.curves[c];
+    for (size_t k = 0; k < curve.points.size(); ++k) {
+      const glm::vec2 v = sample_flow(flow, glm::vec2(curve.points[k]));
+      curve.points[k] += glm::dvec2(v);
+      frame_.confidence[c][k] = -1.0;
+      frame_.source[c][k] = PointSource::Flow;
+    }
+  }
+  for (size_t a = 0; a < matches.size(); ++a) {
+    const BlockMatch& m = matches[a];
+    if (!m.trackable || m.confidence < options_.min_confidence) continue;
+    const auto [c, k] = anchor_of[a];
+    frame_.curves[c].points[size_t(k)] = anchor_points[a] + m.offset;
+    frame_.confidence[c][size_t(k)] = m.confidence;
+    frame_.source[c][size_t(k)] = PointSource::BlockMatch;
+  }
+
+  if (options_.refine) {
+    const EdgeImage edges = edge_image(next_image, options_.sigma);
+    SnakeOptions snake = options_.snake;
+    snake.fixed_ends = true;
+    for (Curve& curve : frame_.curves) {
+      if (curve.points.size() < 2) continue;
+      const SnakeResult r = snap_curve(edges, curve.points, curve.closed, snake, anchors(curve));
+      // Only across the curve: along it the snake's even spacing would slide points off the
+      // features the flow carried them with (measured on the synthetic sequence: the snake's
+      // whole move took the mean error from 0.37 to 3.0 px).
+      const size_t n = curve.points.size();
+      std::vector<glm::dvec2> moved = curve.points;
+      for (size_t k = 0; k < n; ++k) {
+        const glm::dvec2 a = curve.points[k > 0 ? k - 1 : (curve.closed ? n - 1 : 0)];
+        const glm::dvec2 b = curve.points[k + 1 < n ? k + 1 : (curve.closed ? 0 : n - 1)];
+        const glm::dvec2 t = b - a;
+        const double len = std::hypot(t.x, t.y);
+        if (len == 0) continue;
+        const glm::dvec2 normal(-t.y / len, t.x / len);
+        moved[k] = curve.points[k] + normal * glm::dot(r.points[k] - curve.points[k], normal);
+      }
+      curve.points = moved;
+    }
+  }
+  prev_ = next;
+  ++frame_.index;
+  return frame_;
+}
+
+}  // namespace rw

@@ -1,0 +1,60 @@
+#pragma once
+// Tracking a drawing through frames (thesis ch. 4, after Litwinowicz & Hoch), frame k−1 → k:
+// the anchors of each curve are found again by block matching; every other point is pushed by
+// Horn–Schunck optical flow; then the snake of `rotowarp snap` refines the curve on frame k
+// with its anchors held. Every curve keeps its point count over the whole motion.
+//
+// Anchors: the two end points of an open curve (the thesis' end points, which stop a snake
+// sliding along its edge from frame to frame), and the corners `snap` flagged on a closed curve
+// (a closed curve has no ends; its corners are where a block has a pattern to find). A closed
+// curve without corners is carried by the flow alone. An anchor whose block is flat or whose
+// match is weaker than min_confidence is pushed by the flow like the rest, and held anyway.
+#include <vector>
+
+#include "drawing/drawing.h"
+#include "image/image.h"
+#include "snap/snake.h"
+#include "track/block_match.h"
+#include "track/gray_frame.h"
+#include "track/horn_schunck.h"
+
+namespace rw {
+
+struct TrackOptions {
+  BlockMatchOptions match;
+  HornSchunckOptions flow;
+  SnakeOptions snake;           // fixed_ends is forced on: the anchors are held
+  bool refine = true;           // run the snake on every frame
+  double sigma = 1.0;           // smoothing of the snake's edge image (snap_job.h picks it per video)
+  double min_confidence = 0.5;  // weaker block matches fall back to the flow
+};
+
+// What the tracker knows of one point in one frame.
+enum class PointSource { Frame0, BlockMatch, Flow };
+
+struct TrackedFrame {
+  int index = 0;
+  std::vector<Curve> curves;                         // the drawing's curves, moved
+  std::vector<std::vector<double>> confidence;       // per point: block-match peak, or −1 (flow)
+  std::vector<std::vector<PointSource>> source;
+};
+
+class Tracker {
+ public:
+  // `frame0` is the drawing of the first frame, already on its edges (snapped).
+  Tracker(const Drawing& frame0, const Image& first, const TrackOptions& options);
+
+  // The drawing on the next frame, from the previous one. Frames must keep the first's size.
+  const TrackedFrame& step(const Image& next);
+  const TrackedFrame& current() const { return frame_; }
+
+  // The anchor indices of a curve (see the header comment).
+  static std::vector<int> anchors(const Curve& c);
+
+ private:
+  TrackOptions options_;
+  GrayFrame prev_;
+  TrackedFrame frame_;
+};
+
+}  // namespace rw
