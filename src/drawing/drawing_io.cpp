@@ -38,8 +38,8 @@ std::string json_reason(const json::exception& e) {
   return what;
 }
 
-std::string curve_place(std::size_t index, const std::string* name) {
-  std::string place = "curves[" + std::to_string(index) + "]";
+std::string curve_place(std::size_t index, const std::string* name, const std::string& prefix = "") {
+  std::string place = prefix + "curves[" + std::to_string(index) + "]";
   if (name != nullptr) place += " (" + quote_name(*name) + ")";
   return place;
 }
@@ -159,19 +159,20 @@ void check_drawing(const Drawing& d, const std::string& path) {
   }
 }
 
-Curve read_curve(const json& jc, std::size_t index, std::size_t& total, const std::string& path) {
+Curve read_curve(const json& jc, std::size_t index, std::size_t& total, const std::string& path,
+                 const std::string& prefix = "") {
   if (!jc.is_object()) {
-    throw file_error(path, curve_place(index, nullptr) + ": not an object (it is " + describe(jc) + ")");
+    throw file_error(path, curve_place(index, nullptr, prefix) + ": not an object (it is " + describe(jc) + ")");
   }
   Curve c;
   const auto name = jc.find("name");
-  if (name == jc.end()) throw file_error(path, curve_place(index, nullptr) + ".name: missing");
+  if (name == jc.end()) throw file_error(path, curve_place(index, nullptr, prefix) + ".name: missing");
   if (!name->is_string()) {
-    throw file_error(path, curve_place(index, nullptr) + ".name: not a string (it is " + describe(*name) + ")");
+    throw file_error(path, curve_place(index, nullptr, prefix) + ".name: not a string (it is " + describe(*name) + ")");
   }
   c.name = name->get<std::string>();
-  if (c.name.empty()) throw file_error(path, curve_place(index, nullptr) + ".name: empty");
-  const std::string place = curve_place(index, &c.name);
+  if (c.name.empty()) throw file_error(path, curve_place(index, nullptr, prefix) + ".name: empty");
+  const std::string place = curve_place(index, &c.name, prefix);
   c.closed = read_flag(jc, "closed", path, place);
   c.tear = read_flag(jc, "tear", path, place);
 
@@ -220,15 +221,7 @@ Curve read_curve(const json& jc, std::size_t index, std::size_t& total, const st
   return c;
 }
 
-}  // namespace
-
-std::string quote_name(std::string_view name) {
-  // replace: a name from elsewhere than the reader may not be valid UTF-8, and a message about
-  // it must not throw.
-  return json(std::string(name)).dump(-1, ' ', false, json::error_handler_t::replace);
-}
-
-Drawing parse_drawing(const std::string& text, const std::string& path) {
+json parse_json(const std::string& text, const std::string& path) {
   json root;
   try {
     // nlohmann parses without recursion, but copying, comparing and dumping a json value
@@ -258,6 +251,20 @@ Drawing parse_drawing(const std::string& text, const std::string& path) {
   } catch (const json::exception& e) {
     throw file_error(path, "not valid JSON: " + json_reason(e));
   }
+
+  return root;
+}
+
+}  // namespace
+
+std::string quote_name(std::string_view name) {
+  // replace: a name from elsewhere than the reader may not be valid UTF-8, and a message about
+  // it must not throw.
+  return json(std::string(name)).dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+Drawing parse_drawing(const std::string& text, const std::string& path) {
+  const json root = parse_json(text, path);
 
   if (!root.is_object()) {
     throw file_error(path, "not a drawing: the top level is " + describe(root) + ", not an object");
