@@ -19,6 +19,7 @@ namespace {
 using nlohmann::json;
 
 constexpr std::string_view format_tag = "rotowarp.drawing/1";
+constexpr std::string_view motion_format_tag = "rotowarp.motion/1";
 
 std::string read_text(const std::string& path) {
   const std::vector<uint8_t> bytes = read_file(path, max_drawing_file_bytes, "a drawing");
@@ -221,6 +222,27 @@ Curve read_curve(const json& jc, std::size_t index, std::size_t& total, const st
   return c;
 }
 
+// obj[key], which must be an array; `place` is where obj is ("" at the top level, else "frames[3].").
+const json& array_field(const json& obj, const char* key, const std::string& place, const std::string& path) {
+  const auto it = obj.find(key);
+  if (it == obj.end()) throw file_error(path, place + key + ": missing");
+  if (!it->is_array()) throw file_error(path, place + key + ": not an array (it is " + describe(*it) + ")");
+  return *it;
+}
+
+// The top level is an object whose "format" is `tag`; `kind` is "a drawing" or "a motion".
+void check_header(const json& root, std::string_view tag, const std::string& kind, const std::string& path) {
+  if (!root.is_object()) {
+    throw file_error(path, "not " + kind + ": the top level is " + describe(root) + ", not an object");
+  }
+  const std::string want_format = "\"" + std::string(tag) + "\"";
+  const auto format = root.find("format");
+  if (format == root.end()) throw file_error(path, "format: missing (" + kind + " has \"format\": " + want_format + ")");
+  if (!format->is_string() || format->get_ref<const std::string&>() != tag) {
+    throw file_error(path, "format: " + describe(*format) + " is not " + want_format);
+  }
+}
+
 json parse_json(const std::string& text, const std::string& path) {
   json root;
   try {
@@ -266,26 +288,15 @@ std::string quote_name(std::string_view name) {
 Drawing parse_drawing(const std::string& text, const std::string& path) {
   const json root = parse_json(text, path);
 
-  if (!root.is_object()) {
-    throw file_error(path, "not a drawing: the top level is " + describe(root) + ", not an object");
-  }
-  const std::string want_format = "\"" + std::string(format_tag) + "\"";
-  const auto format = root.find("format");
-  if (format == root.end()) throw file_error(path, "format: missing (a drawing has \"format\": " + want_format + ")");
-  if (!format->is_string() || format->get_ref<const std::string&>() != format_tag) {
-    throw file_error(path, "format: " + describe(*format) + " is not " + want_format);
-  }
-
+  check_header(root, format_tag, "a drawing", path);
   Drawing d;
   d.width = read_side(root, "width", path);
   d.height = read_side(root, "height", path);
 
-  const auto curves = root.find("curves");
-  if (curves == root.end()) throw file_error(path, "curves: missing");
-  if (!curves->is_array()) throw file_error(path, "curves: not an array (it is " + describe(*curves) + ")");
+  const json& curves = array_field(root, "curves", "", path);
   std::size_t total = 0;
-  d.curves.reserve(curves->size());
-  for (std::size_t i = 0; i < curves->size(); ++i) d.curves.push_back(read_curve((*curves)[i], i, total, path));
+  d.curves.reserve(curves.size());
+  for (std::size_t i = 0; i < curves.size(); ++i) d.curves.push_back(read_curve(curves[i], i, total, path));
 
   check_drawing(d, path);
   return d;
@@ -325,6 +336,117 @@ void check_same_canvas(const Drawing& d, int width, int height, const std::strin
     throw file_error(path, "drawing is " + std::to_string(d.width) + "x" + std::to_string(d.height) +
                                " but the image is " + std::to_string(width) + "x" + std::to_string(height));
   }
+}
+
+namespace {
+
+void check_motion(const Motion& m, const std::string& path) {
+  Drawing canvas;
+  canvas.width = m.width;
+  canvas.height = m.height;
+  check_drawing(canvas, path);
+  if (!(m.fps > 0 && m.fps <= max_motion_fps))
+    throw file_error(path, "fps: " + format_number(m.fps) + " is not in (0, " + format_number(max_motion_fps) + "]");
+  if (m.frames.empty()) throw file_error(path, "frames: no frames");
+  std::size_t total = 0;
+  for (std::size_t f = 0; f < m.frames.size(); ++f) {
+    const MotionFrame& fr = m.frames[f];
+    const std::string place = "frames[" + std::to_string(f) + "]";
+    if (fr.index < 0) throw file_error(path, place + ".index: " + std::to_string(fr.index) + " is negative");
+    if (f > 0 && fr.index <= m.frames[f - 1].index)
+      throw file_error(path, place + ".index: " + std::to_string(fr.index) + " does not come after " +
+                                 std::to_string(m.frames[f - 1].index));
+    Drawing d = canvas;
+    d.curves = fr.curves;
+    try {
+      check_drawing(d, path);
+    } catch (const UserError& e) {
+      // "path: curves[2] ..." becomes "path: frames[5].curves[2] ...".
+      throw file_error(path, place + "." + std::string(e.what()).substr(path.size() + 2));
+    }
+    const std::vector<Curve>& first = m.frames.front().curves;
+    if (fr.curves.size() != first.size())
+      throw file_error(path, place + ".curves: " + std::to_string(fr.curves.size()) + " curves, but frames[0] has " +
+                                 std::to_string(first.size()));
+    for (std::size_t c = 0; c < first.size(); ++c) {
+      const std::string cp = place + "." + curve_place(c, &fr.curves[c].name);
+      if (fr.curves[c].name != first[c].name)
+        throw file_error(path, cp + ": frames[0] has " + quote_name(first[c].name) + " here");
+      if (fr.curves[c].points.size() != first[c].points.size())
+        throw file_error(path, cp + ".points: " + std::to_string(fr.curves[c].points.size()) + " points, but " +
+                                   std::to_string(first[c].points.size()) + " in frames[0]");
+      total += fr.curves[c].points.size();
+    }
+    if (total > max_points_per_motion)
+      throw file_error(path, place + ": the frames so far hold " + std::to_string(total) +
+                                 " points, over the limit of " + std::to_string(max_points_per_motion) + " in one motion");
+  }
+}
+
+}  // namespace
+
+Motion parse_motion(const std::string& text, const std::string& path) {
+  const json root = parse_json(text, path);
+  check_header(root, motion_format_tag, "a motion", path);
+  Motion m;
+  m.width = read_side(root, "width", path);
+  m.height = read_side(root, "height", path);
+  const auto fps = root.find("fps");
+  if (fps == root.end()) throw file_error(path, "fps: missing");
+  if (!fps->is_number()) throw file_error(path, "fps: not a number (it is " + describe(*fps) + ")");
+  m.fps = fps->get<double>();
+  const json& frames = array_field(root, "frames", "", path);
+  std::size_t total = 0;
+  m.frames.reserve(frames.size());
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    const json& jf = frames[f];
+    const std::string place = "frames[" + std::to_string(f) + "]";
+    if (!jf.is_object()) throw file_error(path, place + ": not an object (it is " + describe(jf) + ")");
+    MotionFrame fr;
+    const auto index = jf.find("index");
+    if (index == jf.end()) throw file_error(path, place + ".index: missing");
+    if (!index->is_number_integer() || index->get<std::int64_t>() < 0 || index->get<std::int64_t>() > (1 << 30))
+      throw file_error(path, place + ".index: not a frame index (it is " + describe(*index) + ")");
+    fr.index = int(index->get<std::int64_t>());
+    const json& curves = array_field(jf, "curves", place + ".", path);
+    // Points are counted per frame against the drawing limits, and over the motion below.
+    std::size_t frame_total = 0;
+    for (std::size_t c = 0; c < curves.size(); ++c) fr.curves.push_back(read_curve(curves[c], c, frame_total, path, place + "."));
+    total += frame_total;
+    if (total > max_points_per_motion)
+      throw file_error(path, place + ": the frames so far hold " + std::to_string(total) +
+                                 " points, over the limit of " + std::to_string(max_points_per_motion) + " in one motion");
+    m.frames.push_back(std::move(fr));
+  }
+  check_motion(m, path);
+  return m;
+}
+
+Motion read_motion(const std::string& path) {
+  const std::vector<uint8_t> bytes = read_file(path, max_motion_file_bytes, "a motion");
+  return parse_motion(std::string(bytes.begin(), bytes.end()), path);
+}
+
+void write_motion(const std::string& path, const Motion& m) {
+  check_motion(m, path);
+  // One line per curve and frame, as drawings are written.
+  std::ostringstream out;
+  out << "{\n  \"format\": \"" << motion_format_tag << "\",\n  \"width\": " << m.width << ",\n  \"height\": "
+      << m.height << ",\n  \"fps\": " << format_number(m.fps) << ",\n  \"frames\": [";
+  for (std::size_t f = 0; f < m.frames.size(); ++f) {
+    out << (f == 0 ? "\n" : ",\n") << "    {\"index\": " << m.frames[f].index << ", \"curves\": [";
+    const std::vector<Curve>& curves = m.frames[f].curves;
+    for (std::size_t c = 0; c < curves.size(); ++c) {
+      out << (c == 0 ? "\n" : ",\n") << "      {\"name\": " << quote_name(curves[c].name) << ", \"points\": [";
+      for (std::size_t j = 0; j < curves[c].points.size(); ++j)
+        out << (j == 0 ? "[" : ", [") << format_number(curves[c].points[j].x) << ", "
+            << format_number(curves[c].points[j].y) << "]";
+      out << "]}";
+    }
+    out << (curves.empty() ? "]}" : "\n    ]}");
+  }
+  out << "\n  ]\n}\n";
+  write_file_atomically(path, out.str());
 }
 
 }  // namespace rw

@@ -1,0 +1,23 @@
+#pragma once
+// A motion (DESIGN.md, Files): the curves of a drawing in every frame of a driving video, the
+// reusable unit of the motion library. Every frame holds every curve, in the same order and
+// with the same point count; curves carry names and points only (a target's drawing says
+// which are closed or tears).
+#include <vector>
+
+#include "drawing/drawing.h"
+
+namespace rw {
+
+struct MotionFrame {
+  int index = 0;              // the frame's index in its video, ascending
+  std::vector<Curve> curves;  // name and points
+};
+
+struct Motion {
+  int width = 0, height = 0;
+  double fps = 25.0;
+  std::vector<MotionFrame> frames;
+};
+
+}  // namespace rw
