@@ -6,6 +6,7 @@ namespace rw::app {
 void add_info_command(CLI::App& app);
 void add_warp_command(CLI::App& app);
 void add_snap_command(CLI::App& app);
+void add_track_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 // `rotowarp bench snap`, a subcommand of bench.
 void add_bench_snap_command(CLI::App& bench);

@@ -1,0 +1,50 @@
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+
+#include "app/commands.h"
+#include "track/track_job.h"
+
+namespace rw::app {
+
+void add_track_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("track", "Track the curves of a drawing through a driving video into a motion file");
+  static TrackJob job;
+  static bool quiet = false, no_snap = false, no_refine = false;
+  cmd->add_option("--video", job.video, "Driving video (mp4, avi, mov, mkv), frames/%04d.png, or a folder of images")
+      ->required();
+  cmd->add_option("--drawing", job.drawing, "Drawing of its first frame (*.drawing.json)")->required();
+  cmd->add_option("-o,--output", job.output, "Motion to write (*.motion.json)")->required();
+  cmd->add_option("--first", job.range.first, "First frame to track (counted from 0)")->capture_default_str();
+  cmd->add_option("--last", job.range.last, "Last frame to track (default: the end)");
+  cmd->add_flag("--no-snap", no_snap, "Take the drawing as already on the first frame's edges");
+  cmd->add_flag("--no-refine", no_refine, "Do not run the snake on every frame (flow and block matching only)");
+  cmd->add_option("--min-confidence", job.options.min_confidence,
+                  "Block matches weaker than this fall back to the flow")->capture_default_str();
+  cmd->add_flag("-q,--quiet", quiet, "Print nothing on success");
+  cmd->callback([] {
+    job.snap_first = !no_snap;
+    job.options.refine = !no_refine;
+    const bool terminal = !quiet && isatty(STDERR_FILENO);
+    const auto start = std::chrono::steady_clock::now();
+    const auto progress = [&](int done, int expected) {
+      if (!terminal) return;
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (expected > 0)
+        std::fprintf(stderr, "\rtracking: frame %d of %d, %.1f frames/s ", done, expected, s > 0 ? done / s : 0.0);
+      else
+        std::fprintf(stderr, "\rtracking: frame %d, %.1f frames/s ", done, s > 0 ? done / s : 0.0);
+    };
+    const TrackReport r = run_track_job(job, progress);
+    if (terminal) std::fprintf(stderr, "\n");
+    if (!quiet)
+      std::fprintf(stderr,
+                   "rotowarp track: %dx%d, %d frames at %.3g fps; decode %.0f ms, track %.0f ms (%.1f frames/s), write "
+                   "%.0f ms -> %s\n",
+                   r.width, r.height, r.frames, r.fps, r.decode_ms, r.track_ms,
+                   r.track_ms > 0 ? 1000.0 * r.frames / r.track_ms : 0.0, r.write_ms, job.output.c_str());
+  });
+}
+
+}  // namespace rw::app

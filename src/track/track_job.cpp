@@ -1,0 +1,77 @@
+#include "track/track_job.h"
+
+#include <chrono>
+
+#include "drawing/drawing_io.h"
+#include "io/output_path.h"
+#include "io/user_error.h"
+#include "snap/edge_image.h"
+#include "snap/snap_job.h"
+
+namespace rw {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+MotionFrame motion_frame(const TrackedFrame& f, int index) {
+  MotionFrame m;
+  m.index = index;
+  for (const Curve& c : f.curves) m.curves.push_back(Curve{c.name, false, false, c.points, {}});
+  return m;
+}
+}  // namespace
+
+TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int)>& progress) {
+  check_output_path(job.output, ".json", "the output motion");
+  if (job.range.first < 0) throw UserError("--first must be 0 or more");
+  if (job.range.last >= 0 && job.range.last < job.range.first) throw UserError("--last comes before --first");
+  TrackReport rep;
+  auto t0 = Clock::now();
+  const Drawing rough = read_drawing(job.drawing);
+  FrameSource source = FrameSource::open(job.video, job.range);
+  Frame frame;
+  if (!source.next(frame)) throw file_error(job.video, "no frames in the range");
+  if (rough.width != frame.image.width || rough.height != frame.image.height)
+    throw file_error(job.drawing, "drawing is " + std::to_string(rough.width) + "x" + std::to_string(rough.height) +
+                                      " but the frames of " + job.video + " are " + std::to_string(frame.image.width) +
+                                      "x" + std::to_string(frame.image.height));
+  rep.width = frame.image.width;
+  rep.height = frame.image.height;
+  rep.fps = source.fps();
+  rep.decode_ms += ms_since(t0);
+
+  t0 = Clock::now();
+  SnapOptions snap;
+  TrackOptions opt = job.options;
+  opt.sigma = snap_sigma(frame.image, snap);
+  const Drawing first = job.snap_first ? snap_drawing(edge_image(frame.image, opt.sigma), rough, snap) : rough;
+  Tracker tracker(first, frame.image, opt);
+  Motion motion;
+  motion.width = rep.width;
+  motion.height = rep.height;
+  motion.fps = rep.fps;
+  motion.frames.push_back(motion_frame(tracker.current(), frame.index));
+  rep.track_ms += ms_since(t0);
+  rep.frames = 1;
+  const int expected = source.frame_count_hint();
+  if (progress) progress(rep.frames, expected);
+  for (;;) {
+    t0 = Clock::now();
+    const bool more = source.next(frame);
+    rep.decode_ms += ms_since(t0);
+    if (!more) break;
+    t0 = Clock::now();
+    motion.frames.push_back(motion_frame(tracker.step(frame.image), frame.index));
+    rep.track_ms += ms_since(t0);
+    ++rep.frames;
+    if (progress) progress(rep.frames, expected);
+  }
+
+  t0 = Clock::now();
+  write_motion(job.output, motion);
+  rep.write_ms = ms_since(t0);
+  return rep;
+}
+
+}  // namespace rw

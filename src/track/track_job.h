@@ -1,0 +1,29 @@
+#pragma once
+// `rotowarp track` as a library call: a driving video and a drawing of its first frame in, a
+// motion file out (DESIGN.md). Inputs are checked before any frame is tracked, and the motion
+// is written once, atomically, at the end: an interrupted or failed run leaves no partial file.
+#include <functional>
+#include <string>
+
+#include "track/tracker.h"
+#include "video/frame_source.h"
+
+namespace rw {
+
+struct TrackJob {
+  std::string video, drawing, output;
+  FrameRange range;
+  bool snap_first = true;  // snap the drawing onto the first frame before tracking (no: take it as snapped)
+  TrackOptions options;
+};
+
+struct TrackReport {
+  int width = 0, height = 0, frames = 0;
+  double fps = 0;
+  double decode_ms = 0, track_ms = 0, write_ms = 0;
+};
+
+// progress(frames done, frames expected or −1) is called after every frame.
+TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int)>& progress = {});
+
+}  // namespace rw

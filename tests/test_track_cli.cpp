@@ -1,0 +1,83 @@
+// The `rotowarp track` command as a user meets it: a folder of frames and a drawing of the
+// first in, a motion out; bad input refused with one line and no motion file.
+#include <catch2/catch.hpp>
+
+#include <glm/geometric.hpp>
+
+#include "cli_sandbox.h"
+#include "drawing/drawing_io.h"
+#include "image/image_io.h"
+
+using namespace rw;
+using test::Run;
+using test::Sandbox;
+using test::run_rotowarp;
+
+namespace {
+
+// The astronaut moved right by `dx` px per frame (edge pixels repeated), as frames/0000.png ...
+void write_frames(const Sandbox& box, int count, int dx) {
+  const Image first = load_image(ROTOWARP_ASSETS "/astronaut.png");
+  test::fs::create_directories(box.path("frames"));
+  for (int k = 0; k < count; ++k) {
+    Image f = Image::blank(first.width, first.height);
+    for (int y = 0; y < f.height; ++y)
+      for (int x = 0; x < f.width; ++x) {
+        const uint8_t* s = first.pixel(std::max(0, x - k * dx), y);
+        std::copy(s, s + 4, f.pixel(x, y));
+      }
+    char name[32];
+    std::snprintf(name, sizeof name, "frames/%04d.png", k);
+    save_png(box.path(name), f);
+  }
+}
+
+std::string track_args(const Sandbox& box, const std::string& video, const std::string& drawing,
+                       const std::string& out = "out.motion.json") {
+  return "track --video " + box.path(video) + " --drawing " + drawing + " -o " + box.path(out);
+}
+
+}  // namespace
+
+TEST_CASE("track command: a folder of frames becomes a motion that follows them", "[cpu][cli][track]") {
+  Sandbox box;
+  write_frames(box, 5, 1);
+  const Run r = run_rotowarp(box, track_args(box, "frames", ROTOWARP_ASSETS "/astronaut.drawing.json"));
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const Motion m = read_motion(box.path("out.motion.json"));
+  const Drawing d = read_drawing(ROTOWARP_ASSETS "/astronaut.drawing.json");
+  REQUIRE(m.frames.size() == 5);
+  CHECK(m.fps == 25.0);
+  for (const MotionFrame& f : m.frames) {
+    REQUIRE(f.curves.size() == d.curves.size());
+    for (size_t c = 0; c < d.curves.size(); ++c) {
+      CHECK(f.curves[c].name == d.curves[c].name);
+      CHECK(f.curves[c].points.size() == m.frames[0].curves[c].points.size());
+    }
+  }
+  // The nose (snapped, 6 points) moves about 1 px right per frame.
+  double moved = 0;
+  const Curve& nose0 = m.frames[0].curves[4], &nose4 = m.frames[4].curves[4];
+  for (size_t i = 0; i < nose0.points.size(); ++i) moved += (nose4.points[i].x - nose0.points[i].x) / nose0.points.size();
+  CHECK(moved == Approx(4.0).margin(1.0));
+}
+
+TEST_CASE("track command: bad input is refused with one line and no motion", "[cpu][cli][track]") {
+  Sandbox box;
+  write_frames(box, 3, 1);
+  const auto refused = [&](const Run& r, const std::string& file, const std::string& what) {
+    test::check_refused(box, r, file, what, {"out.motion.json"});
+  };
+  refused(run_rotowarp(box, track_args(box, "missing.mp4", ROTOWARP_ASSETS "/astronaut.drawing.json")), "missing.mp4", "");
+  Drawing small;
+  small.width = 64;
+  small.height = 48;
+  small.curves.push_back({"line", false, false, {{10, 10}, {20, 10}}, {}});
+  write_drawing(box.path("small.drawing.json"), small);
+  refused(run_rotowarp(box, track_args(box, "frames", box.path("small.drawing.json"))), "small.drawing.json", "64x48");
+  refused(run_rotowarp(box, track_args(box, "frames", ROTOWARP_ASSETS "/astronaut.drawing.json", "out.txt")), "out.txt",
+          ".json");
+  save_png(box.path("frames/0003.png"), Image::blank(100, 80));
+  refused(run_rotowarp(box, track_args(box, "frames", ROTOWARP_ASSETS "/astronaut.drawing.json")), "0003.png", "100x80");
+}
