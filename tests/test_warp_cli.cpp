@@ -124,7 +124,7 @@ TEST_CASE("warp command: bad input is refused with one line and no output", "[gp
 
 TEST_CASE("commands: --help works for each", "[cpu][cli]") {
   Sandbox box;
-  for (const char* sub : {"", "info", "warp", "snap", "track", "bench", "bench snap"}) {
+  for (const char* sub : {"", "info", "warp", "snap", "track", "bench", "bench snap", "bench track"}) {
     INFO(sub);
     const Run r = run_rotowarp(box, std::string(sub) + " --help");
     CHECK(r.status == 0);

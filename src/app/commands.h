@@ -10,4 +10,5 @@ void add_track_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 // `rotowarp bench snap`, a subcommand of bench.
 void add_bench_snap_command(CLI::App& bench);
+void add_bench_track_command(CLI::App& bench);
 }  // namespace rw::app

@@ -1,6 +1,7 @@
 #include "track/tracker.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -55,6 +56,10 @@ GrayFrame match_brightness(const GrayFrame& a, const GrayFrame& b, const Region&
   return out;
 }
 
+double ms_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+
 }  // namespace
 
 std::vector<int> Tracker::anchors(const Curve& c) {
@@ -79,11 +84,16 @@ Tracker::Tracker(const Drawing& frame0, const Image& first, const TrackOptions& 
 const TrackedFrame& Tracker::step(const Image& next_image) {
   if (next_image.width != prev_.width || next_image.height != prev_.height)
     throw std::invalid_argument("Tracker: a frame of another size");
+  auto t0 = std::chrono::steady_clock::now();
   const GrayFrame next = to_gray(next_image);
+  timings_.gray_ms += ms_since(t0);
+  t0 = std::chrono::steady_clock::now();
   // The flow only where the curves are, with room for how far they may move.
   const Region region = region_of(frame_.curves, next.width, next.height, options_.match.block);
   const FlowField flow = horn_schunck(prev_, match_brightness(prev_, next, region), options_.flow, &region);
 
+  timings_.flow_ms += ms_since(t0);
+  t0 = std::chrono::steady_clock::now();
   std::vector<glm::dvec2> anchor_points;
   std::vector<std::pair<size_t, int>> anchor_of;  // (curve, point) of each anchor
   for (size_t c = 0; c < frame_.curves.size(); ++c)
@@ -111,6 +121,8 @@ const TrackedFrame& Tracker::step(const Image& next_image) {
     frame_.source[c][size_t(k)] = PointSource::BlockMatch;
   }
 
+  timings_.match_ms += ms_since(t0);
+  t0 = std::chrono::steady_clock::now();
   if (options_.refine) {
     const EdgeImage edges = edge_image(next_image, options_.sigma);
     SnakeOptions snake = options_.snake;
@@ -135,6 +147,8 @@ const TrackedFrame& Tracker::step(const Image& next_image) {
       curve.points = moved;
     }
   }
+  timings_.snake_ms += ms_since(t0);
+  ++timings_.steps;
   prev_ = next;
   ++frame_.index;
   return frame_;

@@ -39,6 +39,12 @@ struct TrackedFrame {
   std::vector<std::vector<PointSource>> source;
 };
 
+// Where a step's time went, summed over the steps so far (for `rotowarp bench track`).
+struct TrackTimings {
+  double gray_ms = 0, flow_ms = 0, match_ms = 0, snake_ms = 0;
+  int steps = 0;
+};
+
 class Tracker {
  public:
   // `frame0` is the drawing of the first frame, already on its edges (snapped).
@@ -50,11 +56,13 @@ class Tracker {
 
   // The anchor indices of a curve (see the header comment).
   static std::vector<int> anchors(const Curve& c);
+  const TrackTimings& timings() const { return timings_; }
 
  private:
   TrackOptions options_;
   GrayFrame prev_;
   TrackedFrame frame_;
+  TrackTimings timings_;
 };
 
 }  // namespace rw
