@@ -69,19 +69,17 @@ Image make_frame(const Image& first, int k, std::mt19937& rng) {
 
 }  // namespace
 
-// The flow stage alone (no block-matched anchors, no snake): it meets the bounds here.
-// The whole thesis pipeline does not yet (measured on this sequence: anchors by block matching
-// 0.48 px mean, 1.53 px 95th percentile; with the snake's refinement, even across the curve
-// only, 1.2–1.8 px mean), so it is not what this test holds.
-TEST_CASE("tracker: the flow stage follows a known deformation over 30 frames without drift", "[cpu][track][slow]") {
+// The tracker as it runs by default: anchors block-matched against the first frame, the rest
+// pushed by the flow. Measured on this sequence: 0.36 px mean, 0.99 px 95th percentile; with
+// anchors matched against the previous frame (the thesis'), 0.48 and 1.53 px, their error
+// building up; with the snake on every frame (TrackOptions::refine), 1.2–1.8 px mean.
+TEST_CASE("tracker: curves follow a known deformation over 30 frames without drift", "[cpu][track][slow]") {
   const Image first = load_image(ROTOWARP_ASSETS "/astronaut.png");
   const SnapOptions snap;
   const double sigma = snap_sigma(first, snap);
   const Drawing frame0 = snap_drawing(edge_image(first, sigma), read_drawing(ROTOWARP_ASSETS "/astronaut.drawing.json"), snap);
   TrackOptions opt;
   opt.sigma = sigma;
-  opt.refine = false;
-  opt.min_confidence = 2;  // above any correlation: every anchor follows the flow
   Tracker tracker(frame0, first, opt);
   std::mt19937 rng(21);
   std::vector<double> errors, early, late;

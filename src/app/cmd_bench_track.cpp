@@ -46,11 +46,11 @@ void add_bench_track_command(CLI::App& bench) {
   auto* cmd = bench.add_subcommand("track", "Benchmark the tracker: frames per second, split by stage");
   static std::string video, drawing_path;
   static int frames = 60;
-  static bool no_refine = false;
+  static bool refine = false;
   cmd->add_option("--video", video, "Track this video (with --drawing) instead of the built-in 720x528 sequence");
   cmd->add_option("--drawing", drawing_path, "Drawing of the video's first frame");
   cmd->add_option("--frames", frames, "Frames to track")->capture_default_str()->check(CLI::Range(2, 100000));
-  cmd->add_flag("--no-refine", no_refine, "Without the snake");
+  cmd->add_flag("--refine", refine, "With the snake on every frame");
   cmd->callback([] {
     double decode_ms = 0;
     std::vector<Image> sequence;
@@ -76,7 +76,7 @@ void add_bench_track_command(CLI::App& bench) {
     const SnapOptions snap;
     TrackOptions opt;
     opt.sigma = snap_sigma(sequence.front(), snap);
-    opt.refine = !no_refine;
+    opt.refine = refine;
     const Drawing first = snap_drawing(edge_image(sequence.front(), opt.sigma), d, snap);
     size_t points = 0;
     for (const Curve& c : first.curves) points += c.points.size();

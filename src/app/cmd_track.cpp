@@ -11,7 +11,7 @@ namespace rw::app {
 void add_track_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("track", "Track the curves of a drawing through a driving video into a motion file");
   static TrackJob job;
-  static bool quiet = false, no_snap = false, no_refine = false;
+  static bool quiet = false, no_snap = false, refine = false;
   cmd->add_option("--video", job.video, "Driving video (mp4, avi, mov, mkv), frames/%04d.png, or a folder of images")
       ->required();
   cmd->add_option("--drawing", job.drawing, "Drawing of its first frame (*.drawing.json)")->required();
@@ -19,13 +19,13 @@ void add_track_command(CLI::App& app) {
   cmd->add_option("--first", job.range.first, "First frame to track (counted from 0)")->capture_default_str();
   cmd->add_option("--last", job.range.last, "Last frame to track (default: the end)");
   cmd->add_flag("--no-snap", no_snap, "Take the drawing as already on the first frame's edges");
-  cmd->add_flag("--no-refine", no_refine, "Do not run the snake on every frame (flow and block matching only)");
+  cmd->add_flag("--refine", refine, "Also run the snake on every frame (the thesis'; measured less accurate, see README)");
   cmd->add_option("--min-confidence", job.options.min_confidence,
                   "Block matches weaker than this fall back to the flow")->capture_default_str();
   cmd->add_flag("-q,--quiet", quiet, "Print nothing on success");
   cmd->callback([] {
     job.snap_first = !no_snap;
-    job.options.refine = !no_refine;
+    job.options.refine = refine;
     const bool terminal = !quiet && isatty(STDERR_FILENO);
     const auto start = std::chrono::steady_clock::now();
     const auto progress = [&](int done, int expected) {

@@ -39,52 +39,70 @@ double parabola_peak(double l, double c, double r) {
   return std::clamp(0.5 * (l - r) / den, -0.5, 0.5);
 }
 
-std::vector<double> correlation_window(const GrayFrame& prev, const GrayFrame& next, glm::dvec2 point,
-                                       const BlockMatchOptions& o) {
-  check(o);
+namespace {
+
+// C(δ) of the block of `ref` centred at cr against the blocks of `next` centred at cs + δ.
+std::vector<double> correlation_at(const GrayFrame& ref, glm::ivec2 cr, const GrayFrame& next, glm::ivec2 cs,
+                                   const BlockMatchOptions& o) {
   const int r = o.block / 2, s = o.search / 2;
-  const glm::ivec2 c = centre(point);
   double tmean, tss;
-  block_stats(prev, c, r, tmean, tss);
+  block_stats(ref, cr, r, tmean, tss);
   const double flat = o.min_std * o.min_std * double(o.block) * o.block;
   std::vector<double> out;
   out.reserve(size_t(o.search) * size_t(o.search));
   for (int dy = -s; dy <= s; ++dy)
     for (int dx = -s; dx <= s; ++dx) {
-      const glm::ivec2 d = c + glm::ivec2(dx, dy);
+      const glm::ivec2 d = cs + glm::ivec2(dx, dy);
       double hmean, hss;
       block_stats(next, d, r, hmean, hss);
       double cross = 0;
       for (int y = -r; y <= r; ++y)
         for (int x = -r; x <= r; ++x)
-          cross += (prev.clamped(c.x + x, c.y + y) - tmean) * (next.clamped(d.x + x, d.y + y) - hmean);
+          cross += (ref.clamped(cr.x + x, cr.y + y) - tmean) * (next.clamped(d.x + x, d.y + y) - hmean);
       out.push_back(tss >= flat && hss >= flat ? cross / std::sqrt(tss * hss) : 0.0);
     }
   return out;
 }
 
+}  // namespace
+
+std::vector<double> correlation_window(const GrayFrame& prev, const GrayFrame& next, glm::dvec2 point,
+                                       const BlockMatchOptions& o) {
+  check(o);
+  return correlation_at(prev, centre(point), next, centre(point), o);
+}
+
 std::vector<BlockMatch> block_match_ref(const GrayFrame& prev, const GrayFrame& next,
                                         const std::vector<glm::dvec2>& points, const BlockMatchOptions& o) {
+  return block_match_ref(prev, points, next, points, o);
+}
+
+std::vector<BlockMatch> block_match_ref(const GrayFrame& ref, const std::vector<glm::dvec2>& ref_points,
+                                        const GrayFrame& next, const std::vector<glm::dvec2>& guesses,
+                                        const BlockMatchOptions& o) {
   check(o);
+  if (ref_points.size() != guesses.size()) throw std::invalid_argument("block matching: one guess per point");
   const int r = o.block / 2, s = o.search / 2, side = o.search;
   const double n = double(o.block) * o.block;
   std::vector<BlockMatch> out;
-  out.reserve(points.size());
-  for (const glm::dvec2& p : points) {
+  out.reserve(ref_points.size());
+  for (size_t i = 0; i < ref_points.size(); ++i) {
     BlockMatch m;
+    const glm::ivec2 cr = centre(ref_points[i]), cs = centre(guesses[i]);
     double tmean, tss;
-    block_stats(prev, centre(p), r, tmean, tss);
+    block_stats(ref, cr, r, tmean, tss);
     const double flat = o.min_std * o.min_std * n;
     m.trackable = tss >= flat;
     if (m.trackable) {
-      const std::vector<double> c = correlation_window(prev, next, p, o);
+      const std::vector<double> c = correlation_at(ref, cr, next, cs, o);
       int best = 0;
       for (int k = 1; k < int(c.size()); ++k)
         if (c[size_t(k)] > c[size_t(best)]) best = k;  // ties: the first in scan order
       const int bx = best % side, by = best / side;
       m.peak = glm::ivec2(bx - s, by - s);
       m.confidence = c[size_t(best)];
-      m.offset = glm::dvec2(m.peak);
+      // From the guess: its own rounding undone, the point's offset from its block's centre kept.
+      m.offset = glm::dvec2(cs) + glm::dvec2(m.peak) + (ref_points[i] - glm::dvec2(cr)) - guesses[i];
       if (bx > 0 && bx + 1 < side) m.offset.x += parabola_peak(c[size_t(best - 1)], c[size_t(best)], c[size_t(best + 1)]);
       if (by > 0 && by + 1 < side)
         m.offset.y += parabola_peak(c[size_t(best - side)], c[size_t(best)], c[size_t(best + side)]);

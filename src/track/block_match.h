@@ -39,6 +39,14 @@ struct BlockMatch {
 std::vector<BlockMatch> block_match_ref(const GrayFrame& prev, const GrayFrame& next,
                                         const std::vector<glm::dvec2>& points, const BlockMatchOptions& options);
 
+// The blocks of `ref` centred at ref_points, each searched for in `next` around its guess (the
+// tracker's: the first frame's blocks around where the flow put each point, so that an anchor's
+// error does not build up from frame to frame). `offset` is from the guess: the match is at
+// guess + offset. With ref = prev and guesses = points this is the call above.
+std::vector<BlockMatch> block_match_ref(const GrayFrame& ref, const std::vector<glm::dvec2>& ref_points,
+                                        const GrayFrame& next, const std::vector<glm::dvec2>& guesses,
+                                        const BlockMatchOptions& options);
+
 // C(δ) for one point over its whole window, row by row (δy outer), as block_match_ref scores it.
 std::vector<double> correlation_window(const GrayFrame& prev, const GrayFrame& next, glm::dvec2 point,
                                        const BlockMatchOptions& options);

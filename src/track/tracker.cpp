@@ -70,7 +70,7 @@ std::vector<int> Tracker::anchors(const Curve& c) {
 }
 
 Tracker::Tracker(const Drawing& frame0, const Image& first, const TrackOptions& options)
-    : options_(options), prev_(to_gray(first)) {
+    : options_(options), first_(to_gray(first)), prev_(first_), curves0_(frame0.curves) {
   if (frame0.width != first.width || frame0.height != first.height)
     throw std::invalid_argument("Tracker: the drawing and the first frame differ in size");
   frame_.index = 0;
@@ -94,14 +94,15 @@ const TrackedFrame& Tracker::step(const Image& next_image) {
 
   timings_.flow_ms += ms_since(t0);
   t0 = std::chrono::steady_clock::now();
-  std::vector<glm::dvec2> anchor_points;
+  // Anchors where they were (the thesis' block matching from frame k−1), before the flow moves them.
+  std::vector<glm::dvec2> anchor_points, anchor_refs;
   std::vector<std::pair<size_t, int>> anchor_of;  // (curve, point) of each anchor
   for (size_t c = 0; c < frame_.curves.size(); ++c)
     for (int k : anchors(frame_.curves[c])) {
       anchor_points.push_back(frame_.curves[c].points[size_t(k)]);
+      anchor_refs.push_back(curves0_[c].points[size_t(k)]);
       anchor_of.emplace_back(c, k);
     }
-  const std::vector<BlockMatch> matches = block_match_ref(prev_, next, anchor_points, options_.match);
 
   for (size_t c = 0; c < frame_.curves.size(); ++c) {
     Curve& curve = frame_.curves[c];
@@ -112,15 +113,19 @@ const TrackedFrame& Tracker::step(const Image& next_image) {
       frame_.source[c][k] = PointSource::Flow;
     }
   }
+  std::vector<glm::dvec2> guesses;
+  for (const auto& [c, k] : anchor_of) guesses.push_back(frame_.curves[c].points[size_t(k)]);
+  const std::vector<BlockMatch> matches =
+      options_.anchors_from_first ? block_match_ref(first_, anchor_refs, next, guesses, options_.match)
+                                  : block_match_ref(prev_, anchor_points, next, anchor_points, options_.match);
   for (size_t a = 0; a < matches.size(); ++a) {
     const BlockMatch& m = matches[a];
     if (!m.trackable || m.confidence < options_.min_confidence) continue;
     const auto [c, k] = anchor_of[a];
-    frame_.curves[c].points[size_t(k)] = anchor_points[a] + m.offset;
+    frame_.curves[c].points[size_t(k)] = (options_.anchors_from_first ? guesses[a] : anchor_points[a]) + m.offset;
     frame_.confidence[c][size_t(k)] = m.confidence;
     frame_.source[c][size_t(k)] = PointSource::BlockMatch;
   }
-
   timings_.match_ms += ms_since(t0);
   t0 = std::chrono::steady_clock::now();
   if (options_.refine) {

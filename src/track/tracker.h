@@ -1,8 +1,9 @@
 #pragma once
 // Tracking a drawing through frames (thesis ch. 4, after Litwinowicz & Hoch), frame k−1 → k:
 // the anchors of each curve are found again by block matching; every other point is pushed by
-// Horn–Schunck optical flow; then the snake of `rotowarp snap` refines the curve on frame k
-// with its anchors held. Every curve keeps its point count over the whole motion.
+// Horn–Schunck optical flow; then, if asked (TrackOptions::refine), the snake of `rotowarp snap`
+// refines the curve on frame k with its anchors held. Every curve keeps its point count over the
+// whole motion.
 //
 // Anchors: the two end points of an open curve (the thesis' end points, which stop a snake
 // sliding along its edge from frame to frame), and the corners `snap` flagged on a closed curve
@@ -24,9 +25,17 @@ struct TrackOptions {
   BlockMatchOptions match;
   HornSchunckOptions flow;
   SnakeOptions snake;           // fixed_ends is forced on: the anchors are held
-  bool refine = true;           // run the snake on every frame
+  // Run the snake on every frame (the thesis' last step). Off by default: measured on the
+  // synthetic sequence of tests/test_tracker.cpp it takes the mean error from 0.36 to 1.2–1.8 px,
+  // even with its move cut to across the curve, because snapping an already snapped curve
+  // moves its points again (0.19 px on average on the same image, 0.57 after one pass).
+  bool refine = false;
   double sigma = 1.0;           // smoothing of the snake's edge image (snap_job.h picks it per video)
   double min_confidence = 0.5;  // weaker block matches fall back to the flow
+  // Anchors are matched against the first frame's blocks, searched around where the flow put
+  // them, rather than against the previous frame's (the thesis'), so that their error does not
+  // build up over the frames.
+  bool anchors_from_first = true;
 };
 
 // What the tracker knows of one point in one frame.
@@ -60,7 +69,8 @@ class Tracker {
 
  private:
   TrackOptions options_;
-  GrayFrame prev_;
+  GrayFrame first_, prev_;
+  std::vector<Curve> curves0_;
   TrackedFrame frame_;
   TrackTimings timings_;
 };
