@@ -42,9 +42,16 @@ std::string track_args(const Sandbox& box, const std::string& video, const std::
 TEST_CASE("track command: a folder of frames becomes a motion that follows them", "[cpu][cli][track]") {
   Sandbox box;
   write_frames(box, 5, 1);
-  const Run r = run_rotowarp(box, track_args(box, "frames", ROTOWARP_ASSETS "/astronaut.drawing.json"));
+  const Run r = run_rotowarp(box, track_args(box, "frames", ROTOWARP_ASSETS "/astronaut.drawing.json") + " --overlay " +
+                                      box.path("overlay"));
   INFO(r.err);
   REQUIRE(r.status == 0);
+  for (int k = 0; k < 5; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "overlay/%06d.png", k);
+    const Image o = load_image(box.path(name));
+    CHECK(o.width == 512);
+  }
   const Motion m = read_motion(box.path("out.motion.json"));
   const Drawing d = read_drawing(ROTOWARP_ASSETS "/astronaut.drawing.json");
   REQUIRE(m.frames.size() == 5);

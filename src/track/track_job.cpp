@@ -1,12 +1,16 @@
 #include "track/track_job.h"
 
 #include <chrono>
+#include <cstdio>
+#include <filesystem>
 
 #include "drawing/drawing_io.h"
+#include "image/image_io.h"
 #include "io/output_path.h"
 #include "io/user_error.h"
 #include "snap/edge_image.h"
 #include "snap/snap_job.h"
+#include "track/track_overlay.h"
 
 namespace rw {
 
@@ -20,6 +24,24 @@ MotionFrame motion_frame(const TrackedFrame& f, int index) {
   for (const Curve& c : f.curves) m.curves.push_back(Curve{c.name, false, false, c.points, {}});
   return m;
 }
+// A folder for the overlay frames: made if missing, its parent must exist.
+void prepare_overlay_folder(const std::string& dir) {
+  namespace fs = std::filesystem;
+  const fs::path p(dir);
+  if (fs::exists(p) && !fs::is_directory(p)) throw file_error(dir, "the overlay must be a folder");
+  if (!p.parent_path().empty() && !fs::is_directory(p.parent_path()))
+    throw file_error(dir, "the folder " + p.parent_path().string() + " does not exist");
+  std::error_code ec;
+  fs::create_directories(p, ec);
+  if (ec) throw file_error(dir, "cannot make the overlay folder: " + ec.message());
+}
+
+void write_overlay(const std::string& dir, const Image& frame, const TrackedFrame& f, int index, double min_confidence) {
+  char name[32];
+  std::snprintf(name, sizeof name, "%06d.png", index);
+  save_png((std::filesystem::path(dir) / name).string(), track_overlay(frame, f, min_confidence));
+}
+
 }  // namespace
 
 TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int)>& progress) {
@@ -29,6 +51,7 @@ TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int
   TrackReport rep;
   auto t0 = Clock::now();
   const Drawing rough = read_drawing(job.drawing);
+  if (!job.overlay.empty()) prepare_overlay_folder(job.overlay);
   FrameSource source = FrameSource::open(job.video, job.range);
   Frame frame;
   if (!source.next(frame)) throw file_error(job.video, "no frames in the range");
@@ -53,6 +76,7 @@ TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int
   motion.fps = rep.fps;
   motion.frames.push_back(motion_frame(tracker.current(), frame.index));
   rep.track_ms += ms_since(t0);
+  if (!job.overlay.empty()) write_overlay(job.overlay, frame.image, tracker.current(), frame.index, opt.min_confidence);
   rep.frames = 1;
   const int expected = source.frame_count_hint();
   if (progress) progress(rep.frames, expected);
@@ -64,6 +88,7 @@ TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int
     t0 = Clock::now();
     motion.frames.push_back(motion_frame(tracker.step(frame.image), frame.index));
     rep.track_ms += ms_since(t0);
+    if (!job.overlay.empty()) write_overlay(job.overlay, frame.image, tracker.current(), frame.index, opt.min_confidence);
     ++rep.frames;
     if (progress) progress(rep.frames, expected);
   }

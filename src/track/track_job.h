@@ -14,6 +14,7 @@ struct TrackJob {
   std::string video, drawing, output;
   FrameRange range;
   bool snap_first = true;  // snap the drawing onto the first frame before tracking (no: take it as snapped)
+  std::string overlay;     // optional: a folder for frames with the curves drawn on them (%06d.png)
   TrackOptions options;
 };
 
