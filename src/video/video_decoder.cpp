@@ -291,11 +291,13 @@ class VideoDecoder final : public FrameReader {
     const bool full_range = frame_->color_range == AVCOL_RANGE_JPEG || is_full_range_yuv(format);
     if (!sws_ || format != sws_format_ || frame_->colorspace != sws_colorspace_ || full_range != sws_full_range_) {
       // Full chroma interpolation: the colours feed edge detection, and the default (chroma
-      // replicated across pixel pairs) leaves 2-pixel steps at colour edges. Not
-      // SWS_ACCURATE_RND: it leaves the SIMD paths and, for 720x528 MPEG-4 on 2 busy cores, cut
-      // decode + convert from about 700 to 300 frames/s, for differences of one level.
-      sws_.reset(sws_getContext(width, height, format, width, height, AV_PIX_FMT_RGBA,
-                                SWS_BILINEAR | SWS_FULL_CHR_H_INT, nullptr, nullptr, nullptr));
+      // replicated across pixel pairs) leaves 2-pixel steps at colour edges. SWS_ACCURATE_RND
+      // only where the width is not a multiple of 16: it leaves the SIMD paths and, for 720x528
+      // MPEG-4 on 2 busy cores, cut decode + convert from about 700 to 300 frames/s, but without
+      // it FFmpeg 5.1's yuv420p → RGBA left the last columns black at some widths (66, 70 and 100
+      // of those tried; 64, 78, 80, 96 and 720 were right).
+      const int flags = SWS_BILINEAR | SWS_FULL_CHR_H_INT | (width % 16 ? SWS_ACCURATE_RND : 0);
+      sws_.reset(sws_getContext(width, height, format, width, height, AV_PIX_FMT_RGBA, flags, nullptr, nullptr, nullptr));
       if (!sws_) {
         const char* name = av_get_pix_fmt_name(format);
         throw file_error(path_, std::string("cannot convert the video's pixel format ") + (name ? name : "(unknown)") +
