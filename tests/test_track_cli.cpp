@@ -7,6 +7,7 @@
 #include "cli_sandbox.h"
 #include "drawing/drawing_io.h"
 #include "image/image_io.h"
+#include "video/frame_source.h"
 
 using namespace rw;
 using test::Run;
@@ -68,6 +69,22 @@ TEST_CASE("track command: a folder of frames becomes a motion that follows them"
   const Curve& nose0 = m.frames[0].curves[4], &nose4 = m.frames[4].curves[4];
   for (size_t i = 0; i < nose0.points.size(); ++i) moved += (nose4.points[i].x - nose0.points[i].x) / nose0.points.size();
   CHECK(moved == Approx(4.0).margin(1.0));
+}
+
+TEST_CASE("track command: the overlay can be a video", "[cpu][cli][track][video]") {
+  Sandbox box;
+  write_frames(box, 4, 1);
+  const Run r = run_rotowarp(box, track_args(box, "frames", ROTOWARP_ASSETS "/astronaut.drawing.json") + " --overlay " +
+                                      box.path("overlay.mp4"));
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  FrameSource video = FrameSource::open(box.path("overlay.mp4"));
+  Frame f;
+  int n = 0;
+  while (video.next(f)) ++n;
+  CHECK(n == 4);
+  CHECK(video.width() == 512);
+  CHECK(video.fps() == Approx(25.0));
 }
 
 TEST_CASE("track command: bad input is refused with one line and no motion", "[cpu][cli][track]") {

@@ -18,7 +18,7 @@ void add_track_command(CLI::App& app) {
   cmd->add_option("-o,--output", job.output, "Motion to write (*.motion.json)")->required();
   cmd->add_option("--first", job.range.first, "First frame to track (counted from 0)")->capture_default_str();
   cmd->add_option("--last", job.range.last, "Last frame to track (default: the end)");
-  cmd->add_option("--overlay", job.overlay, "Also write each frame with its tracked curves into this folder (%06d.png)");
+  cmd->add_option("--overlay", job.overlay, "Also write each frame with its tracked curves: a video (.mp4) or a folder (%06d.png)");
   cmd->add_flag("--no-snap", no_snap, "Take the drawing as already on the first frame's edges");
   cmd->add_flag("--refine", refine, "Also run the snake on every frame (the thesis'; measured less accurate, see README)");
   cmd->add_option("--min-confidence", job.options.min_confidence,

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "drawing/drawing_io.h"
 #include "image/image_io.h"
@@ -11,6 +12,7 @@
 #include "snap/edge_image.h"
 #include "snap/snap_job.h"
 #include "track/track_overlay.h"
+#include "video/video_writer.h"
 
 namespace rw {
 
@@ -36,11 +38,43 @@ void prepare_overlay_folder(const std::string& dir) {
   if (ec) throw file_error(dir, "cannot make the overlay folder: " + ec.message());
 }
 
-void write_overlay(const std::string& dir, const Image& frame, const TrackedFrame& f, int index, double min_confidence) {
-  char name[32];
-  std::snprintf(name, sizeof name, "%06d.png", index);
-  save_png((std::filesystem::path(dir) / name).string(), track_overlay(frame, f, min_confidence));
+bool is_mp4(const std::string& path) {
+  std::string e = std::filesystem::path(path).extension().string();
+  for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return e == ".mp4";
 }
+
+// The overlay: into a video when it names an .mp4, else frame by frame into a folder.
+class OverlayOut {
+ public:
+  OverlayOut(const std::string& where, int width, int height, double fps, double min_confidence)
+      : where_(where), min_confidence_(min_confidence) {
+    if (where.empty()) return;
+    if (is_mp4(where))
+      video_.emplace(VideoWriter::open(where, width, height, fps));
+    else
+      prepare_overlay_folder(where);
+  }
+  void add(const Image& frame, const TrackedFrame& f, int index) {
+    if (where_.empty()) return;
+    const Image picture = track_overlay(frame, f, min_confidence_);
+    if (video_) {
+      video_->write(picture);
+      return;
+    }
+    char name[32];
+    std::snprintf(name, sizeof name, "%06d.png", index);
+    save_png((std::filesystem::path(where_) / name).string(), picture);
+  }
+  void close() {
+    if (video_) video_->close();
+  }
+
+ private:
+  std::string where_;
+  double min_confidence_;
+  std::optional<VideoWriter> video_;
+};
 
 }  // namespace
 
@@ -51,7 +85,6 @@ TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int
   TrackReport rep;
   auto t0 = Clock::now();
   const Drawing rough = read_drawing(job.drawing);
-  if (!job.overlay.empty()) prepare_overlay_folder(job.overlay);
   FrameSource source = FrameSource::open(job.video, job.range);
   Frame frame;
   if (!source.next(frame)) throw file_error(job.video, "no frames in the range");
@@ -76,7 +109,8 @@ TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int
   motion.fps = rep.fps;
   motion.frames.push_back(motion_frame(tracker.current(), frame.index));
   rep.track_ms += ms_since(t0);
-  if (!job.overlay.empty()) write_overlay(job.overlay, frame.image, tracker.current(), frame.index, opt.min_confidence);
+  OverlayOut overlay(job.overlay, rep.width, rep.height, rep.fps, opt.min_confidence);
+  overlay.add(frame.image, tracker.current(), frame.index);
   rep.frames = 1;
   const int expected = source.frame_count_hint();
   if (progress) progress(rep.frames, expected);
@@ -88,12 +122,13 @@ TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int
     t0 = Clock::now();
     motion.frames.push_back(motion_frame(tracker.step(frame.image), frame.index));
     rep.track_ms += ms_since(t0);
-    if (!job.overlay.empty()) write_overlay(job.overlay, frame.image, tracker.current(), frame.index, opt.min_confidence);
+    overlay.add(frame.image, tracker.current(), frame.index);
     ++rep.frames;
     if (progress) progress(rep.frames, expected);
   }
 
   t0 = Clock::now();
+  overlay.close();
   write_motion(job.output, motion);
   rep.write_ms = ms_since(t0);
   return rep;

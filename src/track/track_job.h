@@ -14,7 +14,7 @@ struct TrackJob {
   std::string video, drawing, output;
   FrameRange range;
   bool snap_first = true;  // snap the drawing onto the first frame before tracking (no: take it as snapped)
-  std::string overlay;     // optional: a folder for frames with the curves drawn on them (%06d.png)
+  std::string overlay;     // optional: the frames with their curves drawn on them, a .mp4 or a folder (%06d.png)
   TrackOptions options;
 };
 
