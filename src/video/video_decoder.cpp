@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "video/ffmpeg_handles.h"
+
 extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
@@ -27,24 +29,6 @@ namespace {
 struct FormatCloser {
   void operator()(AVFormatContext* p) const { avformat_close_input(&p); }
 };
-struct CodecCloser {
-  void operator()(AVCodecContext* p) const { avcodec_free_context(&p); }
-};
-struct FrameFreer {
-  void operator()(AVFrame* p) const { av_frame_free(&p); }
-};
-struct PacketFreer {
-  void operator()(AVPacket* p) const { av_packet_free(&p); }
-};
-struct SwsFreer {
-  void operator()(SwsContext* p) const { sws_freeContext(p); }
-};
-
-std::string av_text(int error) {
-  char text[AV_ERROR_MAX_STRING_SIZE] = {};
-  av_strerror(error, text, sizeof text);
-  return text;
-}
 
 // FFmpeg logs to stderr, around our one-line errors and in pieces ("[mov @ 0x...] moov atom not
 // found"). Its log is taken over instead: the last error line is kept, and an error of ours that
@@ -81,7 +65,7 @@ void clear_log_detail() {
 
 // "Invalid data found when processing input (moov atom not found)"
 std::string with_detail(int error) {
-  std::string text = av_text(error);
+  std::string text = ffmpeg::error_text(error);
   const std::lock_guard lock(log_mutex);
   if (!last_log_error.empty() && last_log_error != text) text += " (" + last_log_error + ")";
   return text;
@@ -161,7 +145,7 @@ class VideoDecoder final : public FrameReader {
     const int opened = avformat_open_input(&raw, ("file:" + path_).c_str(), nullptr, &raw_options);
     av_dict_free(&raw_options);
     if (opened == AVERROR(ENOENT) || opened == AVERROR(EACCES) || opened == AVERROR(EISDIR)) {
-      throw file_error(path_, "cannot read: " + av_text(opened));
+      throw file_error(path_, "cannot read: " + ffmpeg::error_text(opened));
     }
     if (opened < 0) throw file_error(path_, "not a video FFmpeg can read: " + with_detail(opened));
     format_.reset(raw);
@@ -197,7 +181,7 @@ class VideoDecoder final : public FrameReader {
     if (stream_ == AVERROR_DECODER_NOT_FOUND || (stream_ >= 0 && codec == nullptr)) {
       throw file_error(path_, "this FFmpeg cannot decode the video's codec");
     }
-    if (stream_ < 0) throw file_error(path_, "cannot choose a video stream: " + av_text(stream_));
+    if (stream_ < 0) throw file_error(path_, "cannot choose a video stream: " + ffmpeg::error_text(stream_));
     check_size(stream->codecpar->width, stream->codecpar->height, "the video");
     width = stream->codecpar->width;
     height = stream->codecpar->height;
@@ -205,7 +189,7 @@ class VideoDecoder final : public FrameReader {
     codec_.reset(avcodec_alloc_context3(codec));
     if (!codec_) throw std::bad_alloc();
     int ret = avcodec_parameters_to_context(codec_.get(), stream->codecpar);
-    if (ret < 0) throw file_error(path_, "cannot set up the " + std::string(codec->name) + " decoder: " + av_text(ret));
+    if (ret < 0) throw file_error(path_, "cannot set up the " + std::string(codec->name) + " decoder: " + ffmpeg::error_text(ret));
     codec_->pkt_timebase = stream->time_base;
     codec_->max_pixels = limits_.max_pixels;
     codec_->thread_count = 0;  // as many as there are cores
@@ -328,10 +312,10 @@ class VideoDecoder final : public FrameReader {
   FrameRange range_;
   ImageLimits limits_;
   std::unique_ptr<AVFormatContext, FormatCloser> format_;
-  std::unique_ptr<AVCodecContext, CodecCloser> codec_;
-  std::unique_ptr<AVFrame, FrameFreer> frame_;
-  std::unique_ptr<AVPacket, PacketFreer> packet_;
-  std::unique_ptr<SwsContext, SwsFreer> sws_;
+  ffmpeg::Codec codec_;
+  ffmpeg::FramePtr frame_;
+  ffmpeg::Packet packet_;
+  ffmpeg::Sws sws_;
   AVPixelFormat sws_format_ = AV_PIX_FMT_NONE;
   AVColorSpace sws_colorspace_ = AVCOL_SPC_UNSPECIFIED;
   bool sws_full_range_ = false;

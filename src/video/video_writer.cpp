@@ -16,6 +16,8 @@
 #include <utility>
 #include <vector>
 
+#include "video/ffmpeg_handles.h"
+
 extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
@@ -37,24 +39,6 @@ struct OutputCloser {
     avformat_free_context(p);
   }
 };
-struct CodecCloser {
-  void operator()(AVCodecContext* p) const { avcodec_free_context(&p); }
-};
-struct FrameFreer {
-  void operator()(AVFrame* p) const { av_frame_free(&p); }
-};
-struct PacketFreer {
-  void operator()(AVPacket* p) const { av_packet_free(&p); }
-};
-struct SwsFreer {
-  void operator()(SwsContext* p) const { sws_freeContext(p); }
-};
-
-std::string av_text(int error) {
-  char text[AV_ERROR_MAX_STRING_SIZE] = {};
-  av_strerror(error, text, sizeof text);
-  return text;
-}
 
 std::string lower(std::string s) {
   for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
@@ -70,10 +54,10 @@ struct VideoWriter::Impl {
   int enc_width = 0, enc_height = 0;  // rounded up to even
   std::string codec;
   std::unique_ptr<AVFormatContext, OutputCloser> out;
-  std::unique_ptr<AVCodecContext, CodecCloser> enc;
-  std::unique_ptr<AVFrame, FrameFreer> frame;
-  std::unique_ptr<AVPacket, PacketFreer> packet;
-  std::unique_ptr<SwsContext, SwsFreer> sws;
+  ffmpeg::Codec enc;
+  ffmpeg::FramePtr frame;
+  ffmpeg::Packet packet;
+  ffmpeg::Sws sws;
   AVStream* stream = nullptr;
   std::vector<uint8_t> padded;  // the frame with its edge repeated, for odd sizes only
   int written = 0;
@@ -104,7 +88,7 @@ struct VideoWriter::Impl {
   }
 
   void check(int ret, const std::string& what) {
-    if (ret < 0) fail(what + ": " + av_text(ret));
+    if (ret < 0) fail(what + ": " + ffmpeg::error_text(ret));
   }
 
   // Packets the encoder has ready, into the file.
@@ -157,7 +141,7 @@ struct VideoWriter::Impl {
     }
     const int ret = avcodec_open2(enc.get(), c, &options);
     av_dict_free(&options);
-    if (ret < 0) fail("cannot open the " + std::string(c->name) + " encoder: " + av_text(ret));
+    if (ret < 0) fail("cannot open the " + std::string(c->name) + " encoder: " + ffmpeg::error_text(ret));
     codec = c->name;
   }
 
@@ -168,7 +152,7 @@ struct VideoWriter::Impl {
 
     AVFormatContext* raw = nullptr;
     int ret = avformat_alloc_output_context2(&raw, nullptr, "mp4", nullptr);
-    if (ret < 0 || !raw) throw file_error(path, "this FFmpeg cannot write MP4: " + av_text(ret));
+    if (ret < 0 || !raw) throw file_error(path, "this FFmpeg cannot write MP4: " + ffmpeg::error_text(ret));
     out.reset(raw);
 
     const AVCodec* c = options.prefer_h264 ? avcodec_find_encoder_by_name("libx264") : nullptr;
@@ -185,7 +169,7 @@ struct VideoWriter::Impl {
 
     // "file:" keeps a colon in the path from naming a protocol.
     ret = avio_open(&out->pb, ("file:" + tmp.string()).c_str(), AVIO_FLAG_WRITE);
-    if (ret < 0) fail("cannot write: " + av_text(ret));
+    if (ret < 0) fail("cannot write: " + ffmpeg::error_text(ret));
     tmp_exists = true;
     check(avformat_write_header(out.get(), nullptr), "cannot write the MP4 header");
 
@@ -246,7 +230,7 @@ struct VideoWriter::Impl {
     drain();
     check(av_write_trailer(out.get()), "cannot finish the MP4 file");
     const int ret = avio_closep(&out->pb);
-    if (ret < 0) fail("cannot write: " + av_text(ret));
+    if (ret < 0) fail("cannot write: " + ffmpeg::error_text(ret));
     std::error_code ec;
     fs::rename(tmp, fs::path(path), ec);
     if (ec) fail("cannot write: " + ec.message());
