@@ -1,17 +1,15 @@
 #include "track/block_match.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace rw {
 
-namespace {
+glm::ivec2 block_centre(glm::dvec2 p) { return glm::ivec2(int(std::lround(p.x)), int(std::lround(p.y))); }
 
-glm::ivec2 centre(glm::dvec2 p) { return glm::ivec2(int(std::lround(p.x)), int(std::lround(p.y))); }
-
-// Mean and Σ(x − mean)² of the block centred at c, read with edge repetition; two passes so
-// that a low-contrast block keeps its variance (one-pass sums of squares of 0–255 values lose
-// it in the rounding).
+// Two passes so that a low-contrast block keeps its variance (one-pass sums of squares of 0–255
+// values lose it in the rounding).
 void block_stats(const GrayFrame& f, glm::ivec2 c, int r, double& mean, double& ss) {
   double s = 0;
   for (int y = -r; y <= r; ++y)
@@ -26,12 +24,21 @@ void block_stats(const GrayFrame& f, glm::ivec2 c, int r, double& mean, double& 
     }
 }
 
-void check(const BlockMatchOptions& o) {
+double block_score(const GrayFrame& ref, glm::ivec2 cr, const GrayFrame& next, glm::ivec2 d, int r, double tmean,
+                   double tss, double flat) {
+  double hmean, hss;
+  block_stats(next, d, r, hmean, hss);
+  double cross = 0;
+  for (int y = -r; y <= r; ++y)
+    for (int x = -r; x <= r; ++x)
+      cross += (ref.clamped(cr.x + x, cr.y + y) - tmean) * (next.clamped(d.x + x, d.y + y) - hmean);
+  return tss >= flat && hss >= flat ? cross / std::sqrt(tss * hss) : 0.0;
+}
+
+void check_block_match_options(const BlockMatchOptions& o) {
   if (o.block < 1 || o.block % 2 == 0) throw std::invalid_argument("block matching: the block side must be odd");
   if (o.search < 1 || o.search % 2 == 0) throw std::invalid_argument("block matching: the search side must be odd");
 }
-
-}  // namespace
 
 double parabola_peak(double l, double c, double r) {
   const double den = l - 2 * c + r;
@@ -51,16 +58,7 @@ std::vector<double> correlation_at(const GrayFrame& ref, glm::ivec2 cr, const Gr
   std::vector<double> out;
   out.reserve(size_t(o.search) * size_t(o.search));
   for (int dy = -s; dy <= s; ++dy)
-    for (int dx = -s; dx <= s; ++dx) {
-      const glm::ivec2 d = cs + glm::ivec2(dx, dy);
-      double hmean, hss;
-      block_stats(next, d, r, hmean, hss);
-      double cross = 0;
-      for (int y = -r; y <= r; ++y)
-        for (int x = -r; x <= r; ++x)
-          cross += (ref.clamped(cr.x + x, cr.y + y) - tmean) * (next.clamped(d.x + x, d.y + y) - hmean);
-      out.push_back(tss >= flat && hss >= flat ? cross / std::sqrt(tss * hss) : 0.0);
-    }
+    for (int dx = -s; dx <= s; ++dx) out.push_back(block_score(ref, cr, next, cs + glm::ivec2(dx, dy), r, tmean, tss, flat));
   return out;
 }
 
@@ -68,8 +66,8 @@ std::vector<double> correlation_at(const GrayFrame& ref, glm::ivec2 cr, const Gr
 
 std::vector<double> correlation_window(const GrayFrame& prev, const GrayFrame& next, glm::dvec2 point,
                                        const BlockMatchOptions& o) {
-  check(o);
-  return correlation_at(prev, centre(point), next, centre(point), o);
+  check_block_match_options(o);
+  return correlation_at(prev, block_centre(point), next, block_centre(point), o);
 }
 
 std::vector<BlockMatch> block_match_ref(const GrayFrame& prev, const GrayFrame& next,
@@ -80,7 +78,7 @@ std::vector<BlockMatch> block_match_ref(const GrayFrame& prev, const GrayFrame& 
 std::vector<BlockMatch> block_match_ref(const GrayFrame& ref, const std::vector<glm::dvec2>& ref_points,
                                         const GrayFrame& next, const std::vector<glm::dvec2>& guesses,
                                         const BlockMatchOptions& o) {
-  check(o);
+  check_block_match_options(o);
   if (ref_points.size() != guesses.size()) throw std::invalid_argument("block matching: one guess per point");
   const int r = o.block / 2, s = o.search / 2, side = o.search;
   const double n = double(o.block) * o.block;
@@ -88,7 +86,7 @@ std::vector<BlockMatch> block_match_ref(const GrayFrame& ref, const std::vector<
   out.reserve(ref_points.size());
   for (size_t i = 0; i < ref_points.size(); ++i) {
     BlockMatch m;
-    const glm::ivec2 cr = centre(ref_points[i]), cs = centre(guesses[i]);
+    const glm::ivec2 cr = block_centre(ref_points[i]), cs = block_centre(guesses[i]);
     double tmean, tss;
     block_stats(ref, cr, r, tmean, tss);
     const double flat = o.min_std * o.min_std * n;

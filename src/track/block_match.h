@@ -51,6 +51,19 @@ std::vector<BlockMatch> block_match_ref(const GrayFrame& ref, const std::vector<
 std::vector<double> correlation_window(const GrayFrame& prev, const GrayFrame& next, glm::dvec2 point,
                                        const BlockMatchOptions& options);
 
+// The pieces of the measure, for the device kernel (gpu/kernels/block_match.h) to score again on
+// the host exactly as the reference does.
+// The pixel a block is centred on: the one nearest p.
+glm::ivec2 block_centre(glm::dvec2 p);
+// Mean and Σ(x − mean)² of the block of f of radius r centred at c, edges repeated.
+void block_stats(const GrayFrame& f, glm::ivec2 c, int r, double& mean, double& ss);
+// C of the block of ref at cr (its stats given) against the block of next at d; 0 where either
+// block has Σ(x − mean)² under `flat`.
+double block_score(const GrayFrame& ref, glm::ivec2 cr, const GrayFrame& next, glm::ivec2 d, int r, double tmean,
+                   double tss, double flat);
+// Throws std::invalid_argument for an even or non-positive block or search side.
+void check_block_match_options(const BlockMatchOptions& options);
+
 // The sub-pixel offset of a parabola's vertex through (−1, l), (0, c), (1, r), within ±0.5.
 double parabola_peak(double l, double c, double r);
 

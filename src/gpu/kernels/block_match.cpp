@@ -51,40 +51,6 @@ double min_curvature(int block) { return 2 * score_error(block) / 1e-3; }
 // within flat_band(block) (relative) of the flatness threshold is left to the host.
 double flat_band(int block) { return std::max(1e-4, 4 * score_error(block)); }
 
-glm::ivec2 centre(glm::dvec2 p) { return glm::ivec2(int(std::lround(p.x)), int(std::lround(p.y))); }
-
-// block_match.cpp's statistics and score, operation for operation, so that what the host scores
-// again is the reference's value to the bit.
-void block_stats(const GrayFrame& f, glm::ivec2 c, int r, double& mean, double& ss) {
-  double s = 0;
-  for (int y = -r; y <= r; ++y)
-    for (int x = -r; x <= r; ++x) s += f.clamped(c.x + x, c.y + y);
-  const double n = double((2 * r + 1) * (2 * r + 1));
-  mean = s / n;
-  ss = 0;
-  for (int y = -r; y <= r; ++y)
-    for (int x = -r; x <= r; ++x) {
-      const double d = f.clamped(c.x + x, c.y + y) - mean;
-      ss += d * d;
-    }
-}
-
-double score_ref(const GrayFrame& prev, const GrayFrame& next, glm::ivec2 c, glm::ivec2 d, int r, double tmean,
-                 double tss, double flat) {
-  double hmean, hss;
-  block_stats(next, d, r, hmean, hss);
-  double cross = 0;
-  for (int y = -r; y <= r; ++y)
-    for (int x = -r; x <= r; ++x)
-      cross += (prev.clamped(c.x + x, c.y + y) - tmean) * (next.clamped(d.x + x, d.y + y) - hmean);
-  return tss >= flat && hss >= flat ? cross / std::sqrt(tss * hss) : 0.0;
-}
-
-void check(const BlockMatchOptions& o) {
-  if (o.block < 1 || o.block % 2 == 0) throw std::invalid_argument("block matching: the block side must be odd");
-  if (o.search < 1 || o.search % 2 == 0) throw std::invalid_argument("block matching: the search side must be odd");
-}
-
 // Rows [y0, y0 + n) × columns [x0, x0 + n) of f, edges repeated, into out (n × n).
 void gather(const GrayFrame& f, int x0, int y0, int n, float* out) {
   const bool inside = x0 >= 0 && y0 >= 0 && x0 + n <= f.width && y0 + n <= f.height;
@@ -123,7 +89,7 @@ void BlockMatchKernel::reserve(Buffer& b, uint64_t bytes, BufferRole role) {
 
 std::vector<BlockMatch> BlockMatchKernel::run(const GrayFrame& prev, const GrayFrame& next,
                                               const std::vector<glm::dvec2>& points, const BlockMatchOptions& o) {
-  check(o);
+  check_block_match_options(o);
   rescored_ = 0;
   dispatches_ = 0;
   const int r = o.block / 2, s = o.search / 2, side = o.search, B = o.block;
@@ -137,7 +103,7 @@ std::vector<BlockMatch> BlockMatchKernel::run(const GrayFrame& prev, const GrayF
   std::vector<int> todo;
   todo.reserve(points.size());
   for (size_t i = 0; i < points.size(); ++i) {
-    block_stats(prev, centre(points[i]), r, tmean[i], tss[i]);
+    block_stats(prev, block_centre(points[i]), r, tmean[i], tss[i]);
     out[i].trackable = tss[i] >= flat;
     if (out[i].trackable) todo.push_back(int(i));
   }
@@ -162,7 +128,7 @@ std::vector<BlockMatch> BlockMatchKernel::run(const GrayFrame& prev, const GrayF
     float* tdst = static_cast<float*>(templates_.mapped());
     for (size_t j = 0; j < n; ++j) {
       const int i = todo[b0 + j];
-      const glm::ivec2 c = centre(points[size_t(i)]);
+      const glm::ivec2 c = block_centre(points[size_t(i)]);
       gather(next, c.x - s - r, c.y - s - r, W, wdst + j * win);
       float* t = tdst + j * T;
       for (int y = -r; y <= r; ++y)
@@ -188,11 +154,11 @@ std::vector<BlockMatch> BlockMatchKernel::run(const GrayFrame& prev, const GrayF
   for (size_t j = 0; j < todo.size(); ++j) {
     const size_t i = size_t(todo[j]);
     const float* f = &score_host_[j * cells];
-    const glm::ivec2 pc = centre(points[i]);
+    const glm::ivec2 pc = block_centre(points[i]);
     bool redo = false;
     const auto rescore = [&](int k) {
       if (exact[size_t(k)]) return;
-      c[size_t(k)] = score_ref(prev, next, pc, pc + glm::ivec2(k % side - s, k / side - s), r, tmean[i], tss[i], flat);
+      c[size_t(k)] = block_score(prev, pc, next, pc + glm::ivec2(k % side - s, k / side - s), r, tmean[i], tss[i], flat);
       exact[size_t(k)] = 1;
       redo = true;
     };
