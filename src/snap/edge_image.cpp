@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "image/gray_frame.h"
+
 namespace rw {
 
 namespace {
@@ -60,11 +62,8 @@ EdgeImage edge_image(const Image& image, double sigma) {
   e.height = h;
   e.mag.assign(size_t(w) * h, 0);
   if (w == 0 || h == 0) return e;
-  std::vector<float> gray(size_t(w) * h), tmp, smooth;
-  for (size_t k = 0; k < gray.size(); ++k) {
-    const uint8_t* p = &image.rgba[k * 4];
-    gray[k] = 0.299f * p[0] + 0.587f * p[1] + 0.114f * p[2];
-  }
+  const std::vector<float> gray = to_gray(image).v;
+  std::vector<float> tmp, smooth;
   if (sigma > 0) {
     const std::vector<float> k = gaussian_taps(sigma);
     gaussian_x(gray, tmp, w, h, k);
@@ -90,11 +89,7 @@ EdgeImage edge_image(const Image& image, double sigma) {
 double estimate_noise(const Image& image) {
   const int w = image.width, h = image.height;
   if (w < 3 || h < 3) return 0.0;
-  std::vector<float> g(size_t(w) * h);
-  for (size_t k = 0; k < g.size(); ++k) {
-    const uint8_t* p = &image.rgba[k * 4];
-    g[k] = 0.299f * p[0] + 0.587f * p[1] + 0.114f * p[2];
-  }
+  const std::vector<float> g = to_gray(image).v;
   double sum = 0;
   for (int y = 1; y + 1 < h; ++y) {
     const float* a = &g[size_t(y - 1) * w];

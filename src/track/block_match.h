@@ -18,7 +18,7 @@
 
 #include <glm/vec2.hpp>
 
-#include "track/gray_frame.h"
+#include "image/gray_frame.h"
 
 namespace rw {
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "image/image.h"
-#include "track/gray_frame.h"
+#include "image/gray_frame.h"
 
 namespace rw {
 

@@ -16,7 +16,7 @@
 #include "image/image.h"
 #include "snap/snake.h"
 #include "track/block_match.h"
-#include "track/gray_frame.h"
+#include "image/gray_frame.h"
 #include "track/horn_schunck.h"
 
 namespace rw {

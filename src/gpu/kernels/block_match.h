@@ -23,7 +23,7 @@
 #include "gpu/buffer.h"
 #include "gpu/pipeline.h"
 #include "track/block_match.h"
-#include "track/gray_frame.h"
+#include "image/gray_frame.h"
 
 namespace rw::gpu {
 

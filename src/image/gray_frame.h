@@ -17,7 +17,8 @@ struct GrayFrame {
   float clamped(int x, int y) const { return at(std::clamp(x, 0, width - 1), std::clamp(y, 0, height - 1)); }
 };
 
-// Rec. 601 luma, 0.299 R + 0.587 G + 0.114 B, alpha ignored: the gray of snap/edge_image.h.
+// Rec. 601 luma, 0.299 R + 0.587 G + 0.114 B, alpha ignored: the gray of the trackers and of
+// snap/edge_image.h (and of shaders/edge_image.comp).
 GrayFrame to_gray(const Image& image);
 
 }  // namespace rw

@@ -1,4 +1,4 @@
-#include "track/gray_frame.h"
+#include "image/gray_frame.h"
 
 namespace rw {
 
