@@ -14,27 +14,18 @@
 #include <sstream>
 #include <string>
 
+#include "temp_dir.h"
+
 namespace rw::test {
 
 namespace fs = std::filesystem;
 
+// The folder commands run in; path() names a file in it.
 struct Sandbox {
-  fs::path dir;
-  Sandbox() {
-    dir = fs::temp_directory_path() / ("rotowarp_cli_" + std::to_string(::getpid()) + "_" +
-                                       std::to_string(reinterpret_cast<uintptr_t>(this)));
-    fs::create_directories(dir);
-  }
-  ~Sandbox() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-  std::string path(const std::string& name) const { return (dir / name).string(); }
-  void write(const std::string& name, const std::string& text) const { std::ofstream(path(name)) << text; }
-  std::string bytes(const std::string& name) const {
-    std::ifstream in(path(name), std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-  }
+  TempDir dir;
+  std::string path(const std::string& name) const { return dir.file(name); }
+  void write(const std::string& name, const std::string& text) const { dir.write(name, text); }
+  std::string bytes(const std::string& name) const { return dir.bytes(name); }
 };
 
 struct Run {

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include "temp_dir.h"
 #include "drawing/drawing_io.h"
 #include "io/user_error.h"
 
@@ -15,27 +16,11 @@ namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
 
+using rw::test::TempDir;
+
 namespace {
 
 // A fresh directory per test, removed with everything in it afterwards.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() / ("rw_test_drawing_io_" + std::to_string(std::random_device{}()));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(file(name), std::ios::binary) << text;
-    return file(name);
-  }
-  std::size_t entries() const { return static_cast<std::size_t>(std::distance(fs::directory_iterator(path), {})); }
-};
-
 std::string header(int w = 512, int h = 512) {
   return R"({"format": "rotowarp.drawing/1", "width": )" + std::to_string(w) + R"(, "height": )" + std::to_string(h) +
          ", ";

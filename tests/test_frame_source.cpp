@@ -22,6 +22,7 @@ extern "C" {
 #include <libswscale/swscale.h>
 }
 
+#include "temp_dir.h"
 #include "image/image_io.h"
 #include "io/user_error.h"
 #include "video/frame_source.h"
@@ -30,20 +31,9 @@ namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
 
-namespace {
+using rw::test::TempDir;
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() / ("rw_test_frame_source_" + std::to_string(std::random_device{}()));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-};
+namespace {
 
 // The content of frame i of the exact-pixel clips: every channel depends on the frame index and
 // the position, so a frame out of order, shifted or colour-swapped fails.

@@ -12,6 +12,7 @@
 
 #include <stb_image_write.h>
 
+#include "temp_dir.h"
 #include "image/image_io.h"
 #include "io/user_error.h"
 
@@ -19,26 +20,9 @@ namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
 
-namespace {
+using rw::test::TempDir;
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() / ("rw_test_image_io_" + std::to_string(std::random_device{}()));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-  std::string write(const std::string& name, const std::vector<uint8_t>& bytes) const {
-    std::ofstream out(file(name), std::ios::binary);
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    return file(name);
-  }
-  std::size_t entries() const { return static_cast<std::size_t>(std::distance(fs::directory_iterator(path), {})); }
-};
+namespace {
 
 std::vector<uint8_t> read_all(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -163,7 +147,7 @@ TEST_CASE("JPEG loads as RGBA", "[cpu]") {
 TEST_CASE("image loader rejects what is not a PNG or JPEG", "[cpu]") {
   TempDir dir;
   require_rejected(dir.file("missing.png"), "cannot read");
-  require_rejected(dir.write("empty.png", {}), "file is empty");
+  require_rejected(dir.write("empty.png", std::vector<uint8_t>{}), "file is empty");
   require_rejected(dir.write("text.png", {'h', 'e', 'l', 'l', 'o'}), "not a PNG or JPEG image");
   require_rejected(dir.write("a.gif", {'G', 'I', 'F', '8', '9', 'a', 1, 0, 1, 0, 0, 0, 0}), "not a PNG or JPEG image");
   require_rejected(dir.write("short.jpg", {0xFF, 0xD8}), "not a PNG or JPEG image");

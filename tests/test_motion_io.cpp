@@ -7,23 +7,15 @@
 #include <random>
 
 #include "drawing/drawing_io.h"
+#include "temp_dir.h"
 #include "io/user_error.h"
 
 using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
 namespace fs = std::filesystem;
+using rw::test::TempDir;
 
 namespace {
-
-struct Dir {
-  fs::path path = fs::temp_directory_path() / ("rw_test_motion_" + std::to_string(std::random_device{}()));
-  Dir() { fs::create_directories(path); }
-  ~Dir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-};
 
 rw::Motion sample_motion() {
   rw::Motion m;
@@ -53,7 +45,7 @@ const std::string head = R"({"format": "rotowarp.motion/1", "width": 64, "height
 }  // namespace
 
 TEST_CASE("motion round trip is exact", "[cpu]") {
-  Dir dir;
+  TempDir dir;
   const rw::Motion m = sample_motion();
   rw::write_motion(dir.file("m.motion.json"), m);
   const rw::Motion back = rw::read_motion(dir.file("m.motion.json"));
@@ -93,7 +85,7 @@ TEST_CASE("motion reader refuses what is not a consistent motion", "[cpu]") {
 }
 
 TEST_CASE("motion writer refuses what the reader would and leaves no file", "[cpu]") {
-  Dir dir;
+  TempDir dir;
   rw::Motion m = sample_motion();
   m.frames[1].curves[0].points.pop_back();
   CHECK_THROWS_AS(rw::write_motion(dir.file("bad.motion.json"), m), rw::UserError);

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "temp_dir.h"
 #include "io/user_error.h"
 #include "video/frame_source.h"
 #include "video/video_writer.h"
@@ -18,26 +19,9 @@ namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
 
-namespace {
+using rw::test::TempDir;
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() / ("rw_test_video_writer_" + std::to_string(std::random_device{}()));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-  // Names in the folder, hidden temporary files included.
-  std::vector<std::string> names() const {
-    std::vector<std::string> result;
-    for (const auto& e : fs::directory_iterator(path)) result.push_back(e.path().filename().string());
-    return result;
-  }
-};
+namespace {
 
 // Frame i: a flat colour coded by the index with an 8x8 white square moving right 2 px a frame.
 constexpr int square_y = 20;
