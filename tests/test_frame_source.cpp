@@ -23,6 +23,7 @@ extern "C" {
 }
 
 #include "temp_dir.h"
+#include "user_error_check.h"
 #include "image/image_io.h"
 #include "io/user_error.h"
 #include "video/frame_source.h"
@@ -32,6 +33,7 @@ using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
 
 using rw::test::TempDir;
+using rw::test::require_user_error;
 
 namespace {
 
@@ -182,22 +184,6 @@ std::vector<rw::Frame> read_all(rw::FrameSource& source) {
   rw::Frame frame;
   while (source.next(frame)) frames.push_back(frame);
   return frames;
-}
-
-// A UserError of one line that starts with the file and says what.
-void require_user_error(const std::function<void()>& f, const std::string& file, const std::string& what) {
-  try {
-    f();
-  } catch (const rw::UserError& e) {
-    const std::string message = e.what();
-    INFO(message);
-    CHECK_THAT(message, StartsWith(file + ": ") && Contains(what));
-    CHECK(message.find('\n') == std::string::npos);
-    return;
-  } catch (const std::exception& e) {
-    FAIL("expected a UserError, got: " << e.what());
-  }
-  FAIL("expected a UserError about " << file << ": " << what);
 }
 
 long status_kib(const char* field) {

@@ -8,10 +8,9 @@
 
 #include "drawing/drawing_io.h"
 #include "temp_dir.h"
+#include "user_error_check.h"
 #include "io/user_error.h"
 
-using Catch::Matchers::Contains;
-using Catch::Matchers::StartsWith;
 namespace fs = std::filesystem;
 using rw::test::TempDir;
 
@@ -30,14 +29,7 @@ rw::Motion sample_motion() {
 }
 
 void require_refused(const std::string& path, const std::string& text, const std::string& what) {
-  try {
-    rw::parse_motion(text, path);
-    FAIL("accepted: " << what);
-  } catch (const rw::UserError& e) {
-    INFO(e.what());
-    CHECK_THAT(std::string(e.what()), StartsWith(path + ": ") && Contains(what));
-    CHECK(std::string(e.what()).find('\n') == std::string::npos);
-  }
+  rw::test::require_user_error([&] { rw::parse_motion(text, path); }, path, what);
 }
 
 const std::string head = R"({"format": "rotowarp.motion/1", "width": 64, "height": 48, "fps": 25, "frames": )";

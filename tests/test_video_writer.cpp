@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "temp_dir.h"
+#include "user_error_check.h"
 #include "io/user_error.h"
 #include "video/frame_source.h"
 #include "video/video_writer.h"
@@ -20,6 +21,7 @@ using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
 
 using rw::test::TempDir;
+using rw::test::require_user_error;
 
 namespace {
 
@@ -40,21 +42,6 @@ rw::Image square_frame(int w, int h, int i) {
     }
   }
   return image;
-}
-
-void require_user_error(const std::function<void()>& f, const std::string& file, const std::string& what) {
-  try {
-    f();
-  } catch (const rw::UserError& e) {
-    const std::string message = e.what();
-    INFO(message);
-    CHECK_THAT(message, StartsWith(file + ": ") && Contains(what));
-    CHECK(message.find('\n') == std::string::npos);
-    return;
-  } catch (const std::exception& e) {
-    FAIL("expected a UserError, got: " << e.what());
-  }
-  FAIL("expected a UserError about " << file << ": " << what);
 }
 
 void check_colour(const rw::Image& image, int x, int y, const std::array<int, 3>& expected, int tolerance) {
