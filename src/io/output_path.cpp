@@ -7,13 +7,11 @@
 
 namespace rw {
 
-namespace {
 std::string lower_extension(const std::string& path) {
   std::string e = std::filesystem::path(path).extension().string();
   for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
   return e;
 }
-}  // namespace
 
 void check_output_path(const std::string& path, const std::string& extension, const char* what) {
   if (lower_extension(path) != extension)

@@ -5,6 +5,9 @@
 
 namespace rw {
 
+// The path's extension with its dot, lower case ("clip.MP4" → ".mp4"; "" when it has none).
+std::string lower_extension(const std::string& path);
+
 // Throws "path: <what> must be a <extension> file" or "path: the folder ... does not exist".
 // `extension` is lower case with its dot (".png"); the path's is compared case-insensitively.
 void check_output_path(const std::string& path, const std::string& extension, const char* what);

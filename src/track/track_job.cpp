@@ -38,19 +38,13 @@ void prepare_overlay_folder(const std::string& dir) {
   if (ec) throw file_error(dir, "cannot make the overlay folder: " + ec.message());
 }
 
-bool is_mp4(const std::string& path) {
-  std::string e = std::filesystem::path(path).extension().string();
-  for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return e == ".mp4";
-}
-
 // The overlay: into a video when it names an .mp4, else frame by frame into a folder.
 class OverlayOut {
  public:
   OverlayOut(const std::string& where, int width, int height, double fps, double min_confidence)
       : where_(where), min_confidence_(min_confidence) {
     if (where.empty()) return;
-    if (is_mp4(where))
+    if (lower_extension(where) == ".mp4")
       video_.emplace(VideoWriter::open(where, width, height, fps));
     else
       prepare_overlay_folder(where);

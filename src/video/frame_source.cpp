@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "io/output_path.h"
 #include "io/user_error.h"
 #include "video/frame_reader.h"
 
@@ -13,8 +14,7 @@ namespace rw {
 namespace {
 
 bool has_video_extension(const std::string& spec) {
-  std::string ext = std::filesystem::path(spec).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  const std::string ext = lower_extension(spec);
   return ext == ".mp4" || ext == ".mov" || ext == ".avi" || ext == ".mkv";
 }
 

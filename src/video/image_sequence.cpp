@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "io/output_path.h"
 #include "io/user_error.h"
 #include "video/frame_reader.h"
 
@@ -67,8 +68,7 @@ bool is_file(const std::string& path) {
 }
 
 bool has_image_extension(const fs::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  const std::string ext = lower_extension(path.string());
   return ext == ".png" || ext == ".jpg" || ext == ".jpeg";
 }
 

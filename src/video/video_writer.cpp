@@ -25,6 +25,7 @@ extern "C" {
 #include <libswscale/swscale.h>
 }
 
+#include "io/output_path.h"
 #include "io/user_error.h"
 #include "video/frame_reader.h"
 
@@ -40,10 +41,6 @@ struct OutputCloser {
   }
 };
 
-std::string lower(std::string s) {
-  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 }  // namespace
 
@@ -243,7 +240,7 @@ struct VideoWriter::Impl {
 VideoWriter VideoWriter::open(const std::string& path, int width, int height, double fps,
                               const VideoWriterOptions& options) {
   const fs::path final_path(path);
-  if (lower(final_path.extension().string()) != ".mp4") {
+  if (lower_extension(path) != ".mp4") {
     throw file_error(path, "cannot write a video here: the name must end in .mp4");
   }
   if (width <= 0 || height <= 0) throw file_error(path, "cannot write a video of " + size_text(width, height));
