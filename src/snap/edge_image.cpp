@@ -55,14 +55,16 @@ std::vector<float> gaussian_taps(double sigma) {
 }
 
 
-EdgeImage edge_image(const Image& image, double sigma) {
-  const int w = image.width, h = image.height;
+EdgeImage edge_image(const Image& image, double sigma) { return edge_image(to_gray(image), sigma); }
+
+EdgeImage edge_image(const GrayFrame& g, double sigma) {
+  const int w = g.width, h = g.height;
   EdgeImage e;
   e.width = w;
   e.height = h;
   e.mag.assign(size_t(w) * h, 0);
   if (w == 0 || h == 0) return e;
-  const std::vector<float> gray = to_gray(image).v;
+  const std::vector<float>& gray = g.v;
   std::vector<float> tmp, smooth;
   if (sigma > 0) {
     const std::vector<float> k = gaussian_taps(sigma);

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "image/gray_frame.h"
 #include "image/image.h"
 
 namespace rw {
@@ -27,6 +28,8 @@ struct EdgeImage {
 // tracker, which needs an edge image every frame, uses the kernel. `rotowarp bench snap`
 // prints both.
 EdgeImage edge_image(const Image& image, double sigma = 1.0);
+// The same from gray levels already made (to_gray), as the tracker has them.
+EdgeImage edge_image(const GrayFrame& gray, double sigma = 1.0);
 
 // The smoothing's taps: the Gaussian of standard deviation sigma sampled at −r..r,
 // r = max(1, ⌈3σ⌉), normalised to sum 1.

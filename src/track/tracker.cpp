@@ -129,7 +129,7 @@ const TrackedFrame& Tracker::step(const Image& next_image) {
   timings_.match_ms += ms_since(t0);
   t0 = std::chrono::steady_clock::now();
   if (options_.refine) {
-    const EdgeImage edges = edge_image(next_image, options_.sigma);
+    const EdgeImage edges = edge_image(next, options_.sigma);
     SnakeOptions snake = options_.snake;
     snake.fixed_ends = true;
     for (Curve& curve : frame_.curves) {
