@@ -94,14 +94,12 @@ const TrackedFrame& Tracker::step(const Image& next_image) {
 
   timings_.flow_ms += ms_since(t0);
   t0 = std::chrono::steady_clock::now();
-  // Anchors where they were (the thesis' block matching from frame k−1), before the flow moves them.
-  std::vector<glm::dvec2> anchor_points, anchor_refs;
   std::vector<std::pair<size_t, int>> anchor_of;  // (curve, point) of each anchor
+  std::vector<glm::dvec2> before;                 // where each was in frame k−1
   for (size_t c = 0; c < frame_.curves.size(); ++c)
     for (int k : anchors(frame_.curves[c])) {
-      anchor_points.push_back(frame_.curves[c].points[size_t(k)]);
-      anchor_refs.push_back(curves0_[c].points[size_t(k)]);
       anchor_of.emplace_back(c, k);
+      before.push_back(frame_.curves[c].points[size_t(k)]);
     }
 
   for (size_t c = 0; c < frame_.curves.size(); ++c) {
@@ -113,16 +111,21 @@ const TrackedFrame& Tracker::step(const Image& next_image) {
       frame_.source[c][k] = PointSource::Flow;
     }
   }
-  std::vector<glm::dvec2> guesses;
-  for (const auto& [c, k] : anchor_of) guesses.push_back(frame_.curves[c].points[size_t(k)]);
+  // The block of each anchor (in the first frame, or in frame k−1 as the thesis has it) and
+  // where to search for it in frame k (around the flow's guess, or where it was).
+  std::vector<glm::dvec2> refs, search;
+  for (size_t a = 0; a < anchor_of.size(); ++a) {
+    const auto [c, k] = anchor_of[a];
+    refs.push_back(options_.anchors_from_first ? curves0_[c].points[size_t(k)] : before[a]);
+    search.push_back(options_.anchors_from_first ? frame_.curves[c].points[size_t(k)] : before[a]);
+  }
   const std::vector<BlockMatch> matches =
-      options_.anchors_from_first ? block_match_ref(first_, anchor_refs, next, guesses, options_.match)
-                                  : block_match_ref(prev_, anchor_points, next, anchor_points, options_.match);
+      block_match_ref(options_.anchors_from_first ? first_ : prev_, refs, next, search, options_.match);
   for (size_t a = 0; a < matches.size(); ++a) {
     const BlockMatch& m = matches[a];
     if (!m.trackable || m.confidence < options_.min_confidence) continue;
     const auto [c, k] = anchor_of[a];
-    frame_.curves[c].points[size_t(k)] = (options_.anchors_from_first ? guesses[a] : anchor_points[a]) + m.offset;
+    frame_.curves[c].points[size_t(k)] = search[a] + m.offset;
     frame_.confidence[c][size_t(k)] = m.confidence;
     frame_.source[c][size_t(k)] = PointSource::BlockMatch;
   }
