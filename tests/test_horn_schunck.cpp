@@ -190,6 +190,29 @@ TEST_CASE("horn-schunck: the pyramid recovers translations of several pixels; on
   }
 }
 
+// What the tracker does frame after frame (TrackOptions::flow_from_first): a flow from the first
+// frame to frame k, started from the flow to frame k − 1, a pixel or so off.
+TEST_CASE("horn-schunck: started from a nearby flow, it refines it; from zero, one level cannot", "[cpu][flow]") {
+  const glm::dvec2 d(7.3, -5.6), start(6.5, -4.9);
+  const GrayFrame a = still(side, side), b = moved(side, side, d);
+  const int band = 24;
+  HornSchunckOptions o;
+  o.pyramid = false;
+  const FlowField initial{side, side, std::vector<glm::vec2>(size_t(side) * side, glm::vec2(start))};
+  const FlowError from_start = translation_error(horn_schunck(a, b, o, nullptr, &initial), band, d);
+  const FlowError from_zero = translation_error(horn_schunck(a, b, o), band, d);
+  o.pyramid = true;
+  const FlowError pyramid = translation_error(horn_schunck(a, b, o, nullptr, &initial), band, d);
+  INFO("one level from the start: mean error " << from_start.mean << " px, max " << from_start.max
+                                               << "; from zero: mean " << from_zero.mean << "; pyramid from the start: mean "
+                                               << pyramid.mean << ", max " << pyramid.max);
+  CHECK(from_start.max < 0.05 * glm::length(d));
+  CHECK(pyramid.max < 0.05 * glm::length(d));
+  CHECK(from_zero.mean > 0.5 * glm::length(d));
+  const FlowField wrong{side - 1, side, std::vector<glm::vec2>(size_t(side - 1) * side)};
+  CHECK_THROWS_AS(horn_schunck(a, b, o, nullptr, &wrong), std::invalid_argument);
+}
+
 TEST_CASE("horn-schunck: a small rotation with a zoom is recovered approximately", "[cpu][flow]") {
   // Frame b turns frame a by 1.5° and scales it by 1.02 about the centre: 0.033 px of motion per
   // pixel from the centre, 4.9 px at the corners of the measured area.

@@ -67,44 +67,62 @@ Image make_frame(const Image& first, int k, std::mt19937& rng) {
   return out;
 }
 
-}  // namespace
 
-// The tracker as it runs by default: anchors block-matched against the first frame, the rest
-// pushed by the flow. Measured on this sequence: 0.36 px mean, 0.99 px 95th percentile; with
-// anchors matched against the previous frame (the thesis'), 0.48 and 1.53 px, their error
-// building up; with the snake on every frame (TrackOptions::refine), 1.2–1.8 px mean.
-TEST_CASE("tracker: curves follow a known deformation over 30 frames without drift", "[cpu][track][slow]") {
+// Per frame 1..frames, the distance of every tracked point from its truth.
+std::vector<std::vector<double>> track_errors(const TrackOptions& base, int frames) {
   const Image first = load_image(ROTOWARP_ASSETS "/astronaut.png");
   const SnapOptions snap;
   const double sigma = snap_sigma(first, snap);
   const Drawing frame0 = snap_drawing(edge_image(first, sigma), read_drawing(ROTOWARP_ASSETS "/astronaut.drawing.json"), snap);
-  TrackOptions opt;
+  TrackOptions opt = base;
   opt.sigma = sigma;
   Tracker tracker(frame0, first, opt);
   std::mt19937 rng(21);
-  std::vector<double> errors, early, late;
-  for (int k = 1; k <= kFrames; ++k) {
+  std::vector<std::vector<double>> errors(size_t(frames) + 1);
+  for (int k = 1; k <= frames; ++k) {
     const TrackedFrame& f = tracker.step(make_frame(first, k, rng));
     for (size_t c = 0; c < f.curves.size(); ++c) {
       REQUIRE(f.curves[c].points.size() == frame0.curves[c].points.size());
-      for (size_t i = 0; i < f.curves[c].points.size(); ++i) {
-        const double e = glm::length(f.curves[c].points[i] - truth(k, frame0.curves[c].points[i]));
-        errors.push_back(e);
-        if (k <= 10) early.push_back(e); else if (k > kFrames - 10) late.push_back(e);
-      }
+      for (size_t i = 0; i < f.curves[c].points.size(); ++i)
+        errors[size_t(k)].push_back(glm::length(f.curves[c].points[i] - truth(k, frame0.curves[c].points[i])));
     }
   }
-  const auto mean = [](const std::vector<double>& v) {
-    double s = 0;
-    for (double x : v) s += x;
-    return s / double(v.size());
-  };
-  std::vector<double> sorted = errors;
-  std::sort(sorted.begin(), sorted.end());
-  const double p95 = sorted[sorted.size() * 95 / 100];
-  INFO("mean " << mean(errors) << " px, 95th percentile " << p95 << " px, max " << sorted.back()
-               << "; frames 1–10 mean " << mean(early) << ", 21–30 mean " << mean(late));
-  CHECK(mean(errors) <= 0.5);
-  CHECK(p95 <= 1.5);
-  CHECK(mean(late) <= mean(early) + 0.2);
+  return errors;
+}
+
+struct ErrorStats {
+  double mean = 0, p95 = 0, max = 0;
+};
+
+ErrorStats stats(const std::vector<std::vector<double>>& errors, int k0, int k1) {
+  std::vector<double> all;
+  for (int k = k0; k <= k1; ++k) all.insert(all.end(), errors[size_t(k)].begin(), errors[size_t(k)].end());
+  std::sort(all.begin(), all.end());
+  ErrorStats s;
+  for (double e : all) s.mean += e;
+  s.mean /= double(all.size());
+  s.p95 = all[all.size() * 95 / 100];
+  s.max = all.back();
+  return s;
+}
+
+}  // namespace
+
+// The tracker as it runs by default: anchors block-matched against the first frame, the rest
+// carried by the flow from the first frame, over two periods of the motion, so that each frame
+// of the second has a frame of the first with the same deformation: drift would show as the
+// second's error above the first's. Measured on this sequence: 0.19 px mean, 0.55 px 95th
+// percentile; frame to frame, as the thesis tracks, 0.48 and 1.53 px, the error building up;
+// with the snake on every frame (TrackOptions::refine), 1.2–1.8 px mean.
+TEST_CASE("tracker: curves follow a known deformation over 30 frames without drift", "[cpu][track][slow]") {
+  const auto errors = track_errors(TrackOptions{}, 2 * kFrames);
+  const ErrorStats one = stats(errors, 1, kFrames), two = stats(errors, kFrames + 1, 2 * kFrames);
+  INFO("frames 1–30: mean " << one.mean << " px, 95th percentile " << one.p95 << " px, max " << one.max
+                            << "; frames 31–60: mean " << two.mean << ", 95th percentile " << two.p95 << ", max "
+                            << two.max);
+  CHECK(one.mean <= 0.5);
+  CHECK(one.p95 <= 1.5);
+  CHECK(two.mean <= 0.5);
+  CHECK(two.p95 <= 1.5);
+  CHECK(two.mean <= one.mean * 1.1);
 }

@@ -196,7 +196,28 @@ int auto_levels(int width, int height) {
   return levels;
 }
 
-FlowPlanes solve(const GrayFrame& a, const GrayFrame& b, const HornSchunckOptions& o, int levels) {
+// A fine flow carried to the next coarser level, for a solve that starts from a given flow:
+// coarse cube X is centred on coarse point X + ½, fine point 2X + 1 (reduce), which is halfway
+// between fine cubes 2X and 2X + 1; so it takes the mean of those four, the velocity halved.
+FlowPlanes shrink(const FlowPlanes& f, int w, int h) {
+  FlowPlanes c{w, h, std::vector<float>(size_t(w) * size_t(h)), std::vector<float>(size_t(w) * size_t(h))};
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      float su = 0, sv = 0;
+      for (int j : {2 * y, 2 * y + 1})
+        for (int i : {2 * x, 2 * x + 1}) {
+          const size_t k = size_t(std::min(j, f.height - 1)) * size_t(f.width) + size_t(std::min(i, f.width - 1));
+          su += f.u[k];
+          sv += f.v[k];
+        }
+      c.u[size_t(y) * size_t(w) + size_t(x)] = 0.125f * su;
+      c.v[size_t(y) * size_t(w) + size_t(x)] = 0.125f * sv;
+    }
+  return c;
+}
+
+FlowPlanes solve(const GrayFrame& a, const GrayFrame& b, const HornSchunckOptions& o, int levels,
+                 FlowPlanes* initial) {
   std::vector<GrayFrame> coarse_a, coarse_b;  // levels 1, 2, …; level 0 is a and b themselves
   coarse_a.reserve(size_t(levels));
   coarse_b.reserve(size_t(levels));
@@ -206,14 +227,18 @@ FlowPlanes solve(const GrayFrame& a, const GrayFrame& b, const HornSchunckOption
   }
   const float alpha2 = float(o.alpha * o.alpha);
   FlowPlanes f;
+  if (initial) {
+    f = std::move(*initial);
+    for (int l = 1; l < levels; ++l) f = shrink(f, coarse_a[size_t(l - 1)].width, coarse_a[size_t(l - 1)].height);
+  }
   for (int l = levels - 1; l >= 0; --l) {
     const GrayFrame& la = l == 0 ? a : coarse_a[size_t(l - 1)];
     const GrayFrame& lb = l == 0 ? b : coarse_b[size_t(l - 1)];
     const bool coarsest = l == levels - 1;
     const size_t n = size_t(la.width) * size_t(la.height);
-    f = coarsest ? FlowPlanes{la.width, la.height, std::vector<float>(n, 0.0f), std::vector<float>(n, 0.0f)}
-                 : expand(f, la.width, la.height);
-    const CubeTerms t = cube_terms(la, lb, coarsest ? nullptr : &f, alpha2);
+    if (!coarsest) f = expand(f, la.width, la.height);
+    else if (!initial) f = FlowPlanes{la.width, la.height, std::vector<float>(n, 0.0f), std::vector<float>(n, 0.0f)};
+    const CubeTerms t = cube_terms(la, lb, coarsest && !initial ? nullptr : &f, alpha2);
     sweep(t, f, o.iterations);
   }
   return f;
@@ -252,7 +277,7 @@ glm::vec2 local_average(const FlowField& flow, int x, int y) {
 }
 
 FlowField horn_schunck(const GrayFrame& a, const GrayFrame& b, const HornSchunckOptions& options,
-                       const Region* region) {
+                       const Region* region, const FlowField* initial) {
   if (a.width != b.width || a.height != b.height)
     throw std::invalid_argument("horn_schunck: frames of different sizes");
   if (a.width < 0 || a.height < 0 || a.v.size() != size_t(a.width) * size_t(a.height) || b.v.size() != a.v.size())
@@ -282,8 +307,20 @@ FlowField horn_schunck(const GrayFrame& a, const GrayFrame& b, const HornSchunck
     y0 -= y0 % step;
   }
   const bool whole = x0 == 0 && y0 == 0 && x1 == w && y1 == h;
-  const FlowPlanes f = whole ? solve(a, b, options, levels)
-                             : solve(crop(a, x0, y0, x1, y1), crop(b, x0, y0, x1, y1), options, levels);
+  FlowPlanes start;
+  if (initial) {
+    if (initial->width != w || initial->height != h || initial->uv.size() != size_t(w) * size_t(h))
+      throw std::invalid_argument("horn_schunck: the initial flow is not the frames' size");
+    start = FlowPlanes{x1 - x0, y1 - y0, {}, {}};
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) {
+        start.u.push_back(initial->at(x, y).x);
+        start.v.push_back(initial->at(x, y).y);
+      }
+  }
+  FlowPlanes* from = initial ? &start : nullptr;
+  const FlowPlanes f = whole ? solve(a, b, options, levels, from)
+                             : solve(crop(a, x0, y0, x1, y1), crop(b, x0, y0, x1, y1), options, levels, from);
   for (int y = y0; y < y1; ++y)
     for (int x = x0; x < x1; ++x) {
       const size_t k = size_t(y - y0) * size_t(f.width) + size_t(x - x0);

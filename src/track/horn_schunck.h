@@ -78,10 +78,13 @@ struct Region {
   int margin = 32;
 };
 
-// The flow from a to b (same size). Starts from zero velocity everywhere, as the thesis does.
-// Throws std::invalid_argument for frames of different sizes or alpha ≤ 0 (a flat frame would
-// divide 0 by 0).
+// The flow from a to b (same size). Starts from zero velocity everywhere, as the thesis does,
+// or from `initial` (a field of the frames' size, e.g. the flow from a to the frame before b):
+// then the coarsest level starts from it, shrunk to that level's scale, and linearises about it,
+// so that a flow of any size that is already close is refined rather than found again.
+// Throws std::invalid_argument for frames of different sizes, an initial flow of another size,
+// or alpha ≤ 0 (a flat frame would divide 0 by 0).
 FlowField horn_schunck(const GrayFrame& a, const GrayFrame& b, const HornSchunckOptions& options,
-                       const Region* region = nullptr);
+                       const Region* region = nullptr, const FlowField* initial = nullptr);
 
 }  // namespace rw

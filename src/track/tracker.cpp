@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include <glm/geometric.hpp>
 
@@ -88,9 +89,16 @@ const TrackedFrame& Tracker::step(const Image& next_image) {
   const GrayFrame next = to_gray(next_image);
   timings_.gray_ms += ms_since(t0);
   t0 = std::chrono::steady_clock::now();
-  // The flow only where the curves are, with room for how far they may move.
-  const Region region = region_of(frame_.curves, next.width, next.height, options_.match.block);
-  const FlowField flow = horn_schunck(prev_, match_brightness(prev_, next, region), options_.flow, &region);
+  // The flow only where the curves are, with room for how far they may move: from the first
+  // frame, around where they were and where they are now.
+  std::vector<Curve> around = frame_.curves;
+  if (options_.flow_from_first) around.insert(around.end(), curves0_.begin(), curves0_.end());
+  const Region region = region_of(around, next.width, next.height, options_.match.block);
+  const GrayFrame& from = options_.flow_from_first ? first_ : prev_;
+  if (options_.flow_from_first && total_.uv.empty())
+    total_ = FlowField{next.width, next.height, std::vector<glm::vec2>(size_t(next.width) * size_t(next.height))};
+  FlowField flow = horn_schunck(from, match_brightness(from, next, region), options_.flow, &region,
+                                      options_.flow_from_first ? &total_ : nullptr);
 
   timings_.flow_ms += ms_since(t0);
   t0 = std::chrono::steady_clock::now();
@@ -105,8 +113,10 @@ const TrackedFrame& Tracker::step(const Image& next_image) {
   for (size_t c = 0; c < frame_.curves.size(); ++c) {
     Curve& curve = frame_.curves[c];
     for (size_t k = 0; k < curve.points.size(); ++k) {
-      const glm::vec2 v = sample_flow(flow, glm::vec2(curve.points[k]));
-      curve.points[k] += glm::dvec2(v);
+      if (options_.flow_from_first)
+        curve.points[k] = curves0_[c].points[k] + glm::dvec2(sample_flow(flow, glm::vec2(curves0_[c].points[k])));
+      else
+        curve.points[k] += glm::dvec2(sample_flow(flow, glm::vec2(curve.points[k])));
       frame_.confidence[c][k] = -1.0;
       frame_.source[c][k] = PointSource::Flow;
     }
@@ -158,6 +168,7 @@ const TrackedFrame& Tracker::step(const Image& next_image) {
   timings_.snake_ms += ms_since(t0);
   ++timings_.steps;
   prev_ = next;
+  if (options_.flow_from_first) total_ = std::move(flow);
   ++frame_.index;
   return frame_;
 }

@@ -5,6 +5,12 @@
 // refines the curve on frame k with its anchors held. Every curve keeps its point count over the
 // whole motion.
 //
+// Unlike the thesis, both the matching and the flow measure frame k against the first frame,
+// starting from where frame k−1 left the points, so that no error is carried from frame to
+// frame. Measured on the synthetic sequence of tests/test_tracker.cpp over two periods of its
+// motion (frames 1–30, then 31–60): 0.186 / 0.186 px mean error; with the flow frame to frame,
+// 0.36 / 0.49 px; with the flow and the matching frame to frame (the thesis'), 0.48 / 0.73 px.
+//
 // Anchors: the two end points of an open curve (the thesis' end points, which stop a snake
 // sliding along its edge from frame to frame), and the corners `snap` flagged on a closed curve
 // (a closed curve has no ends; its corners are where a block has a pattern to find). A closed
@@ -26,7 +32,7 @@ struct TrackOptions {
   HornSchunckOptions flow;
   SnakeOptions snake;           // fixed_ends is forced on: the anchors are held
   // Run the snake on every frame (the thesis' last step). Off by default: measured on the
-  // synthetic sequence of tests/test_tracker.cpp it takes the mean error from 0.36 to 1.2–1.8 px,
+  // synthetic sequence of tests/test_tracker.cpp it takes the mean error from 0.19 to 0.69 px,
   // even with its move cut to across the curve, because snapping an already snapped curve
   // moves its points again (0.19 px on average on the same image, 0.57 after one pass).
   bool refine = false;
@@ -36,6 +42,9 @@ struct TrackOptions {
   // them, rather than against the previous frame's (the thesis'), so that their error does not
   // build up over the frames.
   bool anchors_from_first = true;
+  // The flow likewise: from the first frame to frame k, started from the flow to frame k−1,
+  // rather than from frame k−1 to frame k (the thesis'), whose errors the points sum up.
+  bool flow_from_first = true;
 };
 
 // What the tracker knows of one point in one frame.
@@ -71,6 +80,7 @@ class Tracker {
   TrackOptions options_;
   GrayFrame first_, prev_;
   std::vector<Curve> curves0_;
+  FlowField total_;  // from the first frame to the current one (flow_from_first)
   TrackedFrame frame_;
   TrackTimings timings_;
 };
