@@ -137,6 +137,31 @@ TEST_CASE("block matching on the device: the reference's peaks on every point", 
   CHECK(rescored <= worst.compared / 10);
 }
 
+// The tracker's call: the first frame's blocks, searched for around guesses that are off by up to
+// 3 px and not on the blocks' centres.
+TEST_CASE("block matching on the device: blocks of one frame around guesses in another", "[gpu][track]") {
+  gpu::BlockMatchKernel kernel(test::gpu_context());
+  Worst worst;
+  uint32_t seed = 40;
+  for (const glm::ivec2 size : {glm::ivec2(97, 61), glm::ivec2(131, 89)}) {
+    const Texture t{size.x, size.y, seed, 1.0, 2, size.x / 3, 3, size.y / 2};
+    const GrayFrame ref = t.at(0, 0, seed + 100), next = t.at(5.4, -6.2, seed + 200);
+    const std::vector<glm::dvec2> pts = points_over(size.x, size.y, 150, seed + 300);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> off(-3, 3);
+    std::vector<glm::dvec2> guesses;
+    for (const glm::dvec2 p : pts) guesses.push_back(p + glm::dvec2(5.4 + off(rng), -6.2 + off(rng)));
+    const std::vector<BlockMatch> gpu = kernel.run(ref, pts, next, guesses, BlockMatchOptions{});
+    const std::vector<BlockMatch> cpu = block_match_ref(ref, pts, next, guesses, BlockMatchOptions{});
+    compare(gpu, cpu, pts, worst);
+    ++seed;
+  }
+  INFO("largest differences: confidence " << worst.confidence << ", offset " << worst.offset << " px over "
+                                          << worst.compared << " points");
+  CHECK(worst.compared > 150);
+  CHECK_THROWS_AS(kernel.run(GrayFrame{}, {glm::dvec2(0)}, GrayFrame{}, {}, BlockMatchOptions{}), std::invalid_argument);
+}
+
 TEST_CASE("block matching on the device: flat blocks and flat frames", "[gpu][track]") {
   gpu::BlockMatchKernel kernel(test::gpu_context());
   GrayFrame flat;

@@ -1,8 +1,12 @@
 // rotowarp bench track: frames per second of the tracker, split into decode, flow, matching
-// and the snake. Without --video it tracks the bundled astronaut moving on a 720×528 canvas,
-// made in memory (no decoding); with --video, the video's own frames and a drawing of its first.
+// and the snake, with block matching on the CPU and on the device over the same frames. Without
+// --video it tracks the bundled astronaut moving on a 720×528 canvas, encoded to a temporary
+// H.264 file first so that decoding is measured as `track` does it; with --video, the video's
+// own frames and a drawing of its first.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <unistd.h>
 
 #include "app/bench_timing.h"
 #include "app/commands.h"
@@ -12,7 +16,9 @@
 #include "snap/snap_job.h"
 #include "track/tracker.h"
 #include "io/user_error.h"
+#include "gpu/context.h"
 #include "video/frame_source.h"
+#include "video/video_writer.h"
 
 namespace rw::app {
 
@@ -40,6 +46,40 @@ Image moving_astronaut(const Image& face, int k) {
   return out;
 }
 
+// Frames decoded one by one, as `track` reads them; the time is decoding alone.
+std::vector<Image> decode(const std::string& path, int frames, double& decode_ms) {
+  FrameSource src = FrameSource::open(path, FrameRange{0, frames - 1});
+  std::vector<Image> out;
+  Frame f;
+  const auto t0 = BenchClock::now();
+  while (src.next(f)) out.push_back(f.image);
+  decode_ms = ms_since(t0);
+  return out;
+}
+
+struct TrackRun {
+  TrackTimings t;   // from the second step on: the first compiles the device's pipeline
+  double wall_ms = 0;
+};
+
+TrackRun track(const Drawing& first, const std::vector<Image>& frames, const TrackOptions& opt,
+               const gpu::Context* device) {
+  Tracker tracker(first, frames.front(), opt, device);
+  tracker.step(frames[1]);
+  const TrackTimings warm = tracker.timings();
+  const auto t0 = BenchClock::now();
+  for (size_t k = 2; k < frames.size(); ++k) tracker.step(frames[k]);
+  TrackRun r;
+  r.wall_ms = ms_since(t0);
+  r.t = tracker.timings();
+  r.t.gray_ms -= warm.gray_ms;
+  r.t.flow_ms -= warm.flow_ms;
+  r.t.match_ms -= warm.match_ms;
+  r.t.snake_ms -= warm.snake_ms;
+  r.t.steps -= warm.steps;
+  return r;
+}
+
 }  // namespace
 
 void add_bench_track_command(CLI::App& bench) {
@@ -49,7 +89,7 @@ void add_bench_track_command(CLI::App& bench) {
   static bool refine = false;
   cmd->add_option("--video", video, "Track this video (with --drawing) instead of the built-in 720x528 sequence");
   cmd->add_option("--drawing", drawing_path, "Drawing of the video's first frame");
-  cmd->add_option("--frames", frames, "Frames to track")->capture_default_str()->check(CLI::Range(2, 100000));
+  cmd->add_option("--frames", frames, "Frames to track")->capture_default_str()->check(CLI::Range(3, 100000));
   cmd->add_flag("--refine", refine, "With the snake on every frame");
   cmd->callback([] {
     double decode_ms = 0;
@@ -62,39 +102,54 @@ void add_bench_track_command(CLI::App& bench) {
       d.height = 528;
       for (Curve& c : d.curves)
         for (glm::dvec2& p : c.points) p += glm::dvec2(104, 8);
-      for (int k = 0; k < frames; ++k) sequence.push_back(moving_astronaut(face, k));
+      const std::string clip =
+          (std::filesystem::temp_directory_path() / ("rotowarp-bench-track-" + std::to_string(getpid()) + ".mp4")).string();
+      {
+        VideoWriter w = VideoWriter::open(clip, 720, 528, 30);
+        for (int k = 0; k < frames; ++k) w.write(moving_astronaut(face, k));
+        w.close();
+      }
+      try {
+        sequence = decode(clip, frames, decode_ms);
+      } catch (...) {
+        std::filesystem::remove(clip);
+        throw;
+      }
+      std::filesystem::remove(clip);
     } else {
       if (drawing_path.empty()) throw UserError("bench track --video needs --drawing");
       d = read_drawing(drawing_path);
-      FrameSource src = FrameSource::open(video, FrameRange{0, frames - 1});
-      Frame f;
-      const auto t0 = BenchClock::now();
-      while (src.next(f)) sequence.push_back(f.image);
-      decode_ms = ms_since(t0);
+      sequence = decode(video, frames, decode_ms);
     }
+    if (sequence.size() < 3) throw UserError("bench track needs a video of 3 frames or more");
     check_same_canvas(d, sequence.front().width, sequence.front().height, video.empty() ? "the drawing" : drawing_path);
     const SnapOptions snap;
     TrackOptions opt;
     opt.sigma = snap_sigma(sequence.front(), snap);
     opt.refine = refine;
     const Drawing first = snap_drawing(edge_image(sequence.front(), opt.sigma), d, snap);
-    size_t points = 0;
-    for (const Curve& c : first.curves) points += c.points.size();
-    Tracker tracker(first, sequence.front(), opt);
-    const auto t0 = BenchClock::now();
-    for (size_t k = 1; k < sequence.size(); ++k) tracker.step(sequence[k]);
-    const double total = ms_since(t0);
-    const TrackTimings& t = tracker.timings();
-    const double n = double(t.steps);
-    std::printf("track %dx%d, %zu curves, %zu points, %d frame steps, one thread%s\n", sequence.front().width,
-                sequence.front().height, first.curves.size(), points, t.steps, video.empty() ? " (frames made in memory)" : "");
-    if (!video.empty()) std::printf("  decode:                %8.2f ms a frame\n", decode_ms / double(sequence.size()));
-    std::printf("  gray:                  %8.2f ms a frame\n", t.gray_ms / n);
-    std::printf("  flow (Horn-Schunck):   %8.2f ms a frame\n", t.flow_ms / n);
-    std::printf("  block matching:        %8.2f ms a frame\n", t.match_ms / n);
-    std::printf("  snake:                 %8.2f ms a frame\n", t.snake_ms / n);
-    std::printf("  all:                   %8.2f ms a frame, %.1f frames/s   (target 30)\n", total / n,
-                1000.0 * n / (total + decode_ms * n / double(sequence.size())));
+    size_t points = 0, anchors = 0;
+    for (const Curve& c : first.curves) {
+      points += c.points.size();
+      anchors += Tracker::anchors(c).size();
+    }
+    const gpu::Context ctx;
+    const TrackRun host = track(first, sequence, opt, nullptr);
+    const TrackRun device = track(first, sequence, opt, &ctx);
+    const double n = double(host.t.steps), decode = decode_ms / double(sequence.size());
+    std::printf("track %dx%d, %zu curves, %zu points (%zu block-matched), %d frame steps timed, one thread%s\n",
+                sequence.front().width, sequence.front().height, first.curves.size(), points, anchors, host.t.steps,
+                video.empty() ? " (the built-in sequence, H.264)" : "");
+    std::printf("  ms a frame               matching on the CPU   on %s\n", ctx.device_name().c_str());
+    std::printf("  decode:                  %8.2f              %8.2f\n", decode, decode);
+    std::printf("  gray:                    %8.2f              %8.2f\n", host.t.gray_ms / n, device.t.gray_ms / n);
+    std::printf("  flow (Horn-Schunck):     %8.2f              %8.2f\n", host.t.flow_ms / n, device.t.flow_ms / n);
+    std::printf("  block matching:          %8.2f              %8.2f\n", host.t.match_ms / n, device.t.match_ms / n);
+    std::printf("  snake:                   %8.2f              %8.2f\n", host.t.snake_ms / n, device.t.snake_ms / n);
+    const double host_all = decode + host.wall_ms / n, device_all = decode + device.wall_ms / n;
+    std::printf("  all, with decoding:      %8.2f              %8.2f\n", host_all, device_all);
+    std::printf("  frames/s:                %8.1f              %8.1f   (target 30)\n", 1000.0 / host_all,
+                1000.0 / device_all);
   });
 }
 

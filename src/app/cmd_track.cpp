@@ -1,9 +1,7 @@
-#include <unistd.h>
-
-#include <chrono>
 #include <cstdio>
 
 #include "app/commands.h"
+#include "app/progress_bar.h"
 #include "track/track_job.h"
 
 namespace rw::app {
@@ -11,7 +9,7 @@ namespace rw::app {
 void add_track_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("track", "Track the curves of a drawing through a driving video into a motion file");
   static TrackJob job;
-  static bool quiet = false, no_snap = false, refine = false;
+  static bool quiet = false, no_snap = false, refine = false, cpu = false;
   cmd->add_option("--video", job.video, "Driving video (mp4, avi, mov, mkv), frames/%04d.png, or a folder of images")
       ->required();
   cmd->add_option("--drawing", job.drawing, "Drawing of its first frame (*.drawing.json)")->required();
@@ -23,27 +21,20 @@ void add_track_command(CLI::App& app) {
   cmd->add_flag("--refine", refine, "Also run the snake on every frame (the thesis'; measured less accurate, see README)");
   cmd->add_option("--min-confidence", job.options.min_confidence,
                   "Block matches weaker than this fall back to the flow")->capture_default_str();
+  cmd->add_flag("--cpu", cpu, "Block-match on the CPU instead of the Vulkan device (the same matches)");
   cmd->add_flag("-q,--quiet", quiet, "Print nothing on success");
   cmd->callback([] {
     job.snap_first = !no_snap;
     job.options.refine = refine;
-    const bool terminal = !quiet && isatty(STDERR_FILENO);
-    const auto start = std::chrono::steady_clock::now();
-    const auto progress = [&](int done, int expected) {
-      if (!terminal) return;
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (expected > 0)
-        std::fprintf(stderr, "\rtracking: frame %d of %d, %.1f frames/s ", done, expected, s > 0 ? done / s : 0.0);
-      else
-        std::fprintf(stderr, "\rtracking: frame %d, %.1f frames/s ", done, s > 0 ? done / s : 0.0);
-    };
-    const TrackReport r = run_track_job(job, progress);
-    if (terminal) std::fprintf(stderr, "\n");
+    job.on_device = !cpu;
+    ProgressBar bar("tracking", "frames", quiet);
+    const TrackReport r = run_track_job(job, [&](int done, int expected) { bar.update(done, expected); });
+    bar.finish();
     if (!quiet)
       std::fprintf(stderr,
-                   "rotowarp track: %dx%d, %d frames at %.3g fps; decode %.0f ms, track %.0f ms (%.1f frames/s), write "
-                   "%.0f ms -> %s\n",
-                   r.width, r.height, r.frames, r.fps, r.decode_ms, r.track_ms,
+                   "rotowarp track: %dx%d, %d frames at %.3g fps; device %.0f ms, decode %.0f ms, track %.0f ms (%.1f "
+                   "frames/s), write %.0f ms -> %s\n",
+                   r.width, r.height, r.frames, r.fps, r.device_ms, r.decode_ms, r.track_ms,
                    r.track_ms > 0 ? 1000.0 * r.frames / r.track_ms : 0.0, r.write_ms, job.output.c_str());
   });
 }

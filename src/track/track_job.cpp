@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "drawing/drawing_io.h"
+#include "gpu/context.h"
 #include "image/image_io.h"
 #include "io/output_path.h"
 #include "io/user_error.h"
@@ -72,7 +73,8 @@ class OverlayOut {
 
 }  // namespace
 
-TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int)>& progress) {
+TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int)>& progress,
+                          const gpu::Context* device) {
   check_output_path(job.output, ".json", "the output motion");
   if (job.range.first < 0) throw UserError("--first must be 0 or more");
   if (job.range.last >= 0 && job.range.last < job.range.first) throw UserError("--last comes before --first");
@@ -92,11 +94,16 @@ TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int
   rep.decode_ms += ms_since(t0);
 
   t0 = Clock::now();
+  std::optional<gpu::Context> own;
+  if (job.on_device && !device) device = &own.emplace();
+  rep.device_ms = ms_since(t0);
+
+  t0 = Clock::now();
   SnapOptions snap;
   TrackOptions opt = job.options;
   opt.sigma = snap_sigma(frame.image, snap);
   const Drawing first = job.snap_first ? snap_drawing(edge_image(frame.image, opt.sigma), rough, snap) : rough;
-  Tracker tracker(first, frame.image, opt);
+  Tracker tracker(first, frame.image, opt, job.on_device ? device : nullptr);
   Motion motion;
   motion.width = rep.width;
   motion.height = rep.height;

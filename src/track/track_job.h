@@ -16,15 +16,20 @@ struct TrackJob {
   bool snap_first = true;  // snap the drawing onto the first frame before tracking (no: take it as snapped)
   std::string overlay;     // optional: the frames with their curves drawn on them, a .mp4 or a folder (%06d.png)
   TrackOptions options;
+  // Block-match on the Vulkan device (the same matches as on the CPU, gpu/kernels/block_match.h).
+  bool on_device = true;
 };
 
 struct TrackReport {
   int width = 0, height = 0, frames = 0;
   double fps = 0;
-  double decode_ms = 0, track_ms = 0, write_ms = 0;
+  double decode_ms = 0, device_ms = 0, track_ms = 0, write_ms = 0;  // device_ms: making a context
 };
 
-// progress(frames done, frames expected or −1) is called after every frame.
-TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int)>& progress = {});
+// progress(frames done, frames expected or −1) is called after every frame. With on_device, the
+// matching runs on `device`, or on a context of its own made once the inputs are checked (on
+// lavapipe that takes ~0.5 s, which a refused input should not wait for).
+TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int)>& progress = {},
+                          const gpu::Context* device = nullptr);
 
 }  // namespace rw

@@ -8,6 +8,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "gpu/kernels/block_match.h"
 #include "snap/edge_image.h"
 
 namespace rw {
@@ -70,8 +71,9 @@ std::vector<int> Tracker::anchors(const Curve& c) {
   return c.corners;
 }
 
-Tracker::Tracker(const Drawing& frame0, const Image& first, const TrackOptions& options)
+Tracker::Tracker(const Drawing& frame0, const Image& first, const TrackOptions& options, const gpu::Context* device)
     : options_(options), first_(to_gray(first)), prev_(first_), curves0_(frame0.curves) {
+  if (device) matcher_ = std::make_unique<gpu::BlockMatchKernel>(*device);
   if (frame0.width != first.width || frame0.height != first.height)
     throw std::invalid_argument("Tracker: the drawing and the first frame differ in size");
   frame_.index = 0;
@@ -81,6 +83,8 @@ Tracker::Tracker(const Drawing& frame0, const Image& first, const TrackOptions& 
     frame_.source.emplace_back(c.points.size(), PointSource::Frame0);
   }
 }
+
+Tracker::~Tracker() = default;
 
 const TrackedFrame& Tracker::step(const Image& next_image) {
   if (next_image.width != prev_.width || next_image.height != prev_.height)
@@ -129,8 +133,9 @@ const TrackedFrame& Tracker::step(const Image& next_image) {
     refs.push_back(options_.anchors_from_first ? curves0_[c].points[size_t(k)] : before[a]);
     search.push_back(options_.anchors_from_first ? frame_.curves[c].points[size_t(k)] : before[a]);
   }
-  const std::vector<BlockMatch> matches =
-      block_match_ref(options_.anchors_from_first ? first_ : prev_, refs, next, search, options_.match);
+  const GrayFrame& ref = options_.anchors_from_first ? first_ : prev_;
+  const std::vector<BlockMatch> matches = matcher_ ? matcher_->run(ref, refs, next, search, options_.match)
+                                                   : block_match_ref(ref, refs, next, search, options_.match);
   for (size_t a = 0; a < matches.size(); ++a) {
     const BlockMatch& m = matches[a];
     if (!m.trackable || m.confidence < options_.min_confidence) continue;

@@ -16,6 +16,7 @@
 // (a closed curve has no ends; its corners are where a block has a pattern to find). A closed
 // curve without corners is carried by the flow alone. An anchor whose block is flat or whose
 // match is weaker than min_confidence is pushed by the flow like the rest, and held anyway.
+#include <memory>
 #include <vector>
 
 #include "drawing/drawing.h"
@@ -26,6 +27,11 @@
 #include "track/horn_schunck.h"
 
 namespace rw {
+
+namespace gpu {
+class Context;
+class BlockMatchKernel;
+}  // namespace gpu
 
 struct TrackOptions {
   BlockMatchOptions match;
@@ -65,8 +71,10 @@ struct TrackTimings {
 
 class Tracker {
  public:
-  // `frame0` is the drawing of the first frame, already on its edges (snapped).
-  Tracker(const Drawing& frame0, const Image& first, const TrackOptions& options);
+  // `frame0` is the drawing of the first frame, already on its edges (snapped). With a device,
+  // block matching runs on it (gpu/kernels/block_match.h, the same matches as on the CPU).
+  Tracker(const Drawing& frame0, const Image& first, const TrackOptions& options, const gpu::Context* device = nullptr);
+  ~Tracker();
 
   // The drawing on the next frame, from the previous one. Frames must keep the first's size.
   const TrackedFrame& step(const Image& next);
@@ -83,6 +91,7 @@ class Tracker {
   FlowField total_;  // from the first frame to the current one (flow_from_first)
   TrackedFrame frame_;
   TrackTimings timings_;
+  std::unique_ptr<gpu::BlockMatchKernel> matcher_;
 };
 
 }  // namespace rw

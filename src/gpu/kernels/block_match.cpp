@@ -89,7 +89,14 @@ void BlockMatchKernel::reserve(Buffer& b, uint64_t bytes, BufferRole role) {
 
 std::vector<BlockMatch> BlockMatchKernel::run(const GrayFrame& prev, const GrayFrame& next,
                                               const std::vector<glm::dvec2>& points, const BlockMatchOptions& o) {
+  return run(prev, points, next, points, o);
+}
+
+std::vector<BlockMatch> BlockMatchKernel::run(const GrayFrame& ref, const std::vector<glm::dvec2>& ref_points,
+                                              const GrayFrame& next, const std::vector<glm::dvec2>& guesses,
+                                              const BlockMatchOptions& o) {
   check_block_match_options(o);
+  if (ref_points.size() != guesses.size()) throw std::invalid_argument("block matching: one guess per point");
   rescored_ = 0;
   dispatches_ = 0;
   const int r = o.block / 2, s = o.search / 2, side = o.search, B = o.block;
@@ -98,12 +105,13 @@ std::vector<BlockMatch> BlockMatchKernel::run(const GrayFrame& prev, const GrayF
   const double flat = o.min_std * o.min_std * double(B) * B;
 
   // Templates: the reference's statistics in double, so that `trackable` is its verdict.
-  std::vector<BlockMatch> out(points.size());
-  std::vector<double> tmean(points.size()), tss(points.size());
+  const size_t count = ref_points.size();
+  std::vector<BlockMatch> out(count);
+  std::vector<double> tmean(count), tss(count);
   std::vector<int> todo;
-  todo.reserve(points.size());
-  for (size_t i = 0; i < points.size(); ++i) {
-    block_stats(prev, block_centre(points[i]), r, tmean[i], tss[i]);
+  todo.reserve(count);
+  for (size_t i = 0; i < count; ++i) {
+    block_stats(ref, block_centre(ref_points[i]), r, tmean[i], tss[i]);
     out[i].trackable = tss[i] >= flat;
     if (out[i].trackable) todo.push_back(int(i));
   }
@@ -127,13 +135,13 @@ std::vector<BlockMatch> BlockMatchKernel::run(const GrayFrame& prev, const GrayF
     float* wdst = static_cast<float*>(windows_.mapped());
     float* tdst = static_cast<float*>(templates_.mapped());
     for (size_t j = 0; j < n; ++j) {
-      const int i = todo[b0 + j];
-      const glm::ivec2 c = block_centre(points[size_t(i)]);
-      gather(next, c.x - s - r, c.y - s - r, W, wdst + j * win);
+      const size_t i = size_t(todo[b0 + j]);
+      const glm::ivec2 cr = block_centre(ref_points[i]), cs = block_centre(guesses[i]);
+      gather(next, cs.x - s - r, cs.y - s - r, W, wdst + j * win);
       float* t = tdst + j * T;
       for (int y = -r; y <= r; ++y)
-        for (int x = -r; x <= r; ++x) *t++ = float(prev.clamped(c.x + x, c.y + y) - tmean[size_t(i)]);
-      *t = float(tss[size_t(i)]);
+        for (int x = -r; x <= r; ++x) *t++ = float(ref.clamped(cr.x + x, cr.y + y) - tmean[i]);
+      *t = float(tss[i]);
     }
     glsl::BlockMatchParams p{};
     p.rows = int(n) * side;
@@ -154,11 +162,11 @@ std::vector<BlockMatch> BlockMatchKernel::run(const GrayFrame& prev, const GrayF
   for (size_t j = 0; j < todo.size(); ++j) {
     const size_t i = size_t(todo[j]);
     const float* f = &score_host_[j * cells];
-    const glm::ivec2 pc = block_centre(points[i]);
+    const glm::ivec2 cr = block_centre(ref_points[i]), cs = block_centre(guesses[i]);
     bool redo = false;
     const auto rescore = [&](int k) {
       if (exact[size_t(k)]) return;
-      c[size_t(k)] = block_score(prev, pc, next, pc + glm::ivec2(k % side - s, k / side - s), r, tmean[i], tss[i], flat);
+      c[size_t(k)] = block_score(ref, cr, next, cs + glm::ivec2(k % side - s, k / side - s), r, tmean[i], tss[i], flat);
       exact[size_t(k)] = 1;
       redo = true;
     };
@@ -197,7 +205,8 @@ std::vector<BlockMatch> BlockMatchKernel::run(const GrayFrame& prev, const GrayF
     if (bx > 0 && bx + 1 < side) parabola(best - 1, best + 1);
     if (by > 0 && by + 1 < side) parabola(best - side, best + side);
     m.confidence = c[size_t(best)];
-    m.offset = glm::dvec2(m.peak);
+    // From the guess, as block_match_ref has it.
+    m.offset = glm::dvec2(cs) + glm::dvec2(m.peak) + (ref_points[i] - glm::dvec2(cr)) - guesses[i];
     if (bx > 0 && bx + 1 < side) m.offset.x += parabola_peak(c[size_t(best - 1)], c[size_t(best)], c[size_t(best + 1)]);
     if (by > 0 && by + 1 < side)
       m.offset.y += parabola_peak(c[size_t(best - side)], c[size_t(best)], c[size_t(best + side)]);

@@ -37,6 +37,10 @@ class BlockMatchKernel {
   // As block_match_ref(prev, next, points, options); throws std::invalid_argument as it does.
   std::vector<BlockMatch> run(const GrayFrame& prev, const GrayFrame& next, const std::vector<glm::dvec2>& points,
                               const BlockMatchOptions& options);
+  // As block_match_ref(ref, ref_points, next, guesses, options): the blocks of `ref` searched
+  // for in `next` around each guess, the tracker's call.
+  std::vector<BlockMatch> run(const GrayFrame& ref, const std::vector<glm::dvec2>& ref_points, const GrayFrame& next,
+                              const std::vector<glm::dvec2>& guesses, const BlockMatchOptions& options);
 
   // Points of the last run for which the host scored some offsets again in double.
   int last_rescored() const { return rescored_; }
