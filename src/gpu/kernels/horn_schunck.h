@@ -1,0 +1,61 @@
+#pragma once
+// Horn–Schunck optical flow (track/horn_schunck.h) on the device, shaders/horn_schunck_*.comp:
+// the same pyramid, rounded-shift linearisation, Jacobi sweeps, region cut and initial flow as
+// the CPU horn_schunck(), every expression in its order and uncontracted. On lavapipe the flow
+// is the CPU's bit for bit (tests/test_horn_schunck_gpu.cpp); a device whose division or square
+// root is not correctly rounded differs by a few ulps in the terms, which can move a rounded
+// shift where the coarser flow is at .5 px (the test's tolerance allows for that).
+//
+// The whole solve, every level and every sweep, is one command buffer and one submit: the
+// pyramid (horn_schunck_reduce), the initial flow shrunk to the coarsest level
+// (horn_schunck_shrink), then per level from the coarsest the expanded flow and the cube terms
+// (horn_schunck_terms) and the sweeps, several a dispatch (horn_schunck_sweep).
+#include <memory>
+#include <vector>
+
+#include "gpu/buffer.h"
+#include "gpu/pipeline.h"
+#include "image/gray_frame.h"
+#include "track/horn_schunck.h"
+
+namespace rw::gpu {
+
+class Context;
+
+class HornSchunckKernel {
+ public:
+  explicit HornSchunckKernel(const Context& ctx);
+  ~HornSchunckKernel();
+
+  // As horn_schunck(a, b, options, region, initial), with its errors (std::invalid_argument);
+  // also throws UserError for frames too large for one storage buffer of the device.
+  FlowField run(const GrayFrame& a, const GrayFrame& b, const HornSchunckOptions& options,
+                const Region* region = nullptr, const FlowField* initial = nullptr);
+
+  // Dispatches recorded by the last run (all in one submit).
+  int last_dispatches() const { return dispatches_; }
+
+ private:
+  // horn_schunck_sweep specialised for `sweeps` sweeps a dispatch; made on first use.
+  Pipeline& sweep_pipeline(int sweeps);
+  // Grows the buffers to hold a solve of these plane sizes (never shrinks: on lavapipe the first
+  // touch of fresh memory page-faults it in); rebinds the sets when one grew.
+  void reserve(uint64_t frame_floats, uint64_t plane_floats);
+
+  struct SweepPipeline {
+    int sweeps;
+    std::unique_ptr<Pipeline> pipeline;
+  };
+
+  const Context& ctx_;
+  Pipeline reduce_, shrink_, terms_;
+  std::vector<SweepPipeline> sweeps_;  // the sweep sets' pool is in the first one
+  Buffer frames_;   // every level's a and b (level 0 written by the host)
+  Buffer terms_buf_;  // p_x, p_y, p_t of the level being solved
+  Buffer flow_[2];  // ping-pong: u, v of one level each
+  DescriptorSet reduce_set_, shrink_set_[2], terms_set_[2], sweep_set_[2];  // [i]: flow_[i] read
+  std::vector<float> host_;  // the initial flow in, the result out, as the device lays them
+  int dispatches_ = 0;
+};
+
+}  // namespace rw::gpu
