@@ -7,8 +7,10 @@ void add_info_command(CLI::App& app);
 void add_warp_command(CLI::App& app);
 void add_snap_command(CLI::App& app);
 void add_track_command(CLI::App& app);
+void add_retarget_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 // `rotowarp bench snap`, a subcommand of bench.
 void add_bench_snap_command(CLI::App& bench);
 void add_bench_track_command(CLI::App& bench);
+void add_bench_retarget_command(CLI::App& bench);
 }  // namespace rw::app

@@ -1,0 +1,66 @@
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "app/commands.h"
+#include "drawing/drawing_io.h"
+#include "retarget/retarget_job.h"
+
+namespace rw::app {
+
+namespace {
+
+std::string names_text(const std::vector<std::string>& names) {
+  std::string t;
+  for (const std::string& n : names) t += (t.empty() ? "" : ", ") + quote_name(n);
+  return t;
+}
+
+}  // namespace
+
+void add_retarget_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "retarget", "Map a motion tracked on one face onto another face's drawing of the same features (cross map, MBA)");
+  static RetargetJob job;
+  static bool quiet = false;
+  MbaOptions& m = job.options.mba;
+  cmd->add_option("--motion", job.motion, "Motion tracked on the source (*.motion.json)")->required();
+  cmd->add_option("--source", job.source, "Drawing of the motion's frame 0 (*.drawing.json)")->required();
+  cmd->add_option("--target", job.target, "Drawing of the same features on the target (*.drawing.json)")->required();
+  cmd->add_option("-o,--output", job.output, "Motion to write, on the target's canvas (*.motion.json)")->required();
+  cmd->add_flag("--ignore-unmatched", job.options.ignore_unmatched,
+                "Leave out curves that only one of the files has instead of refusing them");
+  cmd->add_option("--spacing", job.options.spacing, "Pixels between corresponding points, along the longer curve")
+      ->capture_default_str();
+  cmd->add_option("--coarsest", m.coarsest_spacing,
+                  "Spacing of the coarsest B-spline lattice, px (default: the source canvas' larger side / 4)");
+  cmd->add_option("--finest", m.finest_spacing, "Finest lattice spacing allowed, px (default 1)");
+  cmd->add_option("--threshold", m.threshold, "Stop adding levels once every pair is this close, px")
+      ->capture_default_str();
+  cmd->add_flag("-q,--quiet", quiet, "Print nothing on success");
+  cmd->callback([] {
+    const RetargetReport r = run_retarget_job(job);
+    if (quiet) return;
+    std::fprintf(stderr,
+                 "rotowarp retarget: map from %zu point pairs, %d levels (spacing %.3g to %.3g px), largest miss "
+                 "%.3g px; %d frames, %d curves, %zu points a frame onto %dx%d; fit %.1f ms, map %.1f ms -> %s\n",
+                 r.pairs, r.levels, r.coarsest_spacing, r.finest_spacing, r.max_residual, r.frames, r.curves,
+                 r.points_per_frame, r.width, r.height, r.fit_ms, r.map_ms, job.output.c_str());
+    if (!r.unmatched.empty())
+      std::fprintf(stderr, "rotowarp retarget: left out of the map (in one drawing only): %s\n",
+                   names_text(r.unmatched).c_str());
+    if (!r.dropped.empty())
+      std::fprintf(stderr, "rotowarp retarget: left out of the output (not in both drawings): %s\n",
+                   names_text(r.dropped).c_str());
+    if (r.max_residual > job.options.mba.threshold)
+      std::fprintf(stderr,
+                   "rotowarp retarget: warning: the map misses a pair by %.3g px, over --threshold (lower --finest, "
+                   "or check for curves that cross or meet in one drawing and not the other)\n",
+                   r.max_residual);
+    if (r.outside > 0)
+      std::fprintf(stderr, "rotowarp retarget: warning: %zu mapped points fall outside the %dx%d target canvas\n",
+                   r.outside, r.width, r.height);
+  });
+}
+
+}  // namespace rw::app

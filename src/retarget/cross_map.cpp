@@ -1,0 +1,52 @@
+#include "retarget/cross_map.h"
+
+#include "drawing/resample.h"
+#include "io/user_error.h"
+
+namespace rw {
+
+namespace {
+
+// `d` without the curves `other` does not name, their names appended to `dropped`.
+Drawing common_curves(const Drawing& d, const Drawing& other, std::vector<std::string>& dropped) {
+  Drawing out = d;
+  out.curves.clear();
+  for (const Curve& c : d.curves) {
+    if (other.find(c.name))
+      out.curves.push_back(c);
+    else
+      dropped.push_back(c.name);
+  }
+  return out;
+}
+
+}  // namespace
+
+CrossMap fit_cross_map(const Drawing& source, const Drawing& target, const std::string& source_path,
+                       const std::string& target_path, const CrossMapOptions& options) {
+  CrossMap map;
+  std::vector<CurvePair> pairs;
+  if (options.ignore_unmatched) {
+    const Drawing s = common_curves(source, target, map.unmatched);
+    const Drawing t = common_curves(target, source, map.unmatched);
+    pairs = pair_curves(s, t, source_path, target_path, options.spacing);
+  } else {
+    pairs = pair_curves(source, target, source_path, target_path, options.spacing);
+  }
+  if (pairs.empty()) throw file_error(target_path, "no curve of it has a name that " + source_path + " has too");
+
+  std::vector<glm::dvec2> points, values;
+  for (const CurvePair& p : pairs) {
+    map.paired.push_back(p.name);
+    for (std::size_t i = 0; i < p.from.size(); ++i) {
+      points.push_back(p.from[i]);
+      values.push_back(p.to[i] - p.from[i]);
+    }
+  }
+  map.points = points.size();
+  map.displacement = MultilevelBspline::fit(points, values, glm::dvec2(0.0),
+                                            glm::dvec2(source.width - 1.0, source.height - 1.0), options.mba);
+  return map;
+}
+
+}  // namespace rw

@@ -1,0 +1,44 @@
+#pragma once
+// The cross map of the thesis' ch. 5 (after Patterson, Litwinowicz & Greene 1991): from the
+// source face's frame-0 drawing s⁰ to the target's drawing t, M(p) = p + D(p) over the whole
+// source frame, D the multilevel B-spline approximation of the displacements tᵢ − s⁰ᵢ at
+// corresponding points. A tracked source drawing sᵏ then becomes the target drawing M(sᵏ).
+#include <string>
+#include <vector>
+
+#include <glm/vec2.hpp>
+
+#include "drawing/drawing.h"
+#include "retarget/mba.h"
+
+namespace rw {
+
+struct CrossMapOptions {
+  // Each curve pair is resampled by arc length to one point every `spacing` px of the longer of
+  // its two curves (the thesis' one-to-one mapping; the warp's pairing, drawing/resample.h).
+  double spacing = 2.0;
+  // Curves that only one drawing has are left out of the map instead of refused.
+  bool ignore_unmatched = false;
+  MbaOptions mba;
+};
+
+struct CrossMap {
+  MultilevelBspline displacement;  // D, over the source canvas
+  std::vector<std::string> paired;     // curve names the map was fitted on, in the source's order
+  std::vector<std::string> unmatched;  // names in one drawing only, left out (ignore_unmatched)
+  std::size_t points = 0;              // corresponding point pairs
+
+  glm::dvec2 operator()(glm::dvec2 p) const { return p + displacement.eval(p); }
+};
+
+// Pairs the curves of `source` and `target` by name and fits D on the pairs, over the source
+// canvas (the box [0, W-1] x [0, H-1] widened to its points). Throws UserError naming the file
+// at fault for a curve in one drawing only (unless options.ignore_unmatched), a curve open in
+// one and closed in the other, a point feature paired with a curve, or no curve in common.
+// Closed curves correspond from their first points on, in the order they are drawn, so the two
+// drawings must start each closed curve at the same feature point (an eye's outer corner) and
+// run the same way round.
+CrossMap fit_cross_map(const Drawing& source, const Drawing& target, const std::string& source_path,
+                       const std::string& target_path, const CrossMapOptions& options = {});
+
+}  // namespace rw

@@ -1,0 +1,45 @@
+#pragma once
+// `rotowarp retarget` as a library call: a motion tracked on one face, the drawing of its frame 0
+// and a target's drawing of the same features in, the motion the target's drawings make out
+// (aᵏ = M(sᵏ), thesis ch. 5). Inputs are checked before any work and the motion is written
+// atomically, so a failure leaves no file.
+#include <string>
+#include <vector>
+
+#include "drawing/motion.h"
+#include "retarget/cross_map.h"
+
+namespace rw {
+
+// Every frame of `motion` through the map, on the target's canvas: the same frame indices and
+// fps, the motion's curves in its order with the motion's point counts (the tracked points
+// are mapped one by one; the target drawing's own counts only enter the fit), except the
+// curves not in `keep`, which are left out.
+Motion retarget_motion(const Motion& motion, const CrossMap& map, const Drawing& target,
+                       const std::vector<std::string>& keep);
+
+struct RetargetJob {
+  std::string motion, source, target, output;
+  CrossMapOptions options;
+};
+
+struct RetargetReport {
+  int frames = 0, curves = 0;
+  std::size_t points_per_frame = 0;
+  int width = 0, height = 0;  // the target's canvas
+  // Curves left out under ignore_unmatched: from the map (in one drawing only) and from the
+  // output (motion curves that a drawing lacks).
+  std::vector<std::string> unmatched, dropped;
+  std::size_t pairs = 0;  // corresponding points the map was fitted on
+  int levels = 0;
+  double coarsest_spacing = 0, finest_spacing = 0, max_residual = 0;
+  std::size_t outside = 0;  // mapped points outside the target canvas [0, W-1] x [0, H-1]
+  double read_ms = 0, fit_ms = 0, map_ms = 0, write_ms = 0;
+};
+
+// Throws UserError naming the file at fault: unreadable or malformed files, a source drawing
+// not on the motion's canvas, curves in one file only (unless options.ignore_unmatched), a
+// mapped point the motion format cannot hold; and for options out of range.
+RetargetReport run_retarget_job(const RetargetJob& job);
+
+}  // namespace rw
