@@ -71,32 +71,37 @@ TEST_CASE("track command: a folder of frames becomes a motion that follows them"
   CHECK(moved == Approx(4.0).margin(1.0));
 }
 
-// The default matches on the Vulkan device; --cpu on the host. The kernel is held to the CPU's
-// whole-pixel peaks exactly and its sub-pixel offsets within 1e-3 px (test_block_match_gpu.cpp).
+// The default matches on the Vulkan device, and with --refine computes the snake's edge image
+// there; --cpu does both on the host. The kernels are held to the CPU's (test_block_match_gpu.cpp,
+// test_edge_gpu.cpp): the same whole-pixel peaks, sub-pixel offsets within 1e-3 px, edges within
+// one gray level.
 TEST_CASE("track command: the device's motion is the CPU's", "[gpu][cli][track]") {
   Sandbox box;
   write_frames(box, 5, 2);
-  const std::string args = track_args(box, "frames", ROTOWARP_ASSETS "/astronaut.drawing.json");
-  const Run device = run_rotowarp(box, args);
-  INFO(device.err);
-  REQUIRE(device.status == 0);
-  const Motion a = read_motion(box.path("out.motion.json"));
-  const Run cpu = run_rotowarp(box, track_args(box, "frames", ROTOWARP_ASSETS "/astronaut.drawing.json", "cpu.motion.json") + " --cpu");
-  INFO(cpu.err);
-  REQUIRE(cpu.status == 0);
-  const Motion b = read_motion(box.path("cpu.motion.json"));
-  REQUIRE(a.frames.size() == b.frames.size());
-  double worst = 0;
-  size_t points = 0;
-  for (size_t k = 0; k < a.frames.size(); ++k)
-    for (size_t c = 0; c < a.frames[k].curves.size(); ++c)
-      for (size_t i = 0; i < a.frames[k].curves[c].points.size(); ++i) {
-        worst = std::max(worst, glm::length(a.frames[k].curves[c].points[i] - b.frames[k].curves[c].points[i]));
-        ++points;
-      }
-  INFO("largest difference " << worst << " px over " << points << " points");
-  CHECK(points > 500);
-  CHECK(worst <= 1.5e-3);
+  for (const std::string extra : {"", " --refine"}) {
+    INFO("track" << extra);
+    const Run device = run_rotowarp(box, track_args(box, "frames", ROTOWARP_ASSETS "/astronaut.drawing.json") + extra);
+    INFO(device.err);
+    REQUIRE(device.status == 0);
+    const Motion a = read_motion(box.path("out.motion.json"));
+    const Run cpu = run_rotowarp(
+        box, track_args(box, "frames", ROTOWARP_ASSETS "/astronaut.drawing.json", "cpu.motion.json") + extra + " --cpu");
+    INFO(cpu.err);
+    REQUIRE(cpu.status == 0);
+    const Motion b = read_motion(box.path("cpu.motion.json"));
+    REQUIRE(a.frames.size() == b.frames.size());
+    double worst = 0;
+    size_t points = 0;
+    for (size_t k = 0; k < a.frames.size(); ++k)
+      for (size_t c = 0; c < a.frames[k].curves.size(); ++c)
+        for (size_t i = 0; i < a.frames[k].curves[c].points.size(); ++i) {
+          worst = std::max(worst, glm::length(a.frames[k].curves[c].points[i] - b.frames[k].curves[c].points[i]));
+          ++points;
+        }
+    INFO("largest difference " << worst << " px over " << points << " points");
+    CHECK(points > 500);
+    CHECK(worst <= 1.5e-3);
+  }
 }
 
 TEST_CASE("track command: the overlay can be a video", "[cpu][cli][track][video]") {

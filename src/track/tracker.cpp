@@ -9,6 +9,7 @@
 #include <glm/geometric.hpp>
 
 #include "gpu/kernels/block_match.h"
+#include "gpu/kernels/edge.h"
 #include "snap/edge_image.h"
 
 namespace rw {
@@ -73,7 +74,10 @@ std::vector<int> Tracker::anchors(const Curve& c) {
 
 Tracker::Tracker(const Drawing& frame0, const Image& first, const TrackOptions& options, const gpu::Context* device)
     : options_(options), first_(to_gray(first)), prev_(first_), curves0_(frame0.curves) {
-  if (device) matcher_ = std::make_unique<gpu::BlockMatchKernel>(*device);
+  if (device) {
+    matcher_ = std::make_unique<gpu::BlockMatchKernel>(*device);
+    if (options_.refine) edge_kernel_ = std::make_unique<gpu::EdgeKernel>(*device);
+  }
   if (frame0.width != first.width || frame0.height != first.height)
     throw std::invalid_argument("Tracker: the drawing and the first frame differ in size");
   frame_.index = 0;
@@ -147,7 +151,11 @@ const TrackedFrame& Tracker::step(const Image& next_image) {
   timings_.match_ms += ms_since(t0);
   t0 = std::chrono::steady_clock::now();
   if (options_.refine) {
-    const EdgeImage edges = edge_image(next, options_.sigma);
+    if (edge_kernel_)
+      edge_kernel_->run(next_image, options_.sigma, edges_);
+    else
+      edges_ = edge_image(next, options_.sigma);
+    const EdgeImage& edges = edges_;
     SnakeOptions snake = options_.snake;
     snake.fixed_ends = true;
     for (Curve& curve : frame_.curves) {

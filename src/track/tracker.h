@@ -21,6 +21,7 @@
 
 #include "drawing/drawing.h"
 #include "image/image.h"
+#include "snap/edge_image.h"
 #include "snap/snake.h"
 #include "track/block_match.h"
 #include "image/gray_frame.h"
@@ -31,6 +32,7 @@ namespace rw {
 namespace gpu {
 class Context;
 class BlockMatchKernel;
+class EdgeKernel;
 }  // namespace gpu
 
 struct TrackOptions {
@@ -72,7 +74,8 @@ struct TrackTimings {
 class Tracker {
  public:
   // `frame0` is the drawing of the first frame, already on its edges (snapped). With a device,
-  // block matching runs on it (gpu/kernels/block_match.h, the same matches as on the CPU).
+  // block matching runs on it (gpu/kernels/block_match.h, the same matches as on the CPU), and
+  // so does the refinement's edge image (gpu/kernels/edge.h).
   Tracker(const Drawing& frame0, const Image& first, const TrackOptions& options, const gpu::Context* device = nullptr);
   ~Tracker();
 
@@ -92,6 +95,8 @@ class Tracker {
   TrackedFrame frame_;
   TrackTimings timings_;
   std::unique_ptr<gpu::BlockMatchKernel> matcher_;
+  std::unique_ptr<gpu::EdgeKernel> edge_kernel_;
+  EdgeImage edges_;  // kept: the device fills it in place frame after frame
 };
 
 }  // namespace rw
