@@ -99,8 +99,17 @@ void main() {
       const int r = i - s;
       const bool top = r == 0, bottom = r == h - 1;
       float nu[N], nv[N];
-      // Sweep s is needed over HALO − SWEEPS + s ..< N − (HALO − SWEEPS + s).
-      [[unroll]] for (int c = HALO - SWEEPS + s; c < N - HALO + SWEEPS - s; ++c) {
+      // Sweep s is needed over lo ..< N − lo. The loops over c run over constant bounds with
+      // the range as a condition: a loop whose bounds depend on s is not unrolled before the
+      // loop over s, which then keeps its nested loops and is not unrolled either, and every
+      // array here becomes memory indexed lane by lane (measured: 4 sweeps a dispatch took
+      // 15 ms a sweep at 394², 16× slower than 1 a dispatch).
+      const int lo = HALO - SWEEPS + s;
+      [[unroll]] for (int c = 1; c < N - 1; ++c) {
+        if (c < lo || c >= N - lo) {
+          nu[c] = 0.0;
+          nv[c] = 0.0;
+        } else {
         const bool l = left_edge[c], rt = right_edge[c];
         const int cl = c - 1, cr = c + 1;
         // up, mid, down rows with the frame's edge repeated, then left, centre, right
@@ -129,9 +138,10 @@ void main() {
         precise const float un = ub - px * res, vn = vb - py * res;
         nu[c] = un;
         nv[c] = vn;
+        }
       }
       if (s < SWEEPS) {
-        [[unroll]] for (int c = HALO - SWEEPS + s; c < N - HALO + SWEEPS - s; ++c) {
+        [[unroll]] for (int c = 1; c < N - 1; ++c) {
           win_u[s][0][c] = win_u[s][1][c];
           win_u[s][1][c] = win_u[s][2][c];
           win_u[s][2][c] = nu[c];

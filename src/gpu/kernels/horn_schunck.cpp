@@ -25,9 +25,7 @@ namespace {
 // One invocation a pixel for the per-level kernels, a row of 8 (lavapipe's SIMD width).
 constexpr uint32_t kLocalX = 8, kLocalY = 4;
 
-// The sweep's schedule (horn_schunck_sweep.comp): each invocation carries kSweepCols × kSweepRows
-// cells through kSweeps sweeps; kSweepGroup invocations, side by side along x, a workgroup.
-constexpr int kSweeps = 4, kSweepCols = 8, kSweepRows = 64;
+// Sweep invocations a workgroup, side by side along x.
 constexpr uint32_t kSweepGroup = 8;
 
 int round_up(int v, int m) { return (v + m - 1) / m * m; }
@@ -48,15 +46,18 @@ glsl::HornSchunckLevel level_of(int width, int height) {
 
 }  // namespace
 
-HornSchunckKernel::HornSchunckKernel(const Context& ctx)
+HornSchunckKernel::HornSchunckKernel(const Context& ctx, const HornSchunckSchedule& schedule)
     : ctx_(ctx),
+      schedule_(schedule),
       reduce_(ctx, PipelineDesc{"horn_schunck_reduce", horn_schunck_reduce_spv, 1,
                                 sizeof(glsl::HornSchunckReduceParams), kLocalX, kLocalY, 1, {}}),
       shrink_(ctx, PipelineDesc{"horn_schunck_shrink", horn_schunck_shrink_spv, 2,
                                 sizeof(glsl::HornSchunckShrinkParams), kLocalX, kLocalY, 1, {}}),
       terms_(ctx, PipelineDesc{"horn_schunck_terms", horn_schunck_terms_spv, 4, sizeof(glsl::HornSchunckTermsParams),
                                kLocalX, kLocalY, 1, {}}) {
-  sweep_pipeline(kSweeps);
+  if (schedule_.sweeps < 1 || schedule_.sweeps > 8 || schedule_.cols < 4 || schedule_.cols % 4 || schedule_.rows < 1)
+    throw std::invalid_argument("horn-schunck kernel: a schedule of 1–8 sweeps, columns a multiple of 4");
+  sweep_pipeline(schedule_.sweeps);
 }
 
 HornSchunckKernel::~HornSchunckKernel() = default;
@@ -68,7 +69,7 @@ Pipeline& HornSchunckKernel::sweep_pipeline(int sweeps) {
       {sweeps, std::make_unique<Pipeline>(
                    ctx_, PipelineDesc{"horn_schunck_sweep", horn_schunck_sweep_spv, 3,
                                       sizeof(glsl::HornSchunckSweepParams), kSweepGroup, 1, 1,
-                                      {uint32_t(sweeps), uint32_t(kSweepCols), uint32_t(kSweepRows)}})});
+                                      {uint32_t(sweeps), uint32_t(schedule_.cols), uint32_t(schedule_.rows)}})});
   return *sweeps_.back().pipeline;
 }
 
@@ -174,8 +175,9 @@ FlowField HornSchunckKernel::run(const GrayFrame& a, const GrayFrame& b, const H
       cmd.barrier();
     }
   const float alpha2 = float(options.alpha * options.alpha);
-  Pipeline& full = sweep_pipeline(kSweeps);
-  Pipeline* rest = options.iterations % kSweeps ? &sweep_pipeline(options.iterations % kSweeps) : nullptr;
+  const int k = schedule_.sweeps, cols = schedule_.cols, rows = schedule_.rows;
+  Pipeline& full = sweep_pipeline(k);
+  Pipeline* rest = options.iterations % k ? &sweep_pipeline(options.iterations % k) : nullptr;
   for (int l = levels - 1; l >= 0; --l) {
     const glsl::HornSchunckLevel& L = lv[size_t(l)];
     const bool coarsest = l == levels - 1;
@@ -184,15 +186,14 @@ FlowField HornSchunckKernel::run(const GrayFrame& a, const GrayFrame& b, const H
     cmd.dispatch(terms_, terms_set_[cur], tp, uint32_t(L.width), uint32_t(L.height));
     cmd.barrier();
     if (start != HS_START_GIVEN) cur ^= 1;
-    // A dispatch is an invocation per kSweepCols × kSweepRows cells.
-    const uint32_t nx = uint32_t((L.width + kSweepCols - 1) / kSweepCols);
-    const uint32_t ny = uint32_t((L.height + kSweepRows - 1) / kSweepRows);
+    // An invocation per cols × rows cells.
+    const uint32_t nx = uint32_t((L.width + cols - 1) / cols), ny = uint32_t((L.height + rows - 1) / rows);
     const glsl::HornSchunckSweepParams sp{L};
     for (int done = 0; done < options.iterations; cur ^= 1) {
-      const bool whole = options.iterations - done >= kSweeps;
+      const bool whole = options.iterations - done >= k;
       cmd.dispatch(whole ? full : *rest, sweep_set_[cur], sp, nx, ny);
       cmd.barrier();
-      done += whole ? kSweeps : options.iterations % kSweeps;
+      done += whole ? k : options.iterations % k;
     }
   }
   const VkMemoryBarrier to_host{VK_STRUCTURE_TYPE_MEMORY_BARRIER, nullptr, VK_ACCESS_SHADER_WRITE_BIT,

@@ -22,9 +22,17 @@ namespace rw::gpu {
 
 class Context;
 
+// How the sweeps are laid out (horn_schunck_sweep.comp): each invocation carries cols × rows
+// cells through `sweeps` sweeps a dispatch. The result does not depend on it.
+struct HornSchunckSchedule {
+  int sweeps = 4;  // 1 to 8
+  int cols = 8;    // a multiple of 4
+  int rows = 64;
+};
+
 class HornSchunckKernel {
  public:
-  explicit HornSchunckKernel(const Context& ctx);
+  explicit HornSchunckKernel(const Context& ctx, const HornSchunckSchedule& schedule = {});
   ~HornSchunckKernel();
 
   // As horn_schunck(a, b, options, region, initial), with its errors (std::invalid_argument);
@@ -48,6 +56,7 @@ class HornSchunckKernel {
   };
 
   const Context& ctx_;
+  HornSchunckSchedule schedule_;
   Pipeline reduce_, shrink_, terms_;
   std::vector<SweepPipeline> sweeps_;  // the sweep sets' pool is in the first one
   Buffer frames_;   // every level's a and b (level 0 written by the host)
