@@ -101,6 +101,14 @@ void check_within_tolerance(const Difference& d) {
   CHECK(d.mean <= kMeanTolerance);
 }
 
+// A CPU device (lavapipe: LLVM's IEEE division and square root, no contraction where the shader
+// says precise) computes what the reference does, so there any difference is a change in the
+// order of operations, a real departure from the reference that the tolerance would hide.
+void check_device(const Difference& d) {
+  check_within_tolerance(d);
+  if (test::gpu_context().properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU) CHECK(d.identical == d.cubes);
+}
+
 struct Case {
   int w, h;
   double dx, dy;
@@ -128,21 +136,30 @@ TEST_CASE("horn-schunck on the device: the reference's flow on odd sizes, one le
       {75, 133, -1.2, 2.6, true, 4, 22}, {64, 64, 0.5, 0.5, true, 3, 0},   {9, 70, 1.0, -0.5, true, 2, 13},
   };
   uint32_t seed = 1;
-  int exact = 0, cubes = 0;
   for (const Case& c : cases) {
     INFO(c.w << "x" << c.h << ", motion (" << c.dx << ", " << c.dy << "), " << (c.pyramid ? "pyramid" : "one level")
               << ", levels " << c.levels << ", " << c.iterations << " iterations");
     const GrayFrame a = texture(c.w, c.h, seed, 0, 0, 1.0, seed + 100);
     const GrayFrame b = texture(c.w, c.h, seed, c.dx, c.dy, 1.0, seed + 200);
     const HornSchunckOptions o = options_of(c);
-    const Difference d = difference(kernel.run(a, b, o), horn_schunck(a, b, o));
-    check_within_tolerance(d);
-    exact += d.identical;
-    cubes += d.cubes;
+    check_device(difference(kernel.run(a, b, o), horn_schunck(a, b, o)));
     ++seed;
   }
-  INFO(exact << " of " << cubes << " cubes bit for bit");
-  CHECK(exact > 0);
+}
+
+TEST_CASE("horn-schunck on the device: the sweep's schedule does not change the flow", "[gpu][flow]") {
+  // Tiles of other sizes, and sweeps a dispatch below, at and above the 4 columns one float4
+  // load gives either side: each tile's overlap must carry exactly the sweeps' own values.
+  const Case c{83, 71, 1.8, -2.2, true, 2, 17};
+  const GrayFrame a = texture(c.w, c.h, 11, 0, 0, 1.0, 12), b = texture(c.w, c.h, 11, c.dx, c.dy, 1.0, 13);
+  const HornSchunckOptions o = options_of(c);
+  const FlowField cpu = horn_schunck(a, b, o);
+  for (const gpu::HornSchunckSchedule s : {gpu::HornSchunckSchedule{1, 4, 16}, gpu::HornSchunckSchedule{3, 12, 8},
+                                           gpu::HornSchunckSchedule{6, 8, 32}}) {
+    INFO(s.sweeps << " sweeps a dispatch, tiles of " << s.cols << " x " << s.rows);
+    gpu::HornSchunckKernel kernel(test::gpu_context(), s);
+    check_device(difference(kernel.run(a, b, o), cpu));
+  }
 }
 
 TEST_CASE("horn-schunck on the device: one submit holds every level and sweep", "[gpu][flow]") {
@@ -188,14 +205,14 @@ TEST_CASE("horn-schunck on the device: regions and initial flows as the referenc
     const FlowField* from = c.from_initial ? &initial : nullptr;
     const FlowField g = kernel.run(a, b, o, &c.region, from);
     const FlowField r = horn_schunck(a, b, o, &c.region, from);
-    check_within_tolerance(difference(g, r));
+    check_device(difference(g, r));
   }
   // No region, from an initial flow, with and without the pyramid.
   for (const bool pyramid : {true, false}) {
     HornSchunckOptions o;
     o.pyramid = pyramid;
     o.iterations = 21;
-    check_within_tolerance(difference(kernel.run(a, b, o, nullptr, &initial), horn_schunck(a, b, o, nullptr, &initial)));
+    check_device(difference(kernel.run(a, b, o, nullptr, &initial), horn_schunck(a, b, o, nullptr, &initial)));
   }
 }
 

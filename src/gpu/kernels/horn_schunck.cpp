@@ -56,7 +56,7 @@ HornSchunckKernel::HornSchunckKernel(const Context& ctx, const HornSchunckSchedu
       terms_(ctx, PipelineDesc{"horn_schunck_terms", horn_schunck_terms_spv, 4, sizeof(glsl::HornSchunckTermsParams),
                                kLocalX, kLocalY, 1, {}}) {
   if (schedule_.sweeps < 1 || schedule_.sweeps > 8 || schedule_.cols < 4 || schedule_.cols % 4 || schedule_.rows < 1)
-    throw std::invalid_argument("horn-schunck kernel: a schedule of 1–8 sweeps, columns a multiple of 4");
+    throw std::invalid_argument("horn-schunck kernel: a schedule of 1 to 8 sweeps, columns a multiple of 4");
   sweep_pipeline(schedule_.sweeps);
 }
 
