@@ -143,20 +143,27 @@ MultilevelBspline MultilevelBspline::fit(std::span<const glm::dvec2> points, std
     throw std::invalid_argument("MultilevelBspline::fit: the coarsest spacing is below the finest");
   if (!(o.threshold >= 0.0)) throw std::invalid_argument("MultilevelBspline::fit: the threshold must be >= 0");
 
+  // The spacing comes from the box as given, and points outside it widen the lattice by whole
+  // coarsest cells: the knots stay where the box puts them, so a feature added off the canvas
+  // does not shift every lattice (and the whole map) by a fraction of a cell.
+  const glm::dvec2 given = hi - lo;
+  double h = o.coarsest_spacing > 0 ? o.coarsest_spacing : std::max({given.x, given.y, 1.0}) / 4.0;
+  glm::dvec2 pmin = lo, pmax = hi;
   for (const glm::dvec2& p : points) {
-    lo = glm::min(lo, p);
-    hi = glm::max(hi, p);
+    pmin = glm::min(pmin, p);
+    pmax = glm::max(pmax, p);
   }
+  lo -= h * glm::ceil((lo - pmin) / h);
+  hi = glm::max(hi, pmax);
   const glm::dvec2 extent = hi - lo;
-  const double larger = std::max({extent.x, extent.y, 1.0});
 
   MultilevelBspline f;
   f.origin_ = lo;
-  double h = o.coarsest_spacing > 0 ? o.coarsest_spacing : larger / 4.0;
   double finest = o.finest_spacing > 0 ? o.finest_spacing : std::min(1.0, h);
-  // The box decides how fine the memory cap lets the last lattice be.
-  finest = std::max(finest, std::sqrt(std::max(extent.x, 1.0) * std::max(extent.y, 1.0) /
-                                      double(max_mba_control_points)));
+  // The box decides how fine the memory cap lets the last lattice be; the last level's spacing
+  // is in (finest / 2, finest], hence the factor 2.
+  finest = std::max(finest, 2.0 * std::sqrt(std::max(extent.x, 1.0) * std::max(extent.y, 1.0) /
+                                            double(max_mba_control_points)));
   finest = std::min(finest, h);
   f.cells_x_ = std::max(1, int(std::ceil(extent.x / h - 1e-9)));
   f.cells_y_ = std::max(1, int(std::ceil(extent.y / h - 1e-9)));
@@ -229,8 +236,8 @@ MultilevelBspline MultilevelBspline::fit(std::span<const glm::dvec2> points, std
     ++f.levels_;
     f.max_residual_ = largest();
     if (f.max_residual_ <= o.threshold) break;
-    // The next level would be finer than allowed (a relative margin keeps h0 = 2^k * finest).
-    if (f.spacing_ / 2 < finest * (1 - 1e-9)) break;
+    // The last level is the first at or below the finest spacing.
+    if (f.spacing_ <= finest * (1 + 1e-9)) break;
   }
 
   // Uniform cubic B-splines reproduce linear functions (sum_k B_k(s) (i - 1 + k) = i + s), so

@@ -22,9 +22,9 @@ inline void bspline_basis(double t, double b[4]) {
   b[3] = t3 / 6.0;
 }
 
-// The lattice the fit stops at must hold at most this many control points (64 MiB of dvec2):
-// at the default 1 px finest spacing that is a 2048² box; a larger box gets a coarser finest
-// spacing instead of running out of memory.
+// The lattice the fit stops at holds at most about this many control points (64 MiB of
+// dvec2): a box over 1024² gets a coarser finest spacing than 1 px instead of running out of
+// memory.
 inline constexpr std::size_t max_mba_control_points = std::size_t(1) << 22;
 
 struct MbaOptions {
@@ -34,9 +34,10 @@ struct MbaOptions {
   // say over the regions between them (a face's cheeks move with its eyes and mouth) rather
   // than leaving them to the finer levels' local bumps.
   double coarsest_spacing = 0.0;
-  // Finest spacing the fit may go down to, px; levels stop earlier once every data point is
-  // within `threshold`. 0: 1 px, or coarser where the box would need more than
-  // max_mba_control_points (see mba.cpp for what finer lattices bought on the tests' data).
+  // The last level is the first whose spacing is at or below this, px, unless every data point
+  // is within `threshold` earlier. 0: 1 px (the last level then has 0.5-1 px, finer than the
+  // curves' 2 px point spacing, so that neighbouring points of a curve get control points of
+  // their own). Either way coarser where the box would need more than max_mba_control_points.
   double finest_spacing = 0.0;
   // Largest distance, px, the fit may leave between a data value and the approximation there
   // before it stops adding levels (thesis §5.2).
