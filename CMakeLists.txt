@@ -21,6 +21,8 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 # Video decoding (src/video); Debian ships FFmpeg with pkg-config files, not CMake configs.
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)
+# The frame records of resumable renders (src/animate/frame_record.cpp) hash with XXH3.
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 
@@ -41,7 +43,7 @@ target_include_directories(rotowarp_core SYSTEM PUBLIC ${STB_INCLUDE_DIR})
 target_link_libraries(rotowarp_core PUBLIC
   Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json Eigen3::Eigen Threads::Threads)
 # Private: no public header exposes FFmpeg (video/frame_source.h is a pimpl).
-target_link_libraries(rotowarp_core PRIVATE PkgConfig::FFMPEG)
+target_link_libraries(rotowarp_core PRIVATE PkgConfig::FFMPEG PkgConfig::XXHASH)
 target_compile_options(rotowarp_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
 
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)

@@ -10,6 +10,7 @@ packages=(
   libglm-dev libstb-dev nlohmann-json3-dev libcli11-dev catch2 libeigen3-dev
   libopencv-dev
   libavformat-dev libavcodec-dev libswscale-dev libavutil-dev
+  libxxhash-dev
 )
 
 sudo=""

@@ -1,0 +1,362 @@
+#include "animate/animate_job.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+#include "animate/contact_sheet.h"
+#include "animate/frame_record.h"
+#include "drawing/drawing_io.h"
+#include "drawing/resample.h"
+#include "gpu/context.h"
+#include "gpu/kernels/warp.h"
+#include "image/image_io.h"
+#include "io/output_path.h"
+#include "io/user_error.h"
+#include "snap/edge_image.h"
+#include "snap/snap_job.h"
+#include "solve/thin_plate.h"
+#include "video/frame_source.h"
+#include "video/video_writer.h"
+
+#include <stb_image_resize.h>
+
+namespace rw {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+// Bumped whenever a change makes the same inputs render other bytes, so that --resume does not
+// keep frames an older build made.
+constexpr const char* kRecipeVersion = "rotowarp.animate/1";
+
+// Where the driver's curves come from, frame after frame.
+class Driver {
+ public:
+  virtual ~Driver() = default;
+  // The next frame: its index, its curves and (for a video) its picture. False after the last.
+  virtual bool next(int& index, std::vector<Curve>& curves, const Image*& picture) = 0;
+
+  Drawing frame0;           // the driver's frame 0, with the flags the map needs
+  std::string frame0_path;  // the file it came from, for messages
+  int first_index = 0, last_index = -1;  // −1: not known
+  double fps = 25;
+  double decode_ms = 0, track_ms = 0;
+};
+
+class MotionDriver : public Driver {
+ public:
+  MotionDriver(const std::string& path, const Drawing& target) : motion_(read_motion(path)) {
+    if (motion_.frames.empty()) throw file_error(path, "no frames");
+    // A motion keeps names and points only: whether a curve is closed comes from the target's
+    // drawing of it, which the map pairs it with.
+    frame0 = Drawing{motion_.width, motion_.height, motion_.frames.front().curves};
+    for (Curve& c : frame0.curves)
+      if (const Curve* t = target.find(c.name)) {
+        c.closed = t->closed;
+        c.tear = t->tear;
+      }
+    frame0_path = path;
+    first_index = motion_.frames.front().index;
+    last_index = motion_.frames.back().index;
+    fps = motion_.fps;
+  }
+  bool next(int& index, std::vector<Curve>& curves, const Image*& picture) override {
+    if (at_ >= motion_.frames.size()) return false;
+    index = motion_.frames[at_].index;
+    curves = motion_.frames[at_].curves;
+    picture = nullptr;
+    ++at_;
+    return true;
+  }
+
+ private:
+  Motion motion_;
+  size_t at_ = 0;
+};
+
+class VideoDriver : public Driver {
+ public:
+  VideoDriver(const gpu::Context& ctx, const AnimateJob& job, int last) {
+    const Drawing rough = read_drawing(job.source_drawing);
+    auto t0 = Clock::now();
+    source_.emplace(FrameSource::open(job.video, FrameRange{0, last}));
+    if (!source_->next(frame_)) throw file_error(job.video, "no frames");
+    decode_ms += ms_since(t0);
+    if (rough.width != frame_.image.width || rough.height != frame_.image.height)
+      throw file_error(job.source_drawing, "drawing is " + std::to_string(rough.width) + "x" +
+                                               std::to_string(rough.height) + " but the frames of " + job.video +
+                                               " are " + std::to_string(frame_.image.width) + "x" +
+                                               std::to_string(frame_.image.height));
+    t0 = Clock::now();
+    const SnapOptions snap;
+    TrackOptions opt = job.track;
+    opt.sigma = snap_sigma(frame_.image, snap);
+    frame0 = job.snap_first ? snap_drawing(edge_image(frame_.image, opt.sigma), rough, snap) : rough;
+    tracker_.emplace(frame0, frame_.image, opt, &ctx);
+    track_ms += ms_since(t0);
+    frame0_path = job.source_drawing;
+    fps = source_->fps();
+    const int hint = source_->frame_count_hint();
+    if (hint > 0) last_index = last >= 0 ? std::min(last, hint - 1) : hint - 1;
+  }
+  bool next(int& index, std::vector<Curve>& curves, const Image*& picture) override {
+    if (started_) {
+      const auto t0 = Clock::now();
+      const bool more = source_->next(frame_);
+      decode_ms += ms_since(t0);
+      if (!more) return false;
+      const auto t1 = Clock::now();
+      tracker_->step(frame_.image);
+      track_ms += ms_since(t1);
+    }
+    started_ = true;
+    index = frame_.index;
+    curves = tracker_->current().curves;
+    picture = &frame_.image;
+    return true;
+  }
+
+ private:
+  std::optional<FrameSource> source_;
+  std::optional<Tracker> tracker_;
+  Frame frame_;
+  bool started_ = false;
+};
+
+// The "A:B" range against what the driver holds.
+void check_range(const AnimateJob& job, const Driver& d, const std::string& driver_path) {
+  if (job.first < 0) throw UserError("--frames: the first frame must be 0 or more");
+  if (job.last >= 0 && job.last < job.first) throw UserError("--frames: the last frame comes before the first");
+  if (d.last_index < 0) return;  // a video that does not say its length: checked as it ends
+  const std::string holds =
+      driver_path + " holds frames " + std::to_string(d.first_index) + " to " + std::to_string(d.last_index);
+  if (job.first > d.last_index || (job.last >= 0 && job.last > d.last_index) || (job.last >= 0 && job.last < d.first_index))
+    throw UserError("--frames " + std::to_string(job.first) + ":" + (job.last >= 0 ? std::to_string(job.last) : "") +
+                    " is outside the driver: " + holds);
+}
+
+// The curves of `frame` through the map, with the flags of the target's curve of each name, on
+// the target's canvas; only the curves in `keep`, in the driver's order.
+std::vector<Curve> mapped(const std::vector<Curve>& frame, const CrossMap& map, const Drawing& target,
+                          const std::vector<std::string>& keep) {
+  std::vector<Curve> out;
+  for (const Curve& c : frame) {
+    if (std::find(keep.begin(), keep.end(), c.name) == keep.end()) continue;
+    const Curve* t = target.find(c.name);
+    Curve m{c.name, t ? t->closed : false, t ? t->tear : false, {}, {}};
+    m.points.reserve(c.points.size());
+    for (const glm::dvec2& p : c.points) m.points.push_back(map(p));
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
+// Pixel centres of a canvas scaled from w × h to ow × oh (DESIGN.md: the origin is the centre of
+// the top-left pixel), as stb_image_resize samples.
+Drawing on_output(const std::vector<Curve>& curves, int w, int h, int ow, int oh) {
+  Drawing d{ow, oh, curves};
+  if (ow == w && oh == h) return d;
+  const double sx = double(ow) / w, sy = double(oh) / h;
+  for (Curve& c : d.curves)
+    for (glm::dvec2& p : c.points) p = glm::dvec2((p.x + 0.5) * sx - 0.5, (p.y + 0.5) * sy - 0.5);
+  return d;
+}
+
+void output_size(const AnimateJob& job, int w, int h, int& ow, int& oh) {
+  if (job.scale < 0 || !std::isfinite(job.scale)) throw UserError("--scale must be a positive number");
+  if ((job.out_width > 0) != (job.out_height > 0)) throw UserError("--size needs both a width and a height");
+  if (job.out_width > 0 && job.scale > 0) throw UserError("--size and --scale are one or the other");
+  ow = w;
+  oh = h;
+  if (job.out_width > 0) {
+    ow = job.out_width;
+    oh = job.out_height;
+  } else if (job.scale > 0) {
+    ow = std::max(1, int(std::lround(w * job.scale)));
+    oh = std::max(1, int(std::lround(h * job.scale)));
+  }
+  const ImageLimits limits;
+  if (ow > limits.max_side || oh > limits.max_side || int64_t(ow) * oh > limits.max_pixels)
+    throw UserError("the output of " + std::to_string(ow) + "x" + std::to_string(oh) + " is over the limit of " +
+                    std::to_string(limits.max_side) + " px a side and " + std::to_string(limits.max_pixels) + " pixels");
+}
+
+void add_drawing(RecipeHash& h, const Drawing& d) {
+  h.add(int64_t(d.width));
+  h.add(int64_t(d.height));
+  for (const Curve& c : d.curves) {
+    h.add(c.name);
+    h.add(int64_t(c.closed) * 2 + int64_t(c.tear));
+    h.add(int64_t(c.points.size()));
+    for (const glm::dvec2& p : c.points) h.add(p);
+  }
+}
+
+}  // namespace
+
+AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
+                              const std::function<void(int, int)>& progress) {
+  const auto start = Clock::now();
+  // The arguments, before any file is read.
+  const bool from_motion = !job.motion.empty();
+  if (from_motion && (!job.video.empty() || !job.source_drawing.empty()))
+    throw UserError("--motion replaces --video and --source-drawing: give one or the other");
+  if (!from_motion && (job.video.empty() || job.source_drawing.empty()))
+    throw UserError("give --video with --source-drawing, or --motion");
+  const bool to_video = lower_extension(job.output) == ".mp4";
+  if (to_video) {
+    check_output_path(job.output, ".mp4", "the output video");
+    if (job.resume) throw UserError(job.output + ": --resume needs a folder of PNG frames as the output (a video is one file)");
+  } else {
+    if (!lower_extension(job.output).empty() && lower_extension(job.output) != ".")
+      throw file_error(job.output, "the output must be a .mp4 video or a folder (for numbered PNG frames)");
+    if (fs::exists(job.output) && !fs::is_directory(job.output)) throw file_error(job.output, "the output must be a folder");
+    const fs::path parent = fs::path(job.output).parent_path();
+    if (!parent.empty() && !fs::is_directory(parent)) throw file_error(job.output, "the folder " + parent.string() + " does not exist");
+  }
+  if (!job.contact_sheet.empty()) check_output_path(job.contact_sheet, ".png", "the contact sheet");
+  if (job.grid < 0 || job.grid == 1) throw UserError("--grid must be at least 2 nodes (or 0 for the default)");
+  if (!(job.beta > 0)) throw UserError("--beta must be positive");
+  if (!(job.spacing > 0)) throw UserError("--spacing must be positive");
+
+  AnimateReport rep;
+  auto t0 = Clock::now();
+  const Image target_image = load_image(job.target);
+  const Drawing target = read_drawing(job.target_drawing);
+  check_same_canvas(target, target_image.width, target_image.height, job.target_drawing);
+  int ow = 0, oh = 0;
+  output_size(job, target_image.width, target_image.height, ow, oh);
+  rep.width = ow;
+  rep.height = oh;
+
+  std::unique_ptr<Driver> driver;
+  if (from_motion)
+    driver = std::make_unique<MotionDriver>(job.motion, target);
+  else
+    driver = std::make_unique<VideoDriver>(ctx, job, job.last);
+  const std::string driver_path = from_motion ? job.motion : job.video;
+  check_range(job, *driver, driver_path);
+  rep.fps = driver->fps;
+  rep.decode_ms += ms_since(t0);
+
+  // The map, and the curves it carries: those of the driver that the target has too.
+  t0 = Clock::now();
+  CrossMapOptions cross = job.cross;
+  cross.ignore_unmatched = job.ignore_unmatched;
+  const CrossMap map = fit_cross_map(driver->frame0, target, driver->frame0_path, job.target_drawing, cross);
+  const std::vector<std::string>& keep = map.paired;
+  for (const Curve& c : driver->frame0.curves)
+    if (std::find(keep.begin(), keep.end(), c.name) == keep.end()) rep.dropped.push_back(c.name);
+  const std::vector<Curve> a0 = mapped(driver->frame0.curves, map, target, keep);
+  check_controls(job.controls, a0);
+  const Drawing from = on_output(a0, target.width, target.height, ow, oh);
+  rep.retarget_ms += ms_since(t0);
+
+  // The target at the output's size, once.
+  Image source = target_image;
+  if (ow != target_image.width || oh != target_image.height) {
+    source = Image::blank(ow, oh);
+    stbir_resize_uint8_srgb(target_image.rgba.data(), target_image.width, target_image.height, 0, source.rgba.data(), ow,
+                            oh, 0, 4, 3, 0);
+  }
+
+  // What every frame's recipe shares.
+  RecipeHash base;
+  base.add(std::string(kRecipeVersion));
+  base.add(ctx.device_name());
+  base.add(std::span<const uint8_t>(source.rgba));
+  add_drawing(base, from);
+  base.add(int64_t(job.grid));
+  base.add(job.beta);
+  base.add(job.spacing);
+
+  const int last = job.last >= 0 ? job.last : driver->last_index;
+  const int total = last >= 0 ? std::max(0, last - std::max(job.first, driver->first_index) + 1) : -1;
+  std::vector<int> sheet_frames = job.sheet_frames;
+  if (!job.contact_sheet.empty() && sheet_frames.empty()) {
+    if (last < 0) throw UserError("--contact-sheet: " + driver_path + " does not say how many frames it has; give --frames A:B");
+    sheet_frames = evenly_spaced_frames(std::max(job.first, driver->first_index), last);
+  }
+
+  std::optional<VideoWriter> video;
+  if (to_video) {
+    video.emplace(VideoWriter::open(job.output, ow, oh, driver->fps));
+  } else {
+    std::error_code ec;
+    fs::create_directories(job.output, ec);
+    if (ec) throw file_error(job.output, "cannot make the folder: " + ec.message());
+    if (job.resume) remove_stale_temporaries(job.output);
+  }
+
+  ThinPlateSolver solver(ctx);
+  gpu::WarpKernel warp(ctx);
+  ThinPlateOptions solve;
+  solve.grid = job.grid;
+  solve.plate.beta = job.beta;
+  Image out = Image::blank(ow, oh);
+  ContactSheet sheet;
+  int done = 0, index = 0, seen_last = -1;
+  std::vector<Curve> curves;
+  const Image* picture = nullptr;
+  while (driver->next(index, curves, picture)) {
+    seen_last = index;
+    if (index < job.first) continue;
+    if (last >= 0 && index > last) break;
+    t0 = Clock::now();
+    std::vector<Curve> a = mapped(curves, map, target, keep);
+    apply_controls(job.controls, a0, a);
+    const Drawing to = on_output(a, target.width, target.height, ow, oh);
+    const std::vector<CurvePair> pairs = pair_curves(from, to, driver->frame0_path, driver_path, job.spacing);
+    RecipeHash recipe = base;
+    add_drawing(recipe, to);
+    const std::string hash = recipe.hex();
+    rep.retarget_ms += ms_since(t0);
+
+    const bool skip = job.resume && frame_is_done(job.output, index, hash);
+    if (skip) {
+      ++rep.skipped;
+      if (std::find(sheet_frames.begin(), sheet_frames.end(), index) != sheet_frames.end())
+        out = load_image(frame_png_path(job.output, index));
+    } else {
+      t0 = Clock::now();
+      const Field field = solver.solve(ow, oh, constraints_from_pairs(pairs), tears_from_pairs(pairs), solve);
+      rep.solve_ms += ms_since(t0);
+      t0 = Clock::now();
+      warp.run(source, field, out);
+      rep.warp_ms += ms_since(t0);
+      t0 = Clock::now();
+      if (video) {
+        video->write(out);
+      } else {
+        save_png(frame_png_path(job.output, index), out);
+        record_frame(job.output, index, hash);
+      }
+      rep.encode_ms += ms_since(t0);
+      ++rep.rendered;
+    }
+    if (std::find(sheet_frames.begin(), sheet_frames.end(), index) != sheet_frames.end())
+      sheet.add_column(picture, driver->frame0.width, driver->frame0.height, curves, target_image, a, out);
+    ++done;
+    if (progress) progress(done, total);
+  }
+  if (last >= 0 && seen_last < last)
+    throw file_error(driver_path, "ended at frame " + std::to_string(seen_last) + ", before frame " + std::to_string(last) +
+                                      " (the frames before it are written)");
+  t0 = Clock::now();
+  if (video) video->close();
+  if (!job.contact_sheet.empty() && !sheet.empty()) save_png(job.contact_sheet, sheet.compose());
+  rep.encode_ms += ms_since(t0);
+  rep.decode_ms += driver->decode_ms;
+  rep.track_ms += driver->track_ms;
+  rep.total_ms = ms_since(start);
+  return rep;
+}
+
+}  // namespace rw

@@ -1,0 +1,63 @@
+#pragma once
+// `rotowarp animate` as a library call, the whole pipeline per frame, streaming (DESIGN.md):
+// the driver's curves of frame k (tracked from a video, or read from a motion), carried onto the
+// target by the cross map (aᵏ = M(sᵏ)), the per-curve controls, the thin-plate solve and the
+// warp of the target, written as a PNG in a folder or as a frame of an H.264 video.
+//
+// Each frame is the single-frame `rotowarp warp` of the target from a⁰ to aᵏ: the target's
+// features are taken where the map puts the driver's frame 0 (within the map's residual of the
+// target drawing), so that a frame whose curves have not moved is the target itself. Every
+// frame is solved cold, from nothing (no warm start from the frame before): a frame then
+// depends on its own inputs alone, which is what makes --resume and shards give the bytes of
+// an uninterrupted run.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "animate/curve_controls.h"
+#include "retarget/cross_map.h"
+#include "track/tracker.h"
+
+namespace rw {
+namespace gpu {
+class Context;
+}
+
+struct AnimateJob {
+  // The driver: a video and the drawing of its first frame, or a motion (the motion library).
+  std::string video, source_drawing, motion;
+  std::string target, target_drawing;
+  std::string output;  // a .mp4, or a folder for numbered PNG frames (made if missing)
+  // Frames to render, by their index in the video or motion, both included; last −1: to the end.
+  int first = 0, last = -1;
+  int out_width = 0, out_height = 0;  // 0: the target's size (times `scale`)
+  double scale = 0;                   // 0: 1, unless a size is given
+  CurveControls controls;
+  std::string contact_sheet;   // optional .png
+  std::vector<int> sheet_frames;  // empty: 6 evenly spaced over the range
+  bool resume = false;         // skip frames already rendered from the same recipe (folders only)
+  bool snap_first = true;      // snap the source drawing onto the video's first frame
+  bool ignore_unmatched = false;
+  TrackOptions track;
+  CrossMapOptions cross;
+  int grid = 0;        // solve grid cap (0: default_solve_grid)
+  double beta = 10.0;  // spring stiffness
+  double spacing = 2.0;  // px between resampled curve points, as `warp --spacing`
+};
+
+struct AnimateReport {
+  int width = 0, height = 0;  // of the output
+  int rendered = 0, skipped = 0;  // frames; skipped: already done (--resume)
+  double fps = 0;
+  double decode_ms = 0, track_ms = 0, retarget_ms = 0, solve_ms = 0, warp_ms = 0, encode_ms = 0;
+  double total_ms = 0;
+  std::vector<std::string> dropped;  // curves left out (ignore_unmatched)
+};
+
+// progress(frames done, frames to do, −1 when unknown) after every frame of the range.
+// Every input is checked, and the map fitted, before the first frame is rendered; problems are
+// UserErrors of one line naming the file. Outputs are written under temporary names and renamed.
+AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
+                              const std::function<void(int, int)>& progress = {});
+
+}  // namespace rw

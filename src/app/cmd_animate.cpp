@@ -1,0 +1,103 @@
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "animate/animate_job.h"
+#include "app/commands.h"
+#include "app/progress_bar.h"
+#include "gpu/context.h"
+#include "io/user_error.h"
+
+namespace rw::app {
+
+namespace {
+
+// A whole number of the option's text, or a UserError naming the option.
+int whole_number(const std::string& text, const std::string& option) {
+  size_t used = 0;
+  int v = 0;
+  try {
+    v = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size()) throw UserError(option + ": \"" + text + "\" is not a whole number");
+  return v;
+}
+
+// "A:B" (both included), "A:" (to the end), ":B", or "A" (that frame alone).
+void parse_frames(const std::string& text, int& first, int& last) {
+  const size_t colon = text.find(':');
+  if (colon == std::string::npos) {
+    first = last = whole_number(text, "--frames");
+    return;
+  }
+  const std::string a = text.substr(0, colon), b = text.substr(colon + 1);
+  first = a.empty() ? 0 : whole_number(a, "--frames");
+  last = b.empty() ? -1 : whole_number(b, "--frames");
+}
+
+void parse_size(const std::string& text, int& w, int& h) {
+  const size_t x = text.find_first_of("xX");
+  if (x == std::string::npos) throw UserError("--size " + text + ": expected WIDTHxHEIGHT, e.g. 3840x2160");
+  w = whole_number(text.substr(0, x), "--size");
+  h = whole_number(text.substr(x + 1), "--size");
+  if (w < 1 || h < 1) throw UserError("--size " + text + ": both sides must be at least 1 px");
+}
+
+}  // namespace
+
+void add_animate_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "animate", "Animate a target image with the expressions of a driving video (or a stored motion)");
+  static AnimateJob job;
+  static std::string frames, size;
+  static std::vector<std::string> gains, locks;
+  static bool quiet = false, no_snap = false;
+  cmd->add_option("--video", job.video, "Driving video (mp4, avi, mov, mkv), frames/%04d.png, or a folder of images");
+  cmd->add_option("--source-drawing", job.source_drawing, "Drawing of the driving video's first frame");
+  cmd->add_option("--motion", job.motion, "A tracked motion (*.motion.json) instead of --video and --source-drawing");
+  cmd->add_option("--target", job.target, "Image to animate (PNG or JPEG)")->required();
+  cmd->add_option("--target-drawing", job.target_drawing, "Drawing of the target (the same curve names)")->required();
+  cmd->add_option("-o,--output", job.output, "A video (.mp4, H.264) or a folder for numbered PNG frames")->required();
+  cmd->add_option("--frames", frames, "Frames to render: A:B (both included), A:, :B or A; default all");
+  cmd->add_option("--size", size, "Output size WIDTHxHEIGHT (default: the target's)");
+  cmd->add_option("--scale", job.scale, "Output size as a factor of the target's");
+  cmd->add_option("--gain", gains, "NAME=F: the curve's motion from frame 0 times F (0 holds it, 1.5 exaggerates)");
+  cmd->add_option("--lock", locks, "NAME: hold the curve where it is in frame 0");
+  cmd->add_option("--contact-sheet", job.contact_sheet, "Also write a contact sheet (PNG): driver, target curves, result");
+  cmd->add_option("--sheet-frames", job.sheet_frames, "Frames on the contact sheet (default: 6 evenly spaced)")
+      ->delimiter(',');
+  cmd->add_flag("--resume", job.resume, "Skip frames of the output folder already rendered from the same inputs");
+  cmd->add_flag("--no-snap", no_snap, "Take the source drawing as already on the first frame's edges");
+  cmd->add_flag("--ignore-unmatched", job.ignore_unmatched, "Leave out curves that only one drawing has");
+  cmd->add_option("--grid", job.grid, "Solve grid: at most N nodes along the long side (0: default, 129)")
+      ->capture_default_str();
+  cmd->add_option("--beta", job.beta, "Spring stiffness pulling the field onto the drawn points")->capture_default_str();
+  cmd->add_option("--spacing", job.spacing, "Pixels between the points curves are resampled to")->capture_default_str();
+  cmd->add_flag("-q,--quiet", quiet, "Print nothing on success");
+  cmd->callback([] {
+    if (!frames.empty()) parse_frames(frames, job.first, job.last);
+    if (!size.empty()) parse_size(size, job.out_width, job.out_height);
+    for (const std::string& g : gains) job.controls.gain.insert(parse_gain(g));
+    for (const std::string& l : locks) job.controls.lock.insert(l);
+    job.snap_first = !no_snap;
+    gpu::Context ctx;
+    ProgressBar bar("animating", "frames", quiet);
+    const AnimateReport r = run_animate_job(ctx, job, [&](int done, int total) { bar.update(done, total); });
+    bar.finish();
+    if (quiet) return;
+    for (const std::string& name : r.dropped) std::fprintf(stderr, "rotowarp animate: left out the curve %s\n", name.c_str());
+    const int n = r.rendered + r.skipped;
+    std::fprintf(stderr,
+                 "rotowarp animate: %d frames of %dx%d at %.3g fps (%d rendered, %d already done) in %.1f s, %.1f "
+                 "frames/s\n  decode %.0f ms, track %.0f ms, retarget %.0f ms, solve %.0f ms, warp %.0f ms, encode "
+                 "%.0f ms -> %s\n",
+                 n, r.width, r.height, r.fps, r.rendered, r.skipped, r.total_ms / 1000,
+                 r.total_ms > 0 ? 1000.0 * n / r.total_ms : 0.0, r.decode_ms, r.track_ms, r.retarget_ms, r.solve_ms,
+                 r.warp_ms, r.encode_ms, job.output.c_str());
+    if (!job.contact_sheet.empty()) std::fprintf(stderr, "  contact sheet -> %s\n", job.contact_sheet.c_str());
+  });
+}
+
+}  // namespace rw::app

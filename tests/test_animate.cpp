@@ -1,0 +1,248 @@
+// `rotowarp animate` end to end (animate/animate_job.h): each frame is the single-frame warp of
+// the target with that frame's retargeted drawing; a render killed and resumed is the bytes of
+// an uninterrupted one; gains and locks do what they say; bad input renders nothing.
+#include <catch2/catch.hpp>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <random>
+#include <thread>
+
+#include "animate/curve_controls.h"
+#include "animate/frame_record.h"
+#include "animate/synthetic_drive.h"
+#include "cli_sandbox.h"
+#include "drawing/drawing_io.h"
+#include "image/image_io.h"
+#include "io/user_error.h"
+
+using namespace rw;
+using test::Run;
+using test::Sandbox;
+using test::run_rotowarp;
+
+namespace {
+
+const std::string kFace = ROTOWARP_ASSETS "/astronaut.png";
+const std::string kFaceDrawing = ROTOWARP_ASSETS "/astronaut.drawing.json";
+
+// The astronaut's drawing moved by the synthetic drive's known motion (a turn, the jaw, a blink,
+// the brows), frames 0..frames−1, as m.motion.json.
+void write_test_motion(const Sandbox& box, int frames, const std::string& name = "m.motion.json") {
+  const Drawing d = read_drawing(kFaceDrawing);
+  SyntheticDrive drive;
+  drive.period = 8;
+  drive.jaw_px = 8;
+  drive.brow_px = 4;
+  Motion m;
+  m.width = d.width;
+  m.height = d.height;
+  m.fps = 24;
+  for (int k = 0; k < frames; ++k) {
+    MotionFrame f;
+    f.index = k;
+    for (const Curve& c : d.curves) {
+      Curve moved{c.name, false, false, {}, {}};
+      for (const glm::dvec2& p : c.points) moved.points.push_back(drive.forward(k, p));
+      f.curves.push_back(moved);
+    }
+    m.frames.push_back(f);
+  }
+  write_motion(box.path(name), m);
+}
+
+std::string frame_name(int k) {
+  char name[32];
+  std::snprintf(name, sizeof name, "%06d.png", k);
+  return name;
+}
+
+int max_difference(const Image& a, const Image& b) {
+  REQUIRE(a.width == b.width);
+  REQUIRE(a.height == b.height);
+  int worst = 0;
+  for (size_t i = 0; i < a.rgba.size(); ++i) worst = std::max(worst, std::abs(int(a.rgba[i]) - int(b.rgba[i])));
+  return worst;
+}
+
+std::string animate_args(const Sandbox& box, const std::string& out, const std::string& extra = "") {
+  return "animate --motion " + box.path("m.motion.json") + " --target " + kFace + " --target-drawing " + kFaceDrawing +
+         " -o " + box.path(out) + extra;
+}
+
+}  // namespace
+
+TEST_CASE("animate: every frame is the single-frame warp of its retargeted drawing", "[gpu][cli][animate][slow]") {
+  Sandbox box;
+  write_test_motion(box, 4);
+  const Run r = run_rotowarp(box, animate_args(box, "frames"));
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  // The same frames by hand: the motion retargeted onto the target, then `rotowarp warp` of the
+  // target from its frame 0 to frame k. The motion's frame 0, with the target's flags, is the
+  // source drawing animate fits the map on.
+  const Motion m = read_motion(box.path("m.motion.json"));
+  const Drawing target = read_drawing(kFaceDrawing);
+  Drawing source{m.width, m.height, m.frames[0].curves};
+  for (Curve& c : source.curves) c.closed = target.find(c.name)->closed;
+  write_drawing(box.path("source.drawing.json"), source);
+  const Run rt = run_rotowarp(box, "retarget --motion " + box.path("m.motion.json") + " --source " +
+                                       box.path("source.drawing.json") + " --target " + kFaceDrawing + " -o " +
+                                       box.path("t.motion.json"));
+  INFO(rt.err);
+  REQUIRE(rt.status == 0);
+  const Motion t = read_motion(box.path("t.motion.json"));
+  const auto drawing_of = [&](int k) {
+    Drawing d{t.width, t.height, t.frames[size_t(k)].curves};
+    for (Curve& c : d.curves) {
+      c.closed = target.find(c.name)->closed;
+      c.tear = target.find(c.name)->tear;
+    }
+    return d;
+  };
+  write_drawing(box.path("a0.drawing.json"), drawing_of(0));
+  int moved = 0;
+  for (int k = 0; k < 4; ++k) {
+    INFO("frame " << k);
+    write_drawing(box.path("ak.drawing.json"), drawing_of(k));
+    const Run w = run_rotowarp(box, "warp --image " + kFace + " --from " + box.path("a0.drawing.json") + " --to " +
+                                        box.path("ak.drawing.json") + " -o " + box.path("warp.png"));
+    INFO(w.err);
+    REQUIRE(w.status == 0);
+    const Image animated = load_image(box.path("frames/" + frame_name(k)));
+    CHECK(max_difference(animated, load_image(box.path("warp.png"))) <= 1);
+    moved += max_difference(animated, load_image(kFace)) > 40;
+  }
+  CHECK(moved >= 2);  // the motion is there to see: frames 1–3 part from the target
+}
+
+TEST_CASE("animate: a render killed and resumed is the bytes of an uninterrupted one", "[gpu][cli][animate][slow]") {
+  Sandbox box;
+  constexpr int frames = 8;
+  write_test_motion(box, frames);
+  const std::string extra = " --scale 0.5 -q";
+  const Run whole = run_rotowarp(box, animate_args(box, "whole", extra));
+  INFO(whole.err);
+  REQUIRE(whole.status == 0);
+
+  // Killed (SIGKILL, no chance to tidy up) once a random number of frames is on disk.
+  std::mt19937 rng(uint32_t(std::random_device{}()));
+  const int kill_after = std::uniform_int_distribution<int>(1, frames - 2)(rng);
+  INFO("killed after " << kill_after << " frames");
+  test::fs::create_directories(box.path("cut"));
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    const std::string args = animate_args(box, "cut", extra);
+    execl("/bin/sh", "sh", "-c", (std::string("exec ") + ROTOWARP_BINARY + " " + args + " 2>/dev/null").c_str(), nullptr);
+    _exit(127);
+  }
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!test::fs::exists(box.path("cut/" + frame_name(kill_after - 1))) && std::chrono::steady_clock::now() < give_up)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  // Nothing under a final name is partial: every frame there is a whole PNG.
+  for (int k = 0; k < frames; ++k)
+    if (test::fs::exists(box.path("cut/" + frame_name(k)))) CHECK_NOTHROW(load_image(box.path("cut/" + frame_name(k))));
+
+  const Run resumed = run_rotowarp(box, animate_args(box, "cut", " --scale 0.5 --resume"));
+  INFO(resumed.err);
+  REQUIRE(resumed.status == 0);
+  CHECK(resumed.err.find("already done") != std::string::npos);
+  for (int k = 0; k < frames; ++k) {
+    INFO("frame " << k);
+    CHECK(box.bytes("cut/" + frame_name(k)) == box.bytes("whole/" + frame_name(k)));
+  }
+  // Resumed again, everything is done; a changed setting renders everything again.
+  const Run again = run_rotowarp(box, animate_args(box, "cut", " --scale 0.5 --resume"));
+  CHECK(again.err.find("(0 rendered, 8 already done)") != std::string::npos);
+  const Run changed = run_rotowarp(box, animate_args(box, "cut", " --scale 0.5 --resume --beta 20"));
+  CHECK(changed.err.find("(8 rendered, 0 already done)") != std::string::npos);
+}
+
+TEST_CASE("animate: a gain of 0 on every curve, or a lock on every curve, gives the target", "[gpu][cli][animate]") {
+  Sandbox box;
+  write_test_motion(box, 3);
+  const Drawing d = read_drawing(kFaceDrawing);
+  std::string gains, locks;
+  for (const Curve& c : d.curves) {
+    gains += " --gain " + c.name + "=0";
+    locks += " --lock " + c.name;
+  }
+  // At half size, so that the target is what the render resized, as frame 0 shows it (its curves
+  // are the map's image of the motion's frame 0, which the warp leaves where it is).
+  const std::string half = " --scale 0.5 -q";
+  REQUIRE(run_rotowarp(box, animate_args(box, "plain", half)).status == 0);
+  const Image target = load_image(box.path("plain/" + frame_name(0)));
+  CHECK(max_difference(load_image(box.path("plain/" + frame_name(2))), target) > 40);
+  for (const std::string& extra : {gains, locks}) {
+    const Run r = run_rotowarp(box, animate_args(box, "held", extra + half));
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    for (int k = 0; k < 3; ++k) CHECK(max_difference(load_image(box.path("held/" + frame_name(k))), target) == 0);
+  }
+  // A gain on one curve changes the frames; 1 is no gain at all.
+  REQUIRE(run_rotowarp(box, animate_args(box, "one", " --gain mouth_lower=2" + half)).status == 0);
+  REQUIRE(run_rotowarp(box, animate_args(box, "ones", " --gain jaw=1 --gain nose=1" + half)).status == 0);
+  CHECK(max_difference(load_image(box.path("one/" + frame_name(2))), load_image(box.path("plain/" + frame_name(2)))) > 10);
+  CHECK(box.bytes("ones/" + frame_name(2)) == box.bytes("plain/" + frame_name(2)));
+}
+
+TEST_CASE("curve controls: gains scale the motion from frame 0; locks hold it exactly", "[cpu][animate]") {
+  const std::vector<Curve> frame0 = {{"a", false, false, {{1, 2}, {3, 4}}, {}}, {"b", false, false, {{5, 6}}, {}}};
+  std::vector<Curve> frame = {{"a", false, false, {{2, 2.5}, {3, 6}}, {}}, {"b", false, false, {{7, 9}}, {}}};
+  CurveControls controls;
+  controls.gain["a"] = 1.5;
+  controls.lock.insert("b");
+  apply_controls(controls, frame0, frame);
+  CHECK(frame[0].points[0] == glm::dvec2(2.5, 2.75));
+  CHECK(frame[0].points[1] == glm::dvec2(3, 7));
+  CHECK(frame[1].points[0] == frame0[1].points[0]);
+  check_controls(controls, frame0);
+  CurveControls typo;
+  typo.lock.insert("c");
+  using Catch::Matchers::Contains;
+  CHECK_THROWS_WITH(check_controls(typo, frame0), Contains("--lock") && Contains("\"c\""));
+  CurveControls both = controls;
+  both.gain["b"] = 2;
+  CHECK_THROWS_WITH(check_controls(both, frame0), Contains("both"));
+  CHECK(parse_gain("mouth_outer=1.5") == std::pair<std::string, double>("mouth_outer", 1.5));
+  CHECK_THROWS_AS(parse_gain("mouth"), UserError);
+  CHECK_THROWS_WITH(parse_gain("mouth"), Contains("NAME=FACTOR"));
+  CHECK_THROWS_WITH(parse_gain("mouth=fast"), Contains("not a finite number"));
+  CHECK_THROWS_WITH(parse_gain("mouth=nan"), Contains("not a finite number"));
+}
+
+TEST_CASE("animate: bad input is refused before any frame, with one line", "[gpu][cli][animate]") {
+  Sandbox box;
+  write_test_motion(box, 3);
+  // A target drawing without a curve the motion has.
+  Drawing less = read_drawing(kFaceDrawing);
+  less.curves.pop_back();
+  write_drawing(box.path("less.drawing.json"), less);
+  test::check_refused(box,
+                      run_rotowarp(box, "animate --motion " + box.path("m.motion.json") + " --target " + kFace +
+                                            " --target-drawing " + box.path("less.drawing.json") + " -o " +
+                                            box.path("out.mp4")),
+                      "head", "", {"out.mp4"});
+  test::check_refused(box, run_rotowarp(box, animate_args(box, "out.mp4", " --frames 2:7")), "m.motion.json",
+                      "holds frames 0 to 2", {"out.mp4"});
+  test::check_refused(box, run_rotowarp(box, animate_args(box, "dir", " --frames 5:")), "m.motion.json", "outside",
+                      {"dir"});
+  test::check_refused(box,
+                      run_rotowarp(box, "animate --video " + box.path("missing.mp4") + " --source-drawing " + kFaceDrawing +
+                                            " --target " + kFace + " --target-drawing " + kFaceDrawing + " -o " +
+                                            box.path("out.mp4")),
+                      "missing.mp4", "", {"out.mp4"});
+  test::check_refused(box, run_rotowarp(box, animate_args(box, "out.mp4", " --gain jaw=x")), "--gain", "finite",
+                      {"out.mp4"});
+  test::check_refused(box, run_rotowarp(box, animate_args(box, "out.mp4", " --lock chin")), "chin", "no curve",
+                      {"out.mp4"});
+  test::check_refused(box, run_rotowarp(box, animate_args(box, "out.mp4", " --resume")), "out.mp4", "folder",
+                      {"out.mp4"});
+}
