@@ -102,42 +102,42 @@ void main() {
       // Sweep s is needed over lo ..< N − lo. The loops over c run over constant bounds with
       // the range as a condition: a loop whose bounds depend on s is not unrolled before the
       // loop over s, which then keeps its nested loops and is not unrolled either, and every
-      // array here becomes memory indexed lane by lane (measured: 4 sweeps a dispatch took
-      // 15 ms a sweep at 394², 16× slower than 1 a dispatch).
+      // array here becomes memory indexed lane by lane. Measured at 394² on lavapipe, 4 sweeps
+      // a dispatch: 15 ms a sweep with such bounds, about 1 ms with these.
       const int lo = HALO - SWEEPS + s;
       [[unroll]] for (int c = 1; c < N - 1; ++c) {
         if (c < lo || c >= N - lo) {
           nu[c] = 0.0;
           nv[c] = 0.0;
         } else {
-        const bool l = left_edge[c], rt = right_edge[c];
-        const int cl = c - 1, cr = c + 1;
-        // up, mid, down rows with the frame's edge repeated, then left, centre, right
-        float uu[3], um[3], ud[3], vu[3], vm[3], vd[3];
-        [[unroll]] for (int k = 0; k < 3; ++k) {
-          const int cc = k == 0 ? cl : k == 1 ? c : cr;
-          um[k] = win_u[s - 1][1][cc];
-          vm[k] = win_v[s - 1][1][cc];
-          uu[k] = top ? um[k] : win_u[s - 1][0][cc];
-          vu[k] = top ? vm[k] : win_v[s - 1][0][cc];
-          ud[k] = bottom ? um[k] : win_u[s - 1][2][cc];
-          vd[k] = bottom ? vm[k] : win_v[s - 1][2][cc];
-        }
-        if (l) {
-          uu[0] = uu[1]; um[0] = um[1]; ud[0] = ud[1];
-          vu[0] = vu[1]; vm[0] = vm[1]; vd[0] = vd[1];
-        }
-        if (rt) {
-          uu[2] = uu[1]; um[2] = um[1]; ud[2] = ud[1];
-          vu[2] = vu[1]; vm[2] = vm[1]; vd[2] = vd[1];
-        }
-        precise const float ub = W6 * (uu[1] + ud[1] + um[0] + um[2]) + W12 * (uu[0] + uu[2] + ud[0] + ud[2]);
-        precise const float vb = W6 * (vu[1] + vd[1] + vm[0] + vm[2]) + W12 * (vu[0] + vu[2] + vd[0] + vd[2]);
-        const float px = tx[s - 1][c], py = ty[s - 1][c], pt = tt[s - 1][c];
-        precise const float res = px * ub + py * vb + pt;
-        precise const float un = ub - px * res, vn = vb - py * res;
-        nu[c] = un;
-        nv[c] = vn;
+          const bool l = left_edge[c], rt = right_edge[c];
+          const int cl = c - 1, cr = c + 1;
+          // up, mid, down rows with the frame's edge repeated, then left, centre, right
+          float uu[3], um[3], ud[3], vu[3], vm[3], vd[3];
+          [[unroll]] for (int k = 0; k < 3; ++k) {
+            const int cc = k == 0 ? cl : k == 1 ? c : cr;
+            um[k] = win_u[s - 1][1][cc];
+            vm[k] = win_v[s - 1][1][cc];
+            uu[k] = top ? um[k] : win_u[s - 1][0][cc];
+            vu[k] = top ? vm[k] : win_v[s - 1][0][cc];
+            ud[k] = bottom ? um[k] : win_u[s - 1][2][cc];
+            vd[k] = bottom ? vm[k] : win_v[s - 1][2][cc];
+          }
+          if (l) {
+            uu[0] = uu[1]; um[0] = um[1]; ud[0] = ud[1];
+            vu[0] = vu[1]; vm[0] = vm[1]; vd[0] = vd[1];
+          }
+          if (rt) {
+            uu[2] = uu[1]; um[2] = um[1]; ud[2] = ud[1];
+            vu[2] = vu[1]; vm[2] = vm[1]; vd[2] = vd[1];
+          }
+          precise const float ub = W6 * (uu[1] + ud[1] + um[0] + um[2]) + W12 * (uu[0] + uu[2] + ud[0] + ud[2]);
+          precise const float vb = W6 * (vu[1] + vd[1] + vm[0] + vm[2]) + W12 * (vu[0] + vu[2] + vd[0] + vd[2]);
+          const float px = tx[s - 1][c], py = ty[s - 1][c], pt = tt[s - 1][c];
+          precise const float res = px * ub + py * vb + pt;
+          precise const float un = ub - px * res, vn = vb - py * res;
+          nu[c] = un;
+          nv[c] = vn;
         }
       }
       if (s < SWEEPS) {

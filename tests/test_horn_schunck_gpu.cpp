@@ -239,7 +239,7 @@ TEST_CASE("horn-schunck on the device: the reference's errors", "[gpu][flow]") {
   CHECK(none.uv.empty());
 }
 
-TEST_CASE("horn-schunck on the device: the tolerance covers a one-ulp change of the terms", "[gpu][flow]") {
+TEST_CASE("horn-schunck on the device: the tolerance covers a one-ulp change of the terms", "[cpu][flow]") {
   // The model of a device whose division or square root rounds otherwise: the CPU itself with α²
   // one ulp larger, which moves every term by about an ulp. Most cubes move by ~1e-6 px; the
   // few whose rounded shift flipped, more. Both must stay within the bounds the device is held

@@ -23,9 +23,20 @@ namespace rw::gpu {
 class Context;
 
 // How the sweeps are laid out (horn_schunck_sweep.comp): each invocation carries cols × rows
-// cells through `sweeps` sweeps a dispatch. The result does not depend on it.
+// cells through `sweeps` sweeps a dispatch. The flow does not depend on it (tests).
+//
+// Measured on lavapipe (llvmpipe 22.3, 8 lanes of AVX2, 2 cores shared with other jobs, so
+// ±50% from run to run), ms a sweep of the tracker's 394² cut at one level:
+//   sweeps a dispatch, tile      1, 8×64   4, 8×64   8, 8×64   8, 16×64   6, 12×64
+//                                1.5–2.6   0.84–1.7  0.93–1.9  1.34       1.26–1.6
+// With constants in place of the storage-buffer reads the same kernels took 0.34 (1 a
+// dispatch), 0.38 (4) and 0.64 (8): llvmpipe reads a storage buffer lane by lane, so the
+// reads are most of the time at 1 a dispatch, and fusing more sweeps gains less than its
+// overlap and the pipeline's registers cost past 4. The CPU's AVX2 loop takes 0.13–0.15 ms.
+// Unmeasured on a real GPU, where a smaller tile and fewer sweeps (fewer registers) may do
+// better: measure before changing the default.
 struct HornSchunckSchedule {
-  int sweeps = 4;  // 1 to 8
+  int sweeps = 4;  // 1 to 8: more measured no faster, and compile longer
   int cols = 8;    // a multiple of 4
   int rows = 64;
 };
