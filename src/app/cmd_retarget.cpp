@@ -54,8 +54,9 @@ void add_retarget_command(CLI::App& app) {
                    names_text(r.dropped).c_str());
     if (r.max_residual > job.options.mba.threshold)
       std::fprintf(stderr,
-                   "rotowarp retarget: warning: the map misses a pair by %.3g px, over --threshold (lower --finest, "
-                   "or check for curves that cross or meet in one drawing and not the other)\n",
+                   "rotowarp retarget: warning: the map misses a pair by %.3g px, over --threshold (a lower --finest "
+                   "brings it down at 4 times the memory per halving; a small source feature drawn large on the "
+                   "target, or curves that meet in one drawing and not the other, need fine lattices)\n",
                    r.max_residual);
     if (r.outside > 0)
       std::fprintf(stderr, "rotowarp retarget: warning: %zu mapped points fall outside the %dx%d target canvas\n",

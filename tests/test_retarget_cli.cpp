@@ -1,0 +1,164 @@
+// The `rotowarp retarget` command as a user meets it: a human face's motion onto a cat drawing
+// of her eyes and nose; bad input refused with one line and no motion file.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "cli_sandbox.h"
+#include "drawing/drawing_io.h"
+
+using namespace rw;
+using test::Run;
+using test::Sandbox;
+using test::run_rotowarp;
+
+namespace {
+
+constexpr int kFrames = 5;
+
+// The astronaut's drawing through a known smooth motion, as a tracker would write it: the
+// head drifts right and down, the eyes close toward their middle line (to 40 % of their height
+// at the last frame), the lower lip drops.
+Motion astronaut_motion() {
+  const Drawing d = read_drawing(ROTOWARP_ASSETS "/astronaut.drawing.json");
+  Motion m;
+  m.width = d.width;
+  m.height = d.height;
+  m.fps = 24;
+  for (int k = 0; k < kFrames; ++k) {
+    MotionFrame f;
+    f.index = k;
+    const double t = double(k) / (kFrames - 1);
+    for (const Curve& c : d.curves) {
+      Curve moved;
+      moved.name = c.name;
+      double middle = 0;
+      for (const glm::dvec2& p : c.points) middle += p.y / double(c.points.size());
+      for (glm::dvec2 p : c.points) {
+        if (c.name.rfind("eye_", 0) == 0) p.y = middle + (1.0 - 0.6 * t) * (p.y - middle);
+        if (c.name == "mouth_lower") p.y += 4.0 * t * std::sin(3.14159 * (p.x - 202) / 43);
+        moved.points.push_back(p + t * glm::dvec2(3.0, 2.0));
+      }
+      f.curves.push_back(moved);
+    }
+    m.frames.push_back(f);
+  }
+  return m;
+}
+
+std::string args(const Sandbox& box, const std::string& motion, const std::string& source, const std::string& target,
+                 const std::string& out = "out.motion.json") {
+  return "retarget --motion " + motion + " --source " + source + " --target " + target + " -o " + box.path(out);
+}
+
+// Distance from p to the polyline of a curve.
+double to_curve(const Curve& c, glm::dvec2 p) {
+  double best = 1e9;
+  const std::size_t n = c.points.size();
+  for (std::size_t i = 0; i + (c.closed ? 0 : 1) < n; ++i) {
+    const glm::dvec2 a = c.points[i], b = c.points[(i + 1) % n];
+    const double t = std::clamp(glm::dot(p - a, b - a) / glm::dot(b - a, b - a), 0.0, 1.0);
+    best = std::min(best, glm::distance(p, a + t * (b - a)));
+  }
+  return best;
+}
+
+double height_of(const Curve& c) {
+  double lo = 1e9, hi = -1e9;
+  for (const glm::dvec2& p : c.points) {
+    lo = std::min(lo, p.y);
+    hi = std::max(hi, p.y);
+  }
+  return hi - lo;
+}
+
+}  // namespace
+
+TEST_CASE("retarget command: a human face's motion drives a cat's eyes and nose", "[cpu][cli][retarget]") {
+  Sandbox box;
+  const Motion motion = astronaut_motion();
+  write_motion(box.path("face.motion.json"), motion);
+  const std::string cat = ROTOWARP_ASSETS "/cat.drawing.json";
+  const Run r = run_rotowarp(box, args(box, box.path("face.motion.json"), ROTOWARP_ASSETS "/astronaut.drawing.json", cat) +
+                                      " --ignore-unmatched");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK(r.err.find("left out of the map (in one drawing only): \"brow_left\"") != std::string::npos);
+  // The astronaut's eyes are 7 px tall and the cat's 57: pairs 0.4 px apart on her side must
+  // move 2 px apart on the cat's, which the 1 px finest lattice meets to 0.72 px, not 0.05
+  // (see README); the command says so.
+  CHECK(r.err.find("largest miss 0.72 px") != std::string::npos);
+  CHECK(r.err.find("warning: the map misses a pair by 0.72 px") != std::string::npos);
+
+  const Motion out = read_motion(box.path("out.motion.json"));
+  const Drawing target = read_drawing(cat);
+  CHECK(out.width == 451);
+  CHECK(out.height == 300);
+  CHECK(out.fps == 24);
+  REQUIRE(out.frames.size() == std::size_t(kFrames));
+  const std::vector<std::string> kept = {"eye_left", "eye_right", "nose"};  // the motion's order
+  for (int k = 0; k < kFrames; ++k) {
+    const MotionFrame& f = out.frames[std::size_t(k)];
+    CHECK(f.index == k);
+    REQUIRE(f.curves.size() == kept.size());
+    for (std::size_t c = 0; c < kept.size(); ++c) {
+      CHECK(f.curves[c].name == kept[c]);
+      const Curve& tracked = *std::find_if(motion.frames[std::size_t(k)].curves.begin(),
+                                           motion.frames[std::size_t(k)].curves.end(),
+                                           [&](const Curve& m) { return m.name == kept[c]; });
+      CHECK(f.curves[c].points.size() == tracked.points.size());
+      for (const glm::dvec2& p : f.curves[c].points) {
+        INFO("frame " << k << " " << kept[c] << " (" << p.x << ", " << p.y << ")");
+        CHECK((p.x >= 0 && p.y >= 0 && p.x <= 450 && p.y <= 299));
+      }
+    }
+  }
+  // Frame 0 is the source drawing itself, so it lands on the cat's curves: within 1.2 px of
+  // them, on curves drawn with 6-11 points (measured: at most 0.70 px).
+  double off = 0;
+  for (const Curve& c : out.frames[0].curves)
+    for (const glm::dvec2& p : c.points) off = std::max(off, to_curve(*target.find(c.name), p));
+  INFO("frame 0 is at most " << off << " px off the cat's curves");
+  CHECK(off < 1.2);
+  // The blink carries over: the human's eyes close to 40 % of their height and the cat's
+  // follow, less evenly, as the map bends her eyes' shapes into the cat's (measured: 0.45 of
+  // the left eye's height, 0.57 of the right's, which the cat holds aslant).
+  for (const char* eye : {"eye_left", "eye_right"}) {
+    const auto at = [&](int k) {
+      for (const Curve& c : out.frames[std::size_t(k)].curves)
+        if (c.name == eye) return height_of(c);
+      return 0.0;
+    };
+    INFO(eye << ": " << at(kFrames - 1) / at(0) << " of its height at the last frame");
+    CHECK(at(kFrames - 1) / at(0) < 0.65);
+  }
+}
+
+TEST_CASE("retarget command: --help, and bad input refused with one line and no motion", "[cpu][cli][retarget]") {
+  Sandbox box;
+  CHECK(run_rotowarp(box, "retarget --help").status == 0);
+  write_motion(box.path("face.motion.json"), astronaut_motion());
+  const std::string face = box.path("face.motion.json");
+  const std::string astronaut = ROTOWARP_ASSETS "/astronaut.drawing.json", cat = ROTOWARP_ASSETS "/cat.drawing.json";
+  const auto refused = [&](const std::string& a, const std::string& file, const std::string& what) {
+    test::check_refused(box, run_rotowarp(box, a), file, what, {"out.motion.json"});
+  };
+  refused(args(box, face, astronaut, cat), "cat.drawing.json", "no curves \"brow_left\", \"brow_right\"");
+  refused(args(box, box.path("missing.motion.json"), astronaut, cat), "missing.motion.json", "");
+  box.write("broken.motion.json", "{\"format\": \"rotowarp.motion/1\", \"width\": 512,");
+  refused(args(box, box.path("broken.motion.json"), astronaut, cat), "broken.motion.json", "");
+  refused(args(box, face, cat, cat) + " --ignore-unmatched", "cat.drawing.json", "451x300 but the motion");
+  refused(args(box, face, astronaut, cat, "out.txt") + " --ignore-unmatched", "out.txt", ".json");
+  refused(args(box, face, astronaut, cat) + " --ignore-unmatched --threshold -1", "--threshold", ">= 0");
+  refused(args(box, face, astronaut, cat) + " --ignore-unmatched --coarsest 2 --finest 4", "--finest", "--coarsest");
+  Drawing whiskers;
+  whiskers.width = 451;
+  whiskers.height = 300;
+  whiskers.curves.push_back({"whisker", false, false, {{10, 10}, {60, 14}}, {}});
+  write_drawing(box.path("whiskers.drawing.json"), whiskers);
+  refused(args(box, face, astronaut, box.path("whiskers.drawing.json")) + " --ignore-unmatched", "face.motion.json",
+          "no curve of it is in both");
+}
