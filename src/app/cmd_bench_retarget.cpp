@@ -39,10 +39,11 @@ Scattered bench_data(int size, int n, uint32_t seed) {
   return s;
 }
 
-void bench_one(int size, int n, int repeat, bool affine_first, int tps_step) {
+void bench_one(int size, int n, int repeat, bool affine_first, int tps_step, double threshold) {
   const Scattered d = bench_data(size, n, 29u + n);
   MbaOptions opt;
   opt.affine_first = affine_first;
+  opt.threshold = threshold;
   const glm::dvec2 hi(size - 1.0);
   MultilevelBspline f;
   const double fit_ms = median_ms(repeat, [&] { f = MultilevelBspline::fit(d.points, d.values, glm::dvec2(0.0), hi, opt); });
@@ -93,6 +94,7 @@ void add_bench_retarget_command(CLI::App& bench) {
   auto* cmd = bench.add_subcommand("retarget", "Benchmark the cross map's multilevel B-splines (one thread)");
   static std::vector<int> counts = {300, 2000};
   static int size = 1024, repeat = 9, tps_step = 4;
+  static double threshold = 0.05;
   cmd->add_option("--points", counts, "Scattered point counts, comma-separated")->delimiter(',')->capture_default_str();
   cmd->add_option("--size", size, "Side of the square canvas the points lie on, px")->capture_default_str()
       ->check(CLI::Range(16, 8192));
@@ -100,15 +102,18 @@ void add_bench_retarget_command(CLI::App& bench) {
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--tps-step", tps_step, "Pixels between the positions compared with the exact spline")
       ->capture_default_str()->check(CLI::Range(1, 64));
+  cmd->add_option("--threshold", threshold,
+                  "Residual at which the fit stops adding levels, px (0: every level down to 1 px)")
+      ->capture_default_str()->check(CLI::Range(0.0, 100.0));
   cmd->callback([] {
     std::printf("multilevel B-splines on a %dx%d canvas, points over its central 80 %%, smooth displacements up to "
-                "20 px, threshold 0.05 px, one thread, medians of %d runs\n", size, size, repeat);
+                "20 px, threshold %.3g px, one thread, medians of %d runs\n", size, size, threshold, repeat);
     std::printf("ddemidov/mba, as the issue quotes it for this machine class (not in Debian, not run here): fit "
                 "4-26 ms, 1024² grid 26-53 ms for these counts\n");
     for (int n : counts) {
       if (n < 3) continue;
-      bench_one(size, n, repeat, true, tps_step);
-      bench_one(size, n, repeat, false, tps_step);
+      bench_one(size, n, repeat, true, tps_step, threshold);
+      bench_one(size, n, repeat, false, tps_step, threshold);
     }
   });
 }
