@@ -108,8 +108,8 @@ TEST_CASE("animate: every frame is the single-frame warp of its retargeted drawi
   for (int k = 0; k < 4; ++k) {
     INFO("frame " << k);
     write_drawing(box.path("ak.drawing.json"), drawing_of(k));
-    const Run w = run_rotowarp(box, "warp --image " + kFace + " --from " + box.path("a0.drawing.json") + " --to " +
-                                        box.path("ak.drawing.json") + " -o " + box.path("warp.png"));
+    const Run w = run_rotowarp(box, "warp --pin-border --image " + kFace + " --from " + box.path("a0.drawing.json") +
+                                        " --to " + box.path("ak.drawing.json") + " -o " + box.path("warp.png"));
     INFO(w.err);
     REQUIRE(w.status == 0);
     const Image animated = load_image(box.path("frames/" + frame_name(k)));

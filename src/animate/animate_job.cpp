@@ -276,6 +276,7 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
   base.add(int64_t(job.grid));
   base.add(job.beta);
   base.add(job.spacing);
+  base.add(int64_t(job.pin_border));
 
   const int last = job.last >= 0 ? job.last : driver->last_index;
   const int total = last >= 0 ? std::max(0, last - std::max(job.first, driver->first_index) + 1) : -1;
@@ -326,7 +327,9 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
         out = load_image(frame_png_path(job.output, index));
     } else {
       t0 = Clock::now();
-      const Field field = solver.solve(ow, oh, constraints_from_pairs(pairs), tears_from_pairs(pairs), solve);
+      std::vector<PlateConstraint> constraints = constraints_from_pairs(pairs);
+      if (job.pin_border) pin_border(constraints, ow, oh);
+      const Field field = solver.solve(ow, oh, constraints, tears_from_pairs(pairs), solve);
       rep.solve_ms += ms_since(t0);
       t0 = Clock::now();
       warp.run(source, field, out);

@@ -4,7 +4,7 @@
 // target by the cross map (aᵏ = M(sᵏ)), the per-curve controls, the thin-plate solve and the
 // warp of the target, written as a PNG in a folder or as a frame of an H.264 video.
 //
-// Each frame is the single-frame `rotowarp warp` of the target from a⁰ to aᵏ: the target's
+// Each frame is the single-frame `rotowarp warp --pin-border` of the target from a⁰ to aᵏ: the target's
 // features are taken where the map puts the driver's frame 0 (within the map's residual of the
 // target drawing), so that a frame whose curves have not moved is the target itself. Every
 // frame is solved cold, from nothing (no warm start from the frame before): a frame then
@@ -43,6 +43,9 @@ struct AnimateJob {
   int grid = 0;        // solve grid cap (0: default_solve_grid)
   double beta = 10.0;  // spring stiffness
   double spacing = 2.0;  // px between resampled curve points, as `warp --spacing`
+  // Hold the output's border still (`warp --pin-border`): a driver's head that turns or moves
+  // would otherwise turn or move the target's whole picture with it.
+  bool pin_border = true;
 };
 
 struct AnimateReport {

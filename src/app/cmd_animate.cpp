@@ -53,7 +53,7 @@ void add_animate_command(CLI::App& app) {
   static AnimateJob job;
   static std::string frames, size;
   static std::vector<std::string> gains, locks;
-  static bool quiet = false, no_snap = false;
+  static bool quiet = false, no_snap = false, free_border = false;
   cmd->add_option("--video", job.video, "Driving video (mp4, avi, mov, mkv), frames/%04d.png, or a folder of images");
   cmd->add_option("--source-drawing", job.source_drawing, "Drawing of the driving video's first frame");
   cmd->add_option("--motion", job.motion, "A tracked motion (*.motion.json) instead of --video and --source-drawing");
@@ -75,6 +75,7 @@ void add_animate_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--beta", job.beta, "Spring stiffness pulling the field onto the drawn points")->capture_default_str();
   cmd->add_option("--spacing", job.spacing, "Pixels between the points curves are resampled to")->capture_default_str();
+  cmd->add_flag("--free-border", free_border, "Let the image's border move with the curves (default: held still)");
   cmd->add_flag("-q,--quiet", quiet, "Print nothing on success");
   cmd->callback([] {
     if (!frames.empty()) parse_frames(frames, job.first, job.last);
@@ -82,6 +83,7 @@ void add_animate_command(CLI::App& app) {
     for (const std::string& g : gains) job.controls.gain.insert(parse_gain(g));
     for (const std::string& l : locks) job.controls.lock.insert(l);
     job.snap_first = !no_snap;
+    job.pin_border = !free_border;
     gpu::Context ctx;
     ProgressBar bar("animating", "frames", quiet);
     const AnimateReport r = run_animate_job(ctx, job, [&](int done, int total) { bar.update(done, total); });

@@ -20,6 +20,7 @@ void add_warp_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--beta", job.beta, "Spring stiffness pulling the field onto the drawn points")->capture_default_str();
   cmd->add_option("--spacing", job.spacing, "Pixels between the points curves are resampled to")->capture_default_str();
+  cmd->add_flag("--pin-border", job.pin_border, "Hold the image's border still (as `animate` does by default)");
   cmd->add_flag("-q,--quiet", quiet, "Print nothing on success");
   cmd->callback([] {
     gpu::Context ctx;

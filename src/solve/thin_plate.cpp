@@ -16,6 +16,16 @@ std::vector<PlateConstraint> constraints_from_pairs(const std::vector<CurvePair>
   return out;
 }
 
+void pin_border(std::vector<PlateConstraint>& constraints, int width, int height, int per_side) {
+  if (width < 1 || height < 1 || per_side < 2) return;
+  const double x1 = width - 1.0, y1 = height - 1.0;
+  for (int k = 0; k < per_side - 1; ++k) {
+    const double t = double(k) / (per_side - 1);
+    for (const glm::dvec2 p : {glm::dvec2(t * x1, 0), glm::dvec2(x1, t * y1), glm::dvec2(x1 - t * x1, y1), glm::dvec2(0, y1 - t * y1)})
+      constraints.push_back({p, glm::dvec2(0)});
+  }
+}
+
 std::vector<Polyline> tears_from_pairs(const std::vector<CurvePair>& pairs) {
   std::vector<Polyline> out;
   for (const CurvePair& p : pairs) {

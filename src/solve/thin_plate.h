@@ -39,6 +39,11 @@ int default_solve_grid(int width, int height);
 // Constraints of a backward warp: at each point of the output drawing (`to`) the displacement
 // back to the same point of the input drawing (`from`).
 std::vector<PlateConstraint> constraints_from_pairs(const std::vector<CurvePair>& pairs);
+// Constraints that hold the canvas' border still (Δ = 0), `per_side` points along each of its
+// four sides, corners included once: without them the plate carries the affine part of the
+// curves' motion out to the whole image (a turn of the head turns the background and the body),
+// and the warp reads past the image's edge where it moves inward.
+void pin_border(std::vector<PlateConstraint>& constraints, int width, int height, int per_side = 65);
 // Tear curves of the output drawing, as polylines (a closed tear comes back to its start).
 std::vector<Polyline> tears_from_pairs(const std::vector<CurvePair>& pairs);
 

@@ -40,7 +40,8 @@ WarpReport run_warp_job(const gpu::Context& ctx, const WarpJob& job) {
   rep.load_ms = ms_since(t0);
 
   t0 = Clock::now();
-  const std::vector<PlateConstraint> constraints = constraints_from_pairs(pairs);
+  std::vector<PlateConstraint> constraints = constraints_from_pairs(pairs);
+  if (job.pin_border) pin_border(constraints, image.width, image.height);
   rep.constraints = constraints.size();
   ThinPlateOptions opt;
   opt.grid = job.grid;

@@ -18,6 +18,7 @@ struct WarpJob {
   int grid = 0;             // solve grid cap (nodes along the long side); 0: the default
   double beta = 10.0;       // spring stiffness (plate_system.h)
   double spacing = 2.0;     // px between resampled curve points
+  bool pin_border = false;  // hold the image's border still (thin_plate.h, pin_border)
 };
 
 struct WarpReport {
