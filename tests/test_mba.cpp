@@ -12,6 +12,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "app/bench_data.h"
 #include "retarget/mba.h"
 #include "solve/field_accuracy.h"
 #include "solve/tps_exact.h"
@@ -20,26 +21,7 @@ using namespace rw;
 
 namespace {
 
-struct Data {
-  std::vector<glm::dvec2> points, values;
-};
-
-// n points over the central 80 % of a size² canvas, displaced by a smooth field of up to 20 px
-// (the shape of a cross map's displacements, and of rotowarp bench's data).
-Data smooth_field_data(int size, int n, uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(0.1, 0.9), phase(0, 6.283);
-  const double p1 = phase(rng), p2 = phase(rng);
-  Data d;
-  for (int k = 0; k < n; ++k) {
-    const glm::dvec2 p{u(rng) * (size - 1), u(rng) * (size - 1)};  // braces: x drawn first
-    const double x = p.x / size, y = p.y / size;
-    d.points.push_back(p);
-    d.values.push_back(20.0 / std::sqrt(2.0) *
-                       glm::dvec2(std::sin(3.1 * x + 1.3 * y + p1), std::cos(2.7 * y - 1.7 * x + p2)));
-  }
-  return d;
-}
+using Data = app::ScatteredData;
 
 // Values drawn at random in [-20, 20]²: nothing ties one point to the next, the hardest data
 // for an interpolant's behaviour between points.
@@ -139,7 +121,7 @@ double max_miss(const MultilevelBspline& f, const Data& d) {
 TEST_CASE("mba: the collapsed lattice is the sum of the paper's levels", "[cpu][mba]") {
   const int size = 300;
   const int n = GENERATE(1, 40, 700);
-  const Data d = smooth_field_data(size, n, 11u + n);
+  const Data d = app::smooth_scattered(size, n, 11u + n);
   MbaOptions plain;
   plain.affine_first = false;
   plain.threshold = 0.0;  // every level down to the finest, so that refinement runs 8 times
@@ -165,7 +147,7 @@ TEST_CASE("mba: the collapsed lattice is the sum of the paper's levels", "[cpu][
 TEST_CASE("mba: passes within the threshold of every data point, 10 to 5000 points", "[cpu][mba]") {
   const int size = 512;
   const int n = GENERATE(10, 100, 1000, 5000);
-  const Data d = smooth_field_data(size, n, 5u + n);
+  const Data d = app::smooth_scattered(size, n, 5u + n);
   const MultilevelBspline f = fit_on(d, size);
   INFO("n " << n << ": " << f.levels() << " levels down to " << f.finest_spacing() << " px, miss "
             << f.max_residual());
@@ -264,7 +246,7 @@ TEST_CASE("mba: bounded and smooth between sparse points", "[cpu][mba][slow]") {
 TEST_CASE("mba: its distance from the exact thin-plate spline, measured", "[cpu][mba]") {
   const int size = 512;
   const int n = GENERATE(300, 2000);
-  const Data d = smooth_field_data(size, n, 77u + n);
+  const Data d = app::smooth_scattered(size, n, 77u + n);
   const MultilevelBspline f = fit_on(d, size);
   const ThinPlateSpline tps = ThinPlateSpline::fit(d.points, d.values);
   const std::vector<glm::dvec2> hull = convex_hull(d.points);
@@ -288,7 +270,7 @@ TEST_CASE("mba: its distance from the exact thin-plate spline, measured", "[cpu]
 
 TEST_CASE("mba: the grid is the point evaluation, and outside the box the nearest edge", "[cpu][mba]") {
   const int size = 200;
-  const Data d = smooth_field_data(size, 150, 9);
+  const Data d = app::smooth_scattered(size, 150, 9);
   const MultilevelBspline f = fit_on(d, size);
   std::vector<float> g;
   f.eval_grid(37, 23, -30.5, 12.25, 6.5, g);  // from off the left edge to past the right one

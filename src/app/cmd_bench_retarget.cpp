@@ -8,6 +8,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "app/bench_data.h"
 #include "app/bench_timing.h"
 #include "app/commands.h"
 #include "retarget/mba.h"
@@ -18,29 +19,8 @@ namespace rw::app {
 
 namespace {
 
-struct Scattered {
-  std::vector<glm::dvec2> points, values;
-};
-
-// Points over the central 80 % of a size² canvas, displaced by a smooth random field of up to
-// 20 px: the data of `rotowarp bench`'s solve, so the two benches compare.
-Scattered bench_data(int size, int n, uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(0.1, 0.9), phase(0, 6.283);
-  const double p1 = phase(rng), p2 = phase(rng);
-  Scattered s;
-  for (int k = 0; k < n; ++k) {
-    const glm::dvec2 p(u(rng) * (size - 1), u(rng) * (size - 1));
-    const double x = p.x / size, y = p.y / size;
-    s.points.push_back(p);
-    s.values.push_back(20.0 / std::sqrt(2.0) *
-                       glm::dvec2(std::sin(3.1 * x + 1.3 * y + p1), std::cos(2.7 * y - 1.7 * x + p2)));
-  }
-  return s;
-}
-
 void bench_one(int size, int n, int repeat, bool affine_first, int tps_step, double threshold) {
-  const Scattered d = bench_data(size, n, 29u + n);
+  const ScatteredData d = smooth_scattered(size, n, 29u + n);
   MbaOptions opt;
   opt.affine_first = affine_first;
   opt.threshold = threshold;

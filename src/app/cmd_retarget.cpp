@@ -8,16 +8,6 @@
 
 namespace rw::app {
 
-namespace {
-
-std::string names_text(const std::vector<std::string>& names) {
-  std::string t;
-  for (const std::string& n : names) t += (t.empty() ? "" : ", ") + quote_name(n);
-  return t;
-}
-
-}  // namespace
-
 void add_retarget_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "retarget", "Map a motion tracked on one face onto another face's drawing of the same features (cross map, MBA)");
@@ -48,10 +38,10 @@ void add_retarget_command(CLI::App& app) {
                  r.points_per_frame, r.width, r.height, r.fit_ms, r.map_ms, job.output.c_str());
     if (!r.unmatched.empty())
       std::fprintf(stderr, "rotowarp retarget: left out of the map (in one drawing only): %s\n",
-                   names_text(r.unmatched).c_str());
+                   quote_names(r.unmatched).c_str());
     if (!r.dropped.empty())
       std::fprintf(stderr, "rotowarp retarget: left out of the output (not in both drawings): %s\n",
-                   names_text(r.dropped).c_str());
+                   quote_names(r.dropped).c_str());
     if (r.max_residual > job.options.mba.threshold)
       std::fprintf(stderr,
                    "rotowarp retarget: warning: the map misses a pair by %.3g px, over --threshold (a lower --finest "

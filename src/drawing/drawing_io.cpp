@@ -285,6 +285,12 @@ std::string quote_name(std::string_view name) {
   return json(std::string(name)).dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
+std::string quote_names(const std::vector<std::string>& names) {
+  std::string list;
+  for (std::size_t i = 0; i < names.size(); ++i) list += (i == 0 ? "" : ", ") + quote_name(names[i]);
+  return list;
+}
+
 Drawing parse_drawing(const std::string& text, const std::string& path) {
   const json root = parse_json(text, path);
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "drawing/drawing.h"
 #include "drawing/motion.h"
@@ -43,5 +44,7 @@ void check_same_canvas(const Drawing& drawing, int width, int height, const std:
 // A curve name as it appears in messages: in double quotes, with quotes and control characters
 // escaped as in JSON, so a message stays one line whatever the name holds.
 std::string quote_name(std::string_view name);
+// Several, comma-separated: "a", "b", "c".
+std::string quote_names(const std::vector<std::string>& names);
 
 }  // namespace rw

@@ -74,12 +74,6 @@ int point_count_for_length(double length, bool closed, double spacing) {
 
 namespace {
 
-std::string name_list(const std::vector<std::string>& names) {
-  std::string list;
-  for (std::size_t i = 0; i < names.size(); ++i) list += (i == 0 ? "" : ", ") + quote_name(names[i]);
-  return list;
-}
-
 // "b.json: no curve "x" (it is in a.json)", or the plural for several.
 void check_all_present(const Drawing& have, const Drawing& lack, const std::string& have_path,
                        const std::string& lack_path) {
@@ -89,9 +83,9 @@ void check_all_present(const Drawing& have, const Drawing& lack, const std::stri
   }
   if (missing.empty()) return;
   if (missing.size() == 1) {
-    throw file_error(lack_path, "no curve " + name_list(missing) + " (it is in " + have_path + ")");
+    throw file_error(lack_path, "no curve " + quote_names(missing) + " (it is in " + have_path + ")");
   }
-  throw file_error(lack_path, "no curves " + name_list(missing) + " (they are in " + have_path + ")");
+  throw file_error(lack_path, "no curves " + quote_names(missing) + " (they are in " + have_path + ")");
 }
 
 }  // namespace

@@ -34,18 +34,12 @@ std::vector<std::string> missing_from(const Motion& motion, const Drawing& d) {
   return names;
 }
 
-std::string name_list(const std::vector<std::string>& names) {
-  std::string list;
-  for (std::size_t i = 0; i < names.size(); ++i) list += (i == 0 ? "" : ", ") + quote_name(names[i]);
-  return list;
-}
-
 void check_has_motion_curves(const Motion& motion, const Drawing& d, const std::string& motion_path,
                              const std::string& drawing_path) {
   const std::vector<std::string> missing = missing_from(motion, d);
   if (missing.empty()) return;
   const bool one = missing.size() == 1;
-  throw file_error(drawing_path, std::string(one ? "no curve " : "no curves ") + name_list(missing) +
+  throw file_error(drawing_path, std::string(one ? "no curve " : "no curves ") + quote_names(missing) +
                                      (one ? " (it is in " : " (they are in ") + motion_path +
                                      "; --ignore-unmatched leaves such curves out)");
 }
