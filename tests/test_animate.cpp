@@ -17,6 +17,7 @@
 #include "cli_sandbox.h"
 #include "drawing/drawing_io.h"
 #include "image/image_io.h"
+#include "video/frame_source.h"
 #include "io/user_error.h"
 
 using namespace rw;
@@ -163,6 +164,30 @@ TEST_CASE("animate: a render killed and resumed is the bytes of an uninterrupted
   CHECK(again.err.find("(0 rendered, 8 already done)") != std::string::npos);
   const Run changed = run_rotowarp(box, animate_args(box, "cut", " --scale 0.5 --resume --beta 20"));
   CHECK(changed.err.find("(8 rendered, 0 already done)") != std::string::npos);
+}
+
+TEST_CASE("animate: shards render the frames of one render, and encode makes them one video", "[gpu][cli][animate][slow]") {
+  Sandbox box;
+  write_test_motion(box, 6);
+  const std::string half = " --scale 0.5 -q";
+  REQUIRE(run_rotowarp(box, animate_args(box, "whole", half)).status == 0);
+  // Two processes at once into one folder, as GNU parallel or a Slurm array would run them.
+  const std::string shard = std::string(ROTOWARP_BINARY) + " " + animate_args(box, "shards", half);
+  const std::string both = "(" + shard + " --frames 0:2 & " + shard + " --frames 3:5 & wait) 2> " + box.path("err.txt");
+  REQUIRE(std::system(both.c_str()) == 0);
+  for (int k = 0; k < 6; ++k) CHECK(box.bytes("shards/" + frame_name(k)) == box.bytes("whole/" + frame_name(k)));
+  const Run e = run_rotowarp(box, "encode --frames " + box.path("shards") + " -o " + box.path("all.mp4") + " --fps 24");
+  INFO(e.err);
+  REQUIRE(e.status == 0);
+  FrameSource video = FrameSource::open(box.path("all.mp4"));
+  Frame f;
+  int n = 0;
+  while (video.next(f)) ++n;
+  CHECK(n == 6);
+  CHECK(video.fps() == Approx(24));
+  test::fs::remove(box.path("shards/" + frame_name(3)));
+  test::check_refused(box, run_rotowarp(box, "encode --frames " + box.path("shards") + " -o " + box.path("gap.mp4")),
+                      "shards", "frame 3 is missing", {"gap.mp4"});
 }
 
 TEST_CASE("animate: a gain of 0 on every curve, or a lock on every curve, gives the target", "[gpu][cli][animate]") {

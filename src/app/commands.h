@@ -10,6 +10,7 @@ void add_track_command(CLI::App& app);
 void add_retarget_command(CLI::App& app);
 void add_animate_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
+void add_encode_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 // `rotowarp bench snap`, a subcommand of bench.
 void add_bench_snap_command(CLI::App& bench);

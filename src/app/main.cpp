@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   rw::app::add_retarget_command(app);
   rw::app::add_animate_command(app);
   rw::app::add_demo_command(app);
+  rw::app::add_encode_command(app);
   rw::app::add_bench_command(app);
   try {
     app.parse(argc, argv);
