@@ -200,7 +200,7 @@ TEST_CASE("mba: reproduces an affine map everywhere inside the data's hull", "[c
 // range, 9.2 %; the exact thin-plate spline of the same data overshoots by up to 33 px), and
 // the discrete bending energy (xx² + 2xy² + yy² on the pixel grid) is at most 3 times the
 // thin-plate spline's, the least any interpolant has (measured 1.35-2.15 times).
-TEST_CASE("mba: bounded and smooth between sparse points", "[cpu][mba][slow]") {
+TEST_CASE("mba: bounded and smooth between sparse points", "[cpu][mba]") {
   const int size = 512;
   const int n = GENERATE(6, 12, 20, 40);
   const uint32_t seed = GENERATE(0u, 1u, 2u);
@@ -287,7 +287,7 @@ TEST_CASE("mba: the grid is the point evaluation, and outside the box the neares
   CHECK(glm::length(f.eval(glm::dvec2(400.0, 500.0)) - f.eval(glm::dvec2(size - 1.0, size - 1.0))) == 0.0);
 }
 
-TEST_CASE("mba: no data is the zero map; bad input is refused", "[cpu][mba]") {
+TEST_CASE("mba: no data is the zero map, and bad input is refused", "[cpu][mba]") {
   const MultilevelBspline zero = MultilevelBspline::fit({}, {}, glm::dvec2(0.0), glm::dvec2(99.0));
   CHECK(glm::length(zero.eval(glm::dvec2(40.0, 50.0))) == 0.0);
   const std::vector<glm::dvec2> p = {{1, 2}, {3, 4}}, v = {{0, 0}};

@@ -51,8 +51,10 @@ struct MbaOptions {
 
 class MultilevelBspline {
  public:
-  // Fits f(points[c]) ≈ values[c] over the box [lo, hi] widened to hold every point. Outside
-  // that box f takes the value at the nearest point of the box. No points gives f = 0.
+  // Fits f(points[c]) ≈ values[c] over the box [lo, hi], widened by whole coarsest cells to
+  // hold every point; the lattice covers it rounded up to whole cells, and outside the lattice
+  // f takes the value at its nearest point. No points gives f = 0. One thread: a fit of 2000
+  // points takes about 1 ms (rotowarp bench retarget), below what a second thread would save.
   // Throws std::invalid_argument for mismatched spans, non-finite input or options out of
   // range (spacings not positive and finite, coarsest below finest, negative threshold).
   static MultilevelBspline fit(std::span<const glm::dvec2> points, std::span<const glm::dvec2> values, glm::dvec2 lo,
