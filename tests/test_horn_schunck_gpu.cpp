@@ -195,6 +195,7 @@ TEST_CASE("horn-schunck on the device: regions and initial flows as the referenc
       {{0, 0, w, h, 0}, true, 2, true},          // the whole frame as a region
       {{200, 10, 260, 40, 16}, true, 3, false},  // wholly outside: zero flow
   };
+  FlowField reused;
   for (const RegionCase& c : cases) {
     INFO("region [" << c.region.x0 << ", " << c.region.x1 << ") x [" << c.region.y0 << ", " << c.region.y1
                     << "), margin " << c.region.margin << (c.from_initial ? ", from an initial flow" : ""));
@@ -206,6 +207,9 @@ TEST_CASE("horn-schunck on the device: regions and initial flows as the referenc
     const FlowField g = kernel.run(a, b, o, &c.region, from);
     const FlowField r = horn_schunck(a, b, o, &c.region, from);
     check_device(difference(g, r));
+    // Into a field kept from the case before: its old flow outside this region is cleared.
+    kernel.run(a, b, o, &c.region, from, reused);
+    check_device(difference(reused, r));
   }
   // No region, from an initial flow, with and without the pyramid.
   for (const bool pyramid : {true, false}) {

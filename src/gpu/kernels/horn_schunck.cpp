@@ -97,6 +97,14 @@ void HornSchunckKernel::reserve(uint64_t frame_floats, uint64_t plane_floats) {
 
 FlowField HornSchunckKernel::run(const GrayFrame& a, const GrayFrame& b, const HornSchunckOptions& options,
                                  const Region* region, const FlowField* initial) {
+  FlowField out;
+  run(a, b, options, region, initial, out);
+  return out;
+}
+
+void HornSchunckKernel::run(const GrayFrame& a, const GrayFrame& b, const HornSchunckOptions& options,
+                            const Region* region, const FlowField* initial, FlowField& out) {
+  if (initial == &out) throw std::invalid_argument("horn-schunck kernel: the initial flow is also the output");
   // The reference's checks, in its order (track/horn_schunck.cpp).
   if (a.width != b.width || a.height != b.height)
     throw std::invalid_argument("horn_schunck: frames of different sizes");
@@ -108,8 +116,10 @@ FlowField HornSchunckKernel::run(const GrayFrame& a, const GrayFrame& b, const H
   dispatches_ = 0;
 
   const int w = a.width, h = a.height;
-  FlowField out{w, h, std::vector<glm::vec2>(size_t(w) * size_t(h), glm::vec2(0))};
-  if (w == 0 || h == 0) return out;
+  out.width = w;
+  out.height = h;
+  out.uv.assign(size_t(w) * size_t(h), glm::vec2(0));
+  if (w == 0 || h == 0) return;
   const int levels = !options.pyramid ? 1 : options.levels > 0 ? options.levels : auto_levels(w, h);
   int x0 = 0, y0 = 0, x1 = w, y1 = h;
   if (region) {
@@ -117,7 +127,7 @@ FlowField HornSchunckKernel::run(const GrayFrame& a, const GrayFrame& b, const H
     y0 = std::max(region->y0 - region->margin, 0);
     x1 = std::min(region->x1 + region->margin, w);
     y1 = std::min(region->y1 + region->margin, h);
-    if (x1 <= x0 || y1 <= y0) return out;
+    if (x1 <= x0 || y1 <= y0) return;
     const int step = 1 << (levels - 1);  // on a pixel every level keeps, as the reference cuts
     x0 -= x0 % step;
     y0 -= y0 % step;
@@ -209,7 +219,6 @@ FlowField HornSchunckKernel::run(const GrayFrame& a, const GrayFrame& b, const H
       const size_t k = size_t(y - y0) * size_t(fine.stride) + size_t(x - x0);
       out.uv[size_t(y) * size_t(w) + size_t(x)] = glm::vec2(host_[k], host_[size_t(fine.plane) + k]);
     }
-  return out;
 }
 
 }  // namespace rw::gpu

@@ -50,6 +50,11 @@ class HornSchunckKernel {
   // also throws UserError for frames too large for one storage buffer of the device.
   FlowField run(const GrayFrame& a, const GrayFrame& b, const HornSchunckOptions& options,
                 const Region* region = nullptr, const FlowField* initial = nullptr);
+  // The same into `out`, reusing its storage when it is already the frames' size: on this
+  // machine a fresh 720×528 field costs milliseconds of page faults a call, so a caller solving
+  // frame after frame should keep one. `out` must not be `initial`.
+  void run(const GrayFrame& a, const GrayFrame& b, const HornSchunckOptions& options, const Region* region,
+           const FlowField* initial, FlowField& out);
 
   // Dispatches recorded by the last run (all in one submit).
   int last_dispatches() const { return dispatches_; }
