@@ -117,7 +117,7 @@ void record_frame(const std::string& dir, int frame, const std::string& recipe) 
 
 int remove_stale_temporaries(const std::string& dir) {
   int removed = 0;
-  for (const fs::path folder : {fs::path(dir), fs::path(dir) / ".rotowarp"}) {
+  for (const fs::path& folder : {fs::path(dir), fs::path(dir) / ".rotowarp"}) {
     std::error_code ec;
     if (!fs::is_directory(folder, ec)) continue;
     for (const fs::directory_entry& e : fs::directory_iterator(folder, ec)) {
