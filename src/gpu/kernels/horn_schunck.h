@@ -10,6 +10,13 @@
 // pyramid (horn_schunck_reduce), the initial flow shrunk to the coarsest level
 // (horn_schunck_shrink), then per level from the coarsest the expanded flow and the cube terms
 // (horn_schunck_terms) and the sweeps, several a dispatch (horn_schunck_sweep).
+//
+// On lavapipe it is the slower of the two: the tracker's case (720×528 frames, a 330² region
+// with its margin of 32, defaults), medians of 9 interleaved calls on 2 shared cores, took
+// 129–150 ms here against the CPU's 26–28 ms (4.7–5.6×), the whole frame 291–331 ms against
+// 82–87 ms (3.5–3.8×); a sweep of the 394² cut ~0.9–1.4 ms against 0.13–0.15 ms. What
+// llvmpipe makes of the sweep is slower than GCC's AVX2 row loop even with no loads at all
+// (0.38 ms a sweep, HornSchunckSchedule), so keep the CPU path on CPU devices.
 #include <memory>
 #include <vector>
 
