@@ -12,6 +12,7 @@
 
 #include "animate/synthetic_drive.h"
 #include "drawing/drawing_io.h"
+#include "gpu_context.h"
 #include "image/image_io.h"
 #include "snap/edge_image.h"
 #include "snap/snap_job.h"
@@ -81,4 +82,30 @@ TEST_CASE("tracker: curves follow a known deformation over 30 frames without dri
   CHECK(two.mean <= 0.5);
   CHECK(two.p95 <= 1.5);
   CHECK(two.mean <= one.mean * 1.1);
+}
+
+// On a device the tracker matches blocks there (and with flow_on_device computes the flow there
+// too): the kernels are held to the CPU's results, so the curves are the CPU tracker's within
+// the block-match kernel's 1e-3 px (the flow is the CPU's bit for bit on lavapipe).
+TEST_CASE("tracker: on the device, the CPU's curves", "[gpu][track]") {
+  const Image first = load_image(ROTOWARP_ASSETS "/astronaut.png");
+  const Drawing frame0 = read_drawing(ROTOWARP_ASSETS "/astronaut.drawing.json");
+  TrackOptions on_device;
+  on_device.flow_on_device = true;
+  Tracker cpu(frame0, first, TrackOptions{}), gpu(frame0, first, on_device, &test::gpu_context());
+  const SyntheticDrive drive;
+  std::mt19937 rng(5);
+  double worst = 0;
+  for (int k = 1; k <= 4; ++k) {
+    const Image frame = drive.frame(first, k, rng);
+    const TrackedFrame& a = cpu.step(frame);
+    const TrackedFrame& b = gpu.step(frame);
+    for (size_t c = 0; c < a.curves.size(); ++c)
+      for (size_t i = 0; i < a.curves[c].points.size(); ++i) {
+        worst = std::max(worst, glm::length(a.curves[c].points[i] - b.curves[c].points[i]));
+        CHECK(a.source[c][i] == b.source[c][i]);
+      }
+  }
+  INFO("largest difference " << worst << " px");
+  CHECK(worst <= 1e-3);
 }

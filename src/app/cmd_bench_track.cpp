@@ -134,22 +134,28 @@ void add_bench_track_command(CLI::App& bench) {
       anchors += Tracker::anchors(c).size();
     }
     const gpu::Context ctx;
-    const TrackRun host = track(first, sequence, opt, nullptr);
-    const TrackRun device = track(first, sequence, opt, &ctx);
-    const double n = double(host.t.steps), decode = decode_ms / double(sequence.size());
+    TrackOptions flow_too = opt;
+    flow_too.flow_on_device = true;
+    // The three ways to run it over the same frames: all on the CPU, block matching (and the
+    // refinement's edges) on the device (`track`'s default), the flow on the device too.
+    const TrackRun runs[3] = {track(first, sequence, opt, nullptr), track(first, sequence, opt, &ctx),
+                              track(first, sequence, flow_too, &ctx)};
+    const double n = double(runs[0].t.steps), decode = decode_ms / double(sequence.size());
     std::printf("track %dx%d, %zu curves, %zu points (%zu block-matched), %d frame steps timed, one thread%s\n",
-                sequence.front().width, sequence.front().height, first.curves.size(), points, anchors, host.t.steps,
+                sequence.front().width, sequence.front().height, first.curves.size(), points, anchors, runs[0].t.steps,
                 video.empty() ? " (the built-in sequence, H.264)" : "");
-    std::printf("  ms a frame               matching on the CPU   on %s\n", ctx.device_name().c_str());
-    std::printf("  decode:                  %8.2f              %8.2f\n", decode, decode);
-    std::printf("  gray:                    %8.2f              %8.2f\n", host.t.gray_ms / n, device.t.gray_ms / n);
-    std::printf("  flow (Horn-Schunck):     %8.2f              %8.2f\n", host.t.flow_ms / n, device.t.flow_ms / n);
-    std::printf("  block matching:          %8.2f              %8.2f\n", host.t.match_ms / n, device.t.match_ms / n);
-    std::printf("  snake:                   %8.2f              %8.2f\n", host.t.snake_ms / n, device.t.snake_ms / n);
-    const double host_all = decode + host.wall_ms / n, device_all = decode + device.wall_ms / n;
-    std::printf("  all, with decoding:      %8.2f              %8.2f\n", host_all, device_all);
-    std::printf("  frames/s:                %8.1f              %8.1f   (target 30)\n", 1000.0 / host_all,
-                1000.0 / device_all);
+    std::printf("  device: %s\n", ctx.device_name().c_str());
+    std::printf("  ms a frame               all on the CPU   matching on the device   flow too\n");
+    const auto row = [&](const char* label, auto value) {
+      std::printf("  %-24s %8.2f         %8.2f                 %8.2f\n", label, value(runs[0]), value(runs[1]), value(runs[2]));
+    };
+    row("decode:", [&](const TrackRun&) { return decode; });
+    row("gray:", [&](const TrackRun& r) { return r.t.gray_ms / n; });
+    row("flow (Horn-Schunck):", [&](const TrackRun& r) { return r.t.flow_ms / n; });
+    row("block matching:", [&](const TrackRun& r) { return r.t.match_ms / n; });
+    row("snake:", [&](const TrackRun& r) { return r.t.snake_ms / n; });
+    row("all, with decoding:", [&](const TrackRun& r) { return decode + r.wall_ms / n; });
+    row("frames/s (target 30):", [&](const TrackRun& r) { return 1000.0 / (decode + r.wall_ms / n); });
   });
 }
 

@@ -276,7 +276,7 @@ glm::vec2 local_average(const FlowField& flow, int x, int y) {
   return average(up, mid, down, std::max(x - 1, 0), x, std::min(x + 1, w - 1));
 }
 
-FlowField horn_schunck(const GrayFrame& a, const GrayFrame& b, const HornSchunckOptions& options,
+FlowLayout flow_layout(const GrayFrame& a, const GrayFrame& b, const HornSchunckOptions& options,
                        const Region* region, const FlowField* initial) {
   if (a.width != b.width || a.height != b.height)
     throw std::invalid_argument("horn_schunck: frames of different sizes");
@@ -285,32 +285,39 @@ FlowField horn_schunck(const GrayFrame& a, const GrayFrame& b, const HornSchunck
   if (!(options.alpha > 0)) throw std::invalid_argument("horn_schunck: alpha must be positive");
   if (options.iterations < 0 || options.levels < 0)
     throw std::invalid_argument("horn_schunck: negative iterations or levels");
-
   const int w = a.width, h = a.height;
-  FlowField out{w, h, std::vector<glm::vec2>(size_t(w) * size_t(h), glm::vec2(0))};
-  if (w == 0 || h == 0) return out;
-  // The level count follows the whole frame, not the cut, so that a region sees the same
-  // pyramid as the full-frame solve.
-  const int levels = !options.pyramid ? 1 : options.levels > 0 ? options.levels : auto_levels(w, h);
-
-  int x0 = 0, y0 = 0, x1 = w, y1 = h;
+  if (initial && (initial->width != w || initial->height != h || initial->uv.size() != size_t(w) * size_t(h)))
+    throw std::invalid_argument("horn_schunck: the initial flow is not the frames' size");
+  FlowLayout l;
+  if (w == 0 || h == 0) return l;
+  l.levels = !options.pyramid ? 1 : options.levels > 0 ? options.levels : auto_levels(w, h);
+  l.x1 = w;
+  l.y1 = h;
   if (region) {
-    x0 = std::max(region->x0 - region->margin, 0);
-    y0 = std::max(region->y0 - region->margin, 0);
-    x1 = std::min(region->x1 + region->margin, w);
-    y1 = std::min(region->y1 + region->margin, h);
-    if (x1 <= x0 || y1 <= y0) return out;
+    l.x0 = std::max(region->x0 - region->margin, 0);
+    l.y0 = std::max(region->y0 - region->margin, 0);
+    l.x1 = std::min(region->x1 + region->margin, w);
+    l.y1 = std::min(region->y1 + region->margin, h);
+    if (l.empty()) return l;
     // The cut starts on a pixel every level keeps, so its pyramid samples the same points as the
     // whole frame's.
-    const int step = 1 << (levels - 1);
-    x0 -= x0 % step;
-    y0 -= y0 % step;
+    const int step = 1 << (l.levels - 1);
+    l.x0 -= l.x0 % step;
+    l.y0 -= l.y0 % step;
   }
+  return l;
+}
+
+FlowField horn_schunck(const GrayFrame& a, const GrayFrame& b, const HornSchunckOptions& options,
+                       const Region* region, const FlowField* initial) {
+  const FlowLayout l = flow_layout(a, b, options, region, initial);
+  const int w = a.width, h = a.height;
+  FlowField out{w, h, std::vector<glm::vec2>(size_t(w) * size_t(h), glm::vec2(0))};
+  if (l.empty()) return out;
+  const int levels = l.levels, x0 = l.x0, y0 = l.y0, x1 = l.x1, y1 = l.y1;
   const bool whole = x0 == 0 && y0 == 0 && x1 == w && y1 == h;
   FlowPlanes start;
   if (initial) {
-    if (initial->width != w || initial->height != h || initial->uv.size() != size_t(w) * size_t(h))
-      throw std::invalid_argument("horn_schunck: the initial flow is not the frames' size");
     start = FlowPlanes{x1 - x0, y1 - y0, {}, {}};
     for (int y = y0; y < y1; ++y)
       for (int x = x0; x < x1; ++x) {

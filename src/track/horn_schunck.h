@@ -78,6 +78,21 @@ struct Region {
   int margin = 32;
 };
 
+// How a solve is laid out, shared with the device kernel (gpu/kernels/horn_schunck.h): the
+// pyramid's level count, which follows the whole frame rather than the cut so that a region
+// sees the same pyramid as the full-frame solve, and the cut [x0, x1) × [y0, y1) it runs in (the
+// region grown by its margin and clipped, started on a pixel every level keeps; the whole frame
+// without a region).
+struct FlowLayout {
+  int levels = 1;
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool empty() const { return x1 <= x0 || y1 <= y0; }
+};
+
+// Checks the arguments as horn_schunck() does (the same std::invalid_argument) and lays it out.
+FlowLayout flow_layout(const GrayFrame& a, const GrayFrame& b, const HornSchunckOptions& options,
+                       const Region* region, const FlowField* initial);
+
 // The flow from a to b (same size). Starts from zero velocity everywhere, as the thesis does,
 // or from `initial` (a field of the frames' size, e.g. the flow from a to the frame before b):
 // then the coarsest level starts from it, shrunk to that level's scale, and linearises about it,

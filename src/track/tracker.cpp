@@ -10,6 +10,7 @@
 
 #include "gpu/kernels/block_match.h"
 #include "gpu/kernels/edge.h"
+#include "gpu/kernels/horn_schunck.h"
 #include "snap/edge_image.h"
 
 namespace rw {
@@ -77,6 +78,7 @@ Tracker::Tracker(const Drawing& frame0, const Image& first, const TrackOptions& 
   if (device) {
     matcher_ = std::make_unique<gpu::BlockMatchKernel>(*device);
     if (options_.refine) edge_kernel_ = std::make_unique<gpu::EdgeKernel>(*device);
+    if (options_.flow_on_device) flow_kernel_ = std::make_unique<gpu::HornSchunckKernel>(*device);
   }
   if (frame0.width != first.width || frame0.height != first.height)
     throw std::invalid_argument("Tracker: the drawing and the first frame differ in size");
@@ -105,8 +107,10 @@ const TrackedFrame& Tracker::step(const Image& next_image) {
   const GrayFrame& from = options_.flow_from_first ? first_ : prev_;
   if (options_.flow_from_first && total_.uv.empty())
     total_ = FlowField{next.width, next.height, std::vector<glm::vec2>(size_t(next.width) * size_t(next.height))};
-  FlowField flow = horn_schunck(from, match_brightness(from, next, region), options_.flow, &region,
-                                      options_.flow_from_first ? &total_ : nullptr);
+  const GrayFrame matched = match_brightness(from, next, region);
+  const FlowField* start = options_.flow_from_first ? &total_ : nullptr;
+  FlowField flow = flow_kernel_ ? flow_kernel_->run(from, matched, options_.flow, &region, start)
+                                : horn_schunck(from, matched, options_.flow, &region, start);
 
   timings_.flow_ms += ms_since(t0);
   t0 = std::chrono::steady_clock::now();

@@ -33,6 +33,7 @@ namespace gpu {
 class Context;
 class BlockMatchKernel;
 class EdgeKernel;
+class HornSchunckKernel;
 }  // namespace gpu
 
 struct TrackOptions {
@@ -53,6 +54,10 @@ struct TrackOptions {
   // The flow likewise: from the first frame to frame k, started from the flow to frame k−1,
   // rather than from frame k−1 to frame k (the thesis'), whose errors the points sum up.
   bool flow_from_first = true;
+  // With a device, compute the flow on it too (gpu/kernels/horn_schunck.h, the CPU's flow bit
+  // for bit on lavapipe). Off by default: on lavapipe it measured 4–8× slower than the CPU's
+  // vectorised loops (`rotowarp bench track`); a real GPU is the case for it.
+  bool flow_on_device = false;
 };
 
 // What the tracker knows of one point in one frame.
@@ -96,6 +101,7 @@ class Tracker {
   TrackTimings timings_;
   std::unique_ptr<gpu::BlockMatchKernel> matcher_;
   std::unique_ptr<gpu::EdgeKernel> edge_kernel_;
+  std::unique_ptr<gpu::HornSchunckKernel> flow_kernel_;
   EdgeImage edges_;  // kept: the device fills it in place frame after frame
 };
 

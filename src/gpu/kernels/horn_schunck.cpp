@@ -30,15 +30,6 @@ constexpr uint32_t kSweepGroup = 8;
 
 int round_up(int v, int m) { return (v + m - 1) / m * m; }
 
-// As horn_schunck.cpp's auto_levels (not exposed there): as many levels as keep the smaller side
-// at least 32 px at the coarsest, at most 5.
-int auto_levels(int width, int height) {
-  const int side = std::min(width, height);
-  int levels = 1;
-  while (levels < 5 && (side >> levels) >= 32) ++levels;
-  return levels;
-}
-
 glsl::HornSchunckLevel level_of(int width, int height) {
   const int stride = round_up(width, 4);
   return {width, height, stride, stride * height};
@@ -105,35 +96,14 @@ FlowField HornSchunckKernel::run(const GrayFrame& a, const GrayFrame& b, const H
 void HornSchunckKernel::run(const GrayFrame& a, const GrayFrame& b, const HornSchunckOptions& options,
                             const Region* region, const FlowField* initial, FlowField& out) {
   if (initial == &out) throw std::invalid_argument("horn-schunck kernel: the initial flow is also the output");
-  // The reference's checks, in its order (track/horn_schunck.cpp).
-  if (a.width != b.width || a.height != b.height)
-    throw std::invalid_argument("horn_schunck: frames of different sizes");
-  if (a.width < 0 || a.height < 0 || a.v.size() != size_t(a.width) * size_t(a.height) || b.v.size() != a.v.size())
-    throw std::invalid_argument("horn_schunck: a frame's pixels do not match its size");
-  if (!(options.alpha > 0)) throw std::invalid_argument("horn_schunck: alpha must be positive");
-  if (options.iterations < 0 || options.levels < 0)
-    throw std::invalid_argument("horn_schunck: negative iterations or levels");
+  const FlowLayout layout = flow_layout(a, b, options, region, initial);
   dispatches_ = 0;
-
   const int w = a.width, h = a.height;
   out.width = w;
   out.height = h;
   out.uv.assign(size_t(w) * size_t(h), glm::vec2(0));
-  if (w == 0 || h == 0) return;
-  const int levels = !options.pyramid ? 1 : options.levels > 0 ? options.levels : auto_levels(w, h);
-  int x0 = 0, y0 = 0, x1 = w, y1 = h;
-  if (region) {
-    x0 = std::max(region->x0 - region->margin, 0);
-    y0 = std::max(region->y0 - region->margin, 0);
-    x1 = std::min(region->x1 + region->margin, w);
-    y1 = std::min(region->y1 + region->margin, h);
-    if (x1 <= x0 || y1 <= y0) return;
-    const int step = 1 << (levels - 1);  // on a pixel every level keeps, as the reference cuts
-    x0 -= x0 % step;
-    y0 -= y0 % step;
-  }
-  if (initial && (initial->width != w || initial->height != h || initial->uv.size() != size_t(w) * size_t(h)))
-    throw std::invalid_argument("horn_schunck: the initial flow is not the frames' size");
+  if (layout.empty()) return;
+  const int levels = layout.levels, x0 = layout.x0, y0 = layout.y0, x1 = layout.x1, y1 = layout.y1;
 
   // The levels of the cut, and where their frames lie.
   std::vector<glsl::HornSchunckLevel> lv;
