@@ -33,26 +33,11 @@ const std::string kFaceDrawing = ROTOWARP_ASSETS "/astronaut.drawing.json";
 // The astronaut's drawing moved by the synthetic drive's known motion (a turn, the jaw, a blink,
 // the brows), frames 0..frames−1, as m.motion.json.
 void write_test_motion(const Sandbox& box, int frames, const std::string& name = "m.motion.json") {
-  const Drawing d = read_drawing(kFaceDrawing);
   SyntheticDrive drive;
   drive.period = 8;
   drive.jaw_px = 8;
   drive.brow_px = 4;
-  Motion m;
-  m.width = d.width;
-  m.height = d.height;
-  m.fps = 24;
-  for (int k = 0; k < frames; ++k) {
-    MotionFrame f;
-    f.index = k;
-    for (const Curve& c : d.curves) {
-      Curve moved{c.name, false, false, {}, {}};
-      for (const glm::dvec2& p : c.points) moved.points.push_back(drive.forward(k, p));
-      f.curves.push_back(moved);
-    }
-    m.frames.push_back(f);
-  }
-  write_motion(box.path(name), m);
+  write_motion(box.path(name), drive.motion(read_drawing(kFaceDrawing), frames, 24));
 }
 
 std::string frame_name(int k) {

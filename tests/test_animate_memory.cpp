@@ -19,20 +19,9 @@ namespace {
 
 // The astronaut's drawing moved by the synthetic drive, `frames` frames.
 void write_motion_of(const Sandbox& box, int frames, const std::string& name) {
-  const Drawing d = read_drawing(ROTOWARP_ASSETS "/astronaut.drawing.json");
   SyntheticDrive drive;
   drive.period = 12;
-  Motion m{d.width, d.height, 24, {}};
-  for (int k = 0; k < frames; ++k) {
-    MotionFrame f{k, {}};
-    for (const Curve& c : d.curves) {
-      Curve moved{c.name, false, false, {}, {}};
-      for (const glm::dvec2& p : c.points) moved.points.push_back(drive.forward(k, p));
-      f.curves.push_back(moved);
-    }
-    m.frames.push_back(f);
-  }
-  write_motion(box.path(name), m);
+  write_motion(box.path(name), drive.motion(read_drawing(ROTOWARP_ASSETS "/astronaut.drawing.json"), frames, 24));
 }
 
 // Runs rotowarp with `args`; its exit status and peak resident memory in MiB.

@@ -57,4 +57,18 @@ Image SyntheticDrive::frame(const Image& face, int k, std::mt19937& rng) const {
   return out;
 }
 
+Motion SyntheticDrive::motion(const Drawing& face, int frames, double fps) const {
+  Motion m{face.width, face.height, fps, {}};
+  for (int k = 0; k < frames; ++k) {
+    MotionFrame f{k, {}};
+    for (const Curve& c : face.curves) {
+      Curve moved{c.name, false, false, {}, {}};
+      for (const glm::dvec2& p : c.points) moved.points.push_back(forward(k, p));
+      f.curves.push_back(std::move(moved));
+    }
+    m.frames.push_back(std::move(f));
+  }
+  return m;
+}
+
 }  // namespace rw

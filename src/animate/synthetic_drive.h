@@ -9,6 +9,8 @@
 
 #include <glm/vec2.hpp>
 
+#include "drawing/drawing.h"
+#include "drawing/motion.h"
 #include "image/image.h"
 
 namespace rw {
@@ -34,6 +36,9 @@ struct SyntheticDrive {
   // Frame k, bilinear, with the gain and noise; `rng` gives the noise (seed it for repeatable
   // frames).
   Image frame(const Image& face, int k, std::mt19937& rng) const;
+  // The drawing of the face carried through frames 0..frames−1 exactly (forward): the motion a
+  // perfect tracker would write, on the face's canvas.
+  Motion motion(const Drawing& face, int frames, double fps) const;
 };
 
 }  // namespace rw
