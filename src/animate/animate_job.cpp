@@ -21,6 +21,7 @@
 #include "solve/thin_plate.h"
 #include "video/frame_source.h"
 #include "video/video_writer.h"
+#include "warp/warp_job.h"
 
 #include <stb_image_resize.h>
 
@@ -222,9 +223,7 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
     if (!parent.empty() && !fs::is_directory(parent)) throw file_error(job.output, "the folder " + parent.string() + " does not exist");
   }
   if (!job.contact_sheet.empty()) check_output_path(job.contact_sheet, ".png", "the contact sheet");
-  if (job.grid < 0 || job.grid == 1) throw UserError("--grid must be at least 2 nodes (or 0 for the default)");
-  if (!(job.beta > 0)) throw UserError("--beta must be positive");
-  if (!(job.spacing > 0)) throw UserError("--spacing must be positive");
+  check_solve_settings(job.grid, job.beta, job.spacing);
 
   AnimateReport rep;
   auto t0 = Clock::now();

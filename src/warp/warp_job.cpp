@@ -1,6 +1,7 @@
 #include "warp/warp_job.h"
 
 #include <chrono>
+#include <cmath>
 
 #include "drawing/drawing_io.h"
 #include "drawing/resample.h"
@@ -20,12 +21,16 @@ double ms_since(Clock::time_point t) { return std::chrono::duration<double, std:
 
 }  // namespace
 
+void check_solve_settings(int grid, double beta, double spacing) {
+  if (grid < 0 || grid == 1) throw UserError("--grid must be at least 2 nodes (or 0 for the default)");
+  if (!(beta > 0) || !std::isfinite(beta)) throw UserError("--beta must be a positive number");
+  if (!(spacing > 0) || !std::isfinite(spacing)) throw UserError("--spacing must be a positive number");
+}
+
 WarpReport run_warp_job(const gpu::Context& ctx, const WarpJob& job) {
   check_output_path(job.output, ".png", "the output");
   if (!job.flow_out.empty()) check_output_path(job.flow_out, ".flo", "the flow output");
-  if (job.grid < 0 || job.grid == 1) throw UserError("--grid must be at least 2 nodes (or 0 for the default)");
-  if (!(job.beta > 0)) throw UserError("--beta must be positive");
-  if (!(job.spacing > 0)) throw UserError("--spacing must be positive");
+  check_solve_settings(job.grid, job.beta, job.spacing);
 
   WarpReport rep;
   auto t0 = Clock::now();

@@ -31,4 +31,8 @@ struct WarpReport {
 
 WarpReport run_warp_job(const gpu::Context& ctx, const WarpJob& job);
 
+// The solve's settings as --grid, --beta and --spacing give them (warp and animate): a UserError
+// for a value out of range.
+void check_solve_settings(int grid, double beta, double spacing);
+
 }  // namespace rw
