@@ -98,6 +98,18 @@ TEST_CASE("warp: tiled equals untiled exactly", "[gpu][warp]") {
   CHECK(tiled.rgba == whole.rgba);
 }
 
+// What the preview shows: the output left on the device is the output brought to the host.
+TEST_CASE("warp: the output left on the device is the host's", "[gpu][warp]") {
+  gpu::WarpKernel kernel(test::gpu_context());
+  const Image in = random_image(97, 61, 4);
+  const Field f = smooth_field(97, 61, 3.0, 12.0f, 3);
+  const Image host = kernel.run(in, f, 97, 61);
+  const gpu::Buffer& device = kernel.run_on_device(in, f, 97, 61);
+  std::vector<uint8_t> back(host.rgba.size());
+  device.download(test::gpu_context(), back.data(), back.size());
+  CHECK(back == host.rgba);
+}
+
 TEST_CASE("warp: an 8K image warps within lavapipe's 128 MiB buffers", "[gpu][warp][slow]") {
   gpu::WarpKernel kernel(test::gpu_context());
   const int w = 7680, h = 4320;

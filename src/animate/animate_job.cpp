@@ -8,22 +8,19 @@
 #include <optional>
 
 #include "animate/contact_sheet.h"
+#include "animate/frame_renderer.h"
 #include "animate/frame_record.h"
 #include "drawing/drawing_io.h"
-#include "drawing/resample.h"
 #include "gpu/context.h"
-#include "gpu/kernels/warp.h"
 #include "image/image_io.h"
 #include "io/output_path.h"
 #include "io/user_error.h"
 #include "snap/edge_image.h"
 #include "snap/snap_job.h"
-#include "solve/thin_plate.h"
 #include "video/frame_source.h"
 #include "video/video_writer.h"
 #include "warp/warp_job.h"
 
-#include <stb_image_resize.h>
 
 namespace rw {
 
@@ -143,33 +140,6 @@ void check_range(const AnimateJob& job, const Driver& d, const std::string& driv
                     " is outside the driver: " + holds);
 }
 
-// The curves of `frame` through the map, with the flags of the target's curve of each name, on
-// the target's canvas; only the curves in `keep`, in the driver's order.
-std::vector<Curve> mapped(const std::vector<Curve>& frame, const CrossMap& map, const Drawing& target,
-                          const std::vector<std::string>& keep) {
-  std::vector<Curve> out;
-  for (const Curve& c : frame) {
-    if (std::find(keep.begin(), keep.end(), c.name) == keep.end()) continue;
-    const Curve* t = target.find(c.name);
-    Curve m{c.name, t ? t->closed : false, t ? t->tear : false, {}, {}};
-    m.points.reserve(c.points.size());
-    for (const glm::dvec2& p : c.points) m.points.push_back(map(p));
-    out.push_back(std::move(m));
-  }
-  return out;
-}
-
-// Pixel centres of a canvas scaled from w × h to ow × oh (DESIGN.md: the origin is the centre of
-// the top-left pixel), as stb_image_resize samples.
-Drawing on_output(const std::vector<Curve>& curves, int w, int h, int ow, int oh) {
-  Drawing d{ow, oh, curves};
-  if (ow == w && oh == h) return d;
-  const double sx = double(ow) / w, sy = double(oh) / h;
-  for (Curve& c : d.curves)
-    for (glm::dvec2& p : c.points) p = glm::dvec2((p.x + 0.5) * sx - 0.5, (p.y + 0.5) * sy - 0.5);
-  return d;
-}
-
 void output_size(const AnimateJob& job, int w, int h, int& ow, int& oh) {
   if (job.scale < 0 || !std::isfinite(job.scale)) throw UserError("--scale must be a positive number");
   if ((job.out_width > 0) != (job.out_height > 0)) throw UserError("--size needs both a width and a height");
@@ -247,31 +217,27 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
 
   // The map, and the curves it carries: those of the driver that the target has too.
   t0 = Clock::now();
-  CrossMapOptions cross = job.cross;
-  cross.ignore_unmatched = job.ignore_unmatched;
-  const CrossMap map = fit_cross_map(driver->frame0, target, driver->frame0_path, job.target_drawing, cross);
-  const std::vector<std::string>& keep = map.paired;
+  RenderSettings settings;
+  settings.grid = job.grid;
+  settings.beta = job.beta;
+  settings.spacing = job.spacing;
+  settings.pin_border = job.pin_border;
+  settings.controls = job.controls;
+  settings.cross = job.cross;
+  settings.cross.ignore_unmatched = job.ignore_unmatched;
+  FrameRenderer renderer(ctx, driver->frame0, driver->frame0_path, target_image, target, job.target_drawing, ow, oh,
+                         settings);
+  const std::vector<std::string>& keep = renderer.kept();
   for (const Curve& c : driver->frame0.curves)
     if (std::find(keep.begin(), keep.end(), c.name) == keep.end()) rep.dropped.push_back(c.name);
-  const std::vector<Curve> a0 = mapped(driver->frame0.curves, map, target, keep);
-  check_controls(job.controls, a0);
-  const Drawing from = on_output(a0, target.width, target.height, ow, oh);
   rep.retarget_ms += ms_since(t0);
-
-  // The target at the output's size, once.
-  Image source = target_image;
-  if (ow != target_image.width || oh != target_image.height) {
-    source = Image::blank(ow, oh);
-    stbir_resize_uint8_srgb(target_image.rgba.data(), target_image.width, target_image.height, 0, source.rgba.data(), ow,
-                            oh, 0, 4, 3, 0);
-  }
 
   // What every frame's recipe shares.
   RecipeHash base;
   base.add(std::string(kRecipeVersion));
   base.add(ctx.device_name());
-  base.add(std::span<const uint8_t>(source.rgba));
-  add_drawing(base, from);
+  base.add(std::span<const uint8_t>(renderer.source().rgba));
+  add_drawing(base, renderer.from());
   base.add(int64_t(job.grid));
   base.add(job.beta);
   base.add(job.spacing);
@@ -295,11 +261,6 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
     if (job.resume) remove_stale_temporaries(job.output);
   }
 
-  ThinPlateSolver solver(ctx);
-  gpu::WarpKernel warp(ctx);
-  ThinPlateOptions solve;
-  solve.grid = job.grid;
-  solve.plate.beta = job.beta;
   Image out = Image::blank(ow, oh);
   ContactSheet sheet;
   int done = 0, index = 0, seen_last = -1;
@@ -310,10 +271,8 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
     if (index < job.first) continue;
     if (last >= 0 && index > last) break;
     t0 = Clock::now();
-    std::vector<Curve> a = mapped(curves, map, target, keep);
-    apply_controls(job.controls, a0, a);
-    const Drawing to = on_output(a, target.width, target.height, ow, oh);
-    const std::vector<CurvePair> pairs = pair_curves(from, to, driver->frame0_path, driver_path, job.spacing);
+    const std::vector<Curve> a = renderer.target_curves(curves);
+    const Drawing to = renderer.on_output(a);
     RecipeHash recipe = base;
     add_drawing(recipe, to);
     const std::string hash = recipe.hex();
@@ -325,14 +284,7 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
       if (std::find(sheet_frames.begin(), sheet_frames.end(), index) != sheet_frames.end())
         out = load_image(frame_png_path(job.output, index));
     } else {
-      t0 = Clock::now();
-      std::vector<PlateConstraint> constraints = constraints_from_pairs(pairs);
-      if (job.pin_border) pin_border(constraints, ow, oh);
-      const Field field = solver.solve(ow, oh, constraints, tears_from_pairs(pairs), solve);
-      rep.solve_ms += ms_since(t0);
-      t0 = Clock::now();
-      warp.run(source, field, out);
-      rep.warp_ms += ms_since(t0);
+      renderer.render(to, out);
       t0 = Clock::now();
       if (video) {
         video->write(out);
@@ -357,6 +309,8 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
   rep.encode_ms += ms_since(t0);
   rep.decode_ms += driver->decode_ms;
   rep.track_ms += driver->track_ms;
+  rep.solve_ms = renderer.solve_ms();
+  rep.warp_ms = renderer.warp_ms();
   rep.total_ms = ms_since(start);
   return rep;
 }

@@ -11,6 +11,7 @@ namespace rw::gpu {
 struct Context::State {
   VkInstance instance = VK_NULL_HANDLE;
   VkDebugUtilsMessengerEXT messenger = VK_NULL_HANDLE;
+  VkSurfaceKHR surface = VK_NULL_HANDLE;
   VkPhysicalDevice physical = VK_NULL_HANDLE;
   VkDevice device = VK_NULL_HANDLE;
   VkQueue queue = VK_NULL_HANDLE;
@@ -30,6 +31,7 @@ struct Context::State {
       if (pool) vkDestroyCommandPool(device, pool, nullptr);
       vkDestroyDevice(device, nullptr);
     }
+    if (surface) vkDestroySurfaceKHR(instance, surface, nullptr);
     if (messenger) {
       auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
           vkGetInstanceProcAddr(instance, "vkDestroyDebugUtilsMessengerEXT"));
@@ -117,6 +119,7 @@ Context::Context(const ContextOptions& options) : s_(std::make_unique<State>()) 
     extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
     ici.pNext = &dbg;  // also catches messages from instance creation itself
   }
+  for (const std::string& e : options.instance_extensions) extensions.push_back(e.c_str());
   ici.enabledLayerCount = static_cast<uint32_t>(layers.size());
   ici.ppEnabledLayerNames = layers.data();
   ici.enabledExtensionCount = static_cast<uint32_t>(extensions.size());
@@ -128,6 +131,11 @@ Context::Context(const ContextOptions& options) : s_(std::make_unique<State>()) 
         vkGetInstanceProcAddr(s_->instance, "vkCreateDebugUtilsMessengerEXT"));
     if (!create) throw std::runtime_error("vkCreateDebugUtilsMessengerEXT is missing");
     VK_CHECK(create(s_->instance, &dbg, nullptr, &s_->messenger));
+  }
+
+  if (options.make_surface) {
+    s_->surface = options.make_surface(s_->instance);
+    if (!s_->surface) throw std::runtime_error("the window's Vulkan surface could not be made");
   }
 
   std::string want = options.device_substring;
@@ -154,12 +162,16 @@ Context::Context(const ContextOptions& options) : s_(std::make_unique<State>()) 
       vkGetPhysicalDeviceQueueFamilyProperties(pd, &nq, nullptr);
       std::vector<VkQueueFamilyProperties> q(nq);
       vkGetPhysicalDeviceQueueFamilyProperties(pd, &nq, q.data());
-      for (uint32_t i = 0; i < nq; ++i)
-        if (q[i].queueFlags & VK_QUEUE_COMPUTE_BIT) {
-          family = i;
-          break;
-        }
-      if (family == UINT32_MAX) why = "no queue family with compute";
+      for (uint32_t i = 0; i < nq; ++i) {
+        if (!(q[i].queueFlags & VK_QUEUE_COMPUTE_BIT)) continue;
+        VkBool32 present = VK_TRUE;
+        if (s_->surface) vkGetPhysicalDeviceSurfaceSupportKHR(pd, i, s_->surface, &present);
+        if (!present) continue;
+        family = i;
+        break;
+      }
+      if (family == UINT32_MAX)
+        why = s_->surface ? "no queue family that computes and presents to the window" : "no queue family with compute";
     }
     if (!why.empty()) {
       rejected += std::string("\n  ") + p.deviceName + " (" + type_name(p.deviceType) + "): " + why;
@@ -194,6 +206,11 @@ Context::Context(const ContextOptions& options) : s_(std::make_unique<State>()) 
   VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
   dci.queueCreateInfoCount = 1;
   dci.pQueueCreateInfos = &qci;
+  const char* swapchain = VK_KHR_SWAPCHAIN_EXTENSION_NAME;
+  if (s_->surface) {
+    dci.enabledExtensionCount = 1;
+    dci.ppEnabledExtensionNames = &swapchain;
+  }
   VK_CHECK(vkCreateDevice(s_->physical, &dci, nullptr, &s_->device));
   vkGetDeviceQueue(s_->device, s_->family, 0, &s_->queue);
 
@@ -223,6 +240,7 @@ const VkPhysicalDeviceProperties& Context::properties() const { return s_->props
 const VkPhysicalDeviceMemoryProperties& Context::memory_properties() const { return s_->mem; }
 std::string Context::device_name() const { return s_->props.deviceName; }
 bool Context::validation_enabled() const { return s_->validation; }
+VkSurfaceKHR Context::surface() const { return s_->surface; }
 int Context::validation_messages() const { return s_->messages.load(); }
 
 std::string Context::driver_info() const {

@@ -4,6 +4,7 @@
 #include <vulkan/vulkan.h>
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,6 +19,12 @@ struct ContextOptions {
   std::string device_substring;
   // Print the chosen device as the first log line (stderr).
   bool log_device = false;
+  // For a window (the preview; headless without): the instance extensions its surface needs
+  // (glfwGetRequiredInstanceExtensions), and a function that makes the surface once the
+  // instance exists. The device chosen must then have one queue family that both computes and
+  // presents to it, and VK_KHR_swapchain is enabled on it. The Context owns the surface.
+  std::vector<std::string> instance_extensions;
+  std::function<VkSurfaceKHR(VkInstance)> make_surface;
 };
 
 class Context {
@@ -41,6 +48,8 @@ class Context {
   std::string device_name() const;
   std::string driver_info() const;
   bool validation_enabled() const;
+  // The window's surface (ContextOptions::make_surface), or VK_NULL_HANDLE when headless.
+  VkSurfaceKHR surface() const;
 
   // Validation warnings and errors seen so far (0 when validation is off).
   int validation_messages() const;

@@ -66,7 +66,16 @@ Image WarpKernel::run(const Image& in, const Field& field, int out_w, int out_h,
 }
 
 void WarpKernel::run(const Image& in, const Field& field, Image& out, uint64_t max_buffer_bytes) {
-  const int out_w = out.width, out_h = out.height;
+  run_bands(in, field, out.width, out.height, max_buffer_bytes, &out);
+}
+
+const Buffer& WarpKernel::run_on_device(const Image& in, const Field& field, int out_w, int out_h) {
+  run_bands(in, field, out_w, out_h, 0, nullptr);
+  return dst_;
+}
+
+void WarpKernel::run_bands(const Image& in, const Field& field, int out_w, int out_h, uint64_t max_buffer_bytes,
+                           Image* out) {
   const uint64_t limit = ctx_.properties().limits.maxStorageBufferRange;
   const uint32_t max_side = ctx_.properties().limits.maxImageDimension2D;
   if (source_ == WarpSource::SampledImage && uint32_t(in.width) > max_side)
@@ -96,6 +105,9 @@ void WarpKernel::run(const Image& in, const Field& field, Image& out, uint64_t m
     y0 += rows;
   }
   tiles_ = int(bands.size());
+  if (!out && bands.size() > 1)
+    throw UserError("warp: a " + std::to_string(out_w) + "x" + std::to_string(out_h) +
+                    " output does not fit one device buffer; it can only be warped to the host, in bands");
 
   uint64_t in_bytes = 0, out_bytes = 0, grid_bytes = 0;
   for (const Band& b : bands) {
@@ -122,7 +134,7 @@ void WarpKernel::run(const Image& in, const Field& field, Image& out, uint64_t m
     set_ = sampled ? pipeline_.bind({&image_, &grid_, &dst_}) : pipeline_.bind({&src_, &grid_, &dst_});
   Buffer &grid = grid_, &dst = dst_;
 
-  out.rgba.resize(size_t(out_w) * out_h * 4);
+  if (out) out->rgba.resize(size_t(out_w) * out_h * 4);
   for (const Band& b : bands) {
     if (sampled)
       image_.upload(ctx_, &in.rgba[size_t(b.in_y0) * in_row], uint32_t(b.in_rows));
@@ -148,7 +160,7 @@ void WarpKernel::run(const Image& in, const Field& field, Image& out, uint64_t m
     Commands cmd(ctx_);
     cmd.dispatch(pipeline_, set_, p, uint32_t(out_w), uint32_t(b.out_rows));
     cmd.submit_and_wait();
-    dst.download(ctx_, &out.rgba[size_t(b.out_y0) * out_row], uint64_t(b.out_rows) * out_row);
+    if (out) dst.download(ctx_, &out->rgba[size_t(b.out_y0) * out_row], uint64_t(b.out_rows) * out_row);
   }
 }
 

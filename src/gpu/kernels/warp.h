@@ -36,9 +36,15 @@ class WarpKernel {
   // more than the warp, so a caller warping frame after frame should keep one.
   void run(const Image& in, const Field& field, Image& out, uint64_t max_buffer_bytes = 0);
 
+  // The same left on the device: the output's RGBA8 rows, tightly packed, in the returned buffer
+  // (valid until the next run), for a caller that shows it without a round trip through host
+  // memory (the preview). Throws UserError for an output that needs more than one band.
+  const Buffer& run_on_device(const Image& in, const Field& field, int out_w, int out_h);
+
   int last_tile_count() const { return tiles_; }
 
  private:
+  void run_bands(const Image& in, const Field& field, int out_w, int out_h, uint64_t max_buffer_bytes, Image* out);
   // Grows to the largest band seen and is kept: on lavapipe the first write to fresh device
   // memory page-faults it in (measured: 190 ms to upload 4096² RGBA8 into a new buffer).
   void reserve(Buffer& b, uint64_t bytes);

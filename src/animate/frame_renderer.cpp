@@ -1,0 +1,103 @@
+#include "animate/frame_renderer.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include <stb_image_resize.h>
+
+#include "drawing/resample.h"
+#include "gpu/kernels/warp.h"
+
+namespace rw {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+}  // namespace
+
+FrameRenderer::FrameRenderer(const gpu::Context& ctx, const Drawing& driver0, const std::string& driver0_path,
+                             const Image& target, const Drawing& target_drawing, const std::string& target_path,
+                             int out_width, int out_height, const RenderSettings& settings)
+    : settings_(settings),
+      driver0_path_(driver0_path),
+      target_(target_drawing),
+      width_(out_width),
+      height_(out_height),
+      map_(fit_cross_map(driver0, target_drawing, driver0_path, target_path, settings.cross)),
+      solver_(ctx),
+      warp_(std::make_unique<gpu::WarpKernel>(ctx)) {
+  a0_ = target_curves_uncontrolled(driver0.curves);
+  check_controls(settings_.controls, a0_);
+  from_ = on_output(a0_);
+  source_ = target;
+  if (out_width != target.width || out_height != target.height) {
+    source_ = Image::blank(out_width, out_height);
+    stbir_resize_uint8_srgb(target.rgba.data(), target.width, target.height, 0, source_.rgba.data(), out_width,
+                            out_height, 0, 4, 3, 0);
+  }
+}
+
+FrameRenderer::~FrameRenderer() = default;
+
+std::vector<Curve> FrameRenderer::target_curves_uncontrolled(const std::vector<Curve>& driver) const {
+  const std::vector<std::string>& keep = map_.paired;
+  std::vector<Curve> out;
+  for (const Curve& c : driver) {
+    if (std::find(keep.begin(), keep.end(), c.name) == keep.end()) continue;
+    const Curve* t = target_.find(c.name);
+    Curve m{c.name, t ? t->closed : false, t ? t->tear : false, {}, {}};
+    m.points.reserve(c.points.size());
+    for (const glm::dvec2& p : c.points) m.points.push_back(map_(p));
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
+std::vector<Curve> FrameRenderer::target_curves(const std::vector<Curve>& driver) const {
+  std::vector<Curve> a = target_curves_uncontrolled(driver);
+  apply_controls(settings_.controls, a0_, a);
+  return a;
+}
+
+// Pixel centres of a canvas scaled from the target's size to the output's (DESIGN.md: the origin
+// is the centre of the top-left pixel), as stb_image_resize samples.
+Drawing FrameRenderer::on_output(const std::vector<Curve>& curves) const {
+  Drawing d{width_, height_, curves};
+  if (width_ == target_.width && height_ == target_.height) return d;
+  const double sx = double(width_) / target_.width, sy = double(height_) / target_.height;
+  for (Curve& c : d.curves)
+    for (glm::dvec2& p : c.points) p = glm::dvec2((p.x + 0.5) * sx - 0.5, (p.y + 0.5) * sy - 0.5);
+  return d;
+}
+
+Field FrameRenderer::solve(const Drawing& to) {
+  const auto t0 = Clock::now();
+  const std::vector<CurvePair> pairs = pair_curves(from_, to, driver0_path_, driver0_path_, settings_.spacing);
+  std::vector<PlateConstraint> constraints = constraints_from_pairs(pairs);
+  if (settings_.pin_border) pin_border(constraints, width_, height_);
+  ThinPlateOptions opt;
+  opt.grid = settings_.grid;
+  opt.plate.beta = settings_.beta;
+  Field field = solver_.solve(width_, height_, constraints, tears_from_pairs(pairs), opt);
+  solve_ms_ += ms_since(t0);
+  return field;
+}
+
+void FrameRenderer::render(const Drawing& to, Image& out) {
+  const Field field = solve(to);
+  const auto t0 = Clock::now();
+  warp_->run(source_, field, out);
+  warp_ms_ += ms_since(t0);
+}
+
+const gpu::Buffer& FrameRenderer::render_on_device(const Drawing& to) {
+  const Field field = solve(to);
+  const auto t0 = Clock::now();
+  const gpu::Buffer& b = warp_->run_on_device(source_, field, width_, height_);
+  warp_ms_ += ms_since(t0);
+  return b;
+}
+
+}  // namespace rw

@@ -1,0 +1,79 @@
+#pragma once
+// One frame of an animation from the driver's curves (DESIGN.md, steps 3–5), shared by
+// `rotowarp animate` and the preview: the driver's curves through the cross map onto the target
+// (aᵏ = M(sᵏ)), the per-curve controls, the thin-plate solve from a⁰ to aᵏ (the border held
+// still unless asked otherwise) and the warp of the target, to the host or left on the device.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "animate/curve_controls.h"
+#include "drawing/drawing.h"
+#include "image/image.h"
+#include "retarget/cross_map.h"
+#include "solve/field.h"
+#include "solve/thin_plate.h"
+
+namespace rw {
+namespace gpu {
+class Buffer;
+class Context;
+class WarpKernel;
+}  // namespace gpu
+
+struct RenderSettings {
+  int grid = 0;          // solve grid cap (0: default_solve_grid)
+  double beta = 10.0;    // spring stiffness
+  double spacing = 2.0;  // px between resampled curve points, as `warp --spacing`
+  bool pin_border = true;
+  CurveControls controls;
+  CrossMapOptions cross;
+};
+
+class FrameRenderer {
+ public:
+  // `driver0`: the driver's frame 0 with the flags the map needs; the target and its drawing;
+  // the output size. Fits the map and checks the controls: UserErrors name the files
+  // (`driver0_path`, `target_path`) or the curve.
+  FrameRenderer(const gpu::Context& ctx, const Drawing& driver0, const std::string& driver0_path, const Image& target,
+                const Drawing& target_drawing, const std::string& target_path, int out_width, int out_height,
+                const RenderSettings& settings);
+  ~FrameRenderer();
+
+  // The target's curves of a driver frame: mapped, with the target's flags, the controls applied;
+  // on the target's canvas, the curves the map carries, in the driver's order.
+  std::vector<Curve> target_curves(const std::vector<Curve>& driver) const;
+  // The same on the output canvas: what the frame is solved towards.
+  Drawing on_output(const std::vector<Curve>& curves) const;
+
+  // Solve and warp towards `to` (on the output canvas): into `out` (its size the output's), or
+  // left on the device (gpu::WarpKernel::run_on_device).
+  void render(const Drawing& to, Image& out);
+  const gpu::Buffer& render_on_device(const Drawing& to);
+
+  const CrossMap& map() const { return map_; }
+  const std::vector<std::string>& kept() const { return map_.paired; }
+  const Drawing& from() const { return from_; }  // a⁰ on the output canvas
+  const Image& source() const { return source_; }  // the target at the output's size
+  const RenderSettings& settings() const { return settings_; }
+  double solve_ms() const { return solve_ms_; }
+  double warp_ms() const { return warp_ms_; }
+
+ private:
+  Field solve(const Drawing& to);
+  std::vector<Curve> target_curves_uncontrolled(const std::vector<Curve>& driver) const;
+
+  RenderSettings settings_;
+  std::string driver0_path_;
+  Drawing target_;
+  int width_, height_;  // of the output
+  CrossMap map_;
+  std::vector<Curve> a0_;  // on the target's canvas
+  Drawing from_;
+  Image source_;
+  ThinPlateSolver solver_;
+  std::unique_ptr<gpu::WarpKernel> warp_;
+  double solve_ms_ = 0, warp_ms_ = 0;
+};
+
+}  // namespace rw
