@@ -113,6 +113,7 @@ class LineParser {
     double v = 0;
     const std::string& w = word(i);
     const auto [end, ec] = std::from_chars(w.data(), w.data() + w.size(), v);
+    if (ec == std::errc::result_out_of_range) throw error(std::string(what) + " " + quote_name(w) + " is out of range");
     if (ec != std::errc() || end != w.data() + w.size())
       throw error(std::string(what) + " " + quote_name(w) + " is not a number");
     if (!std::isfinite(v)) throw error(std::string(what) + " " + quote_name(w) + " is not a finite number");
