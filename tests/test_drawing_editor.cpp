@@ -194,6 +194,10 @@ TEST_CASE("drawing editor: corners follow their points", "[cpu][edit]") {
     e.insert_point(0, 1, {25, 12});
     CHECK(corners() == std::vector<int>{1, 4});
   }
+  SECTION("inserting just before a corner shifts it") {
+    e.insert_point(0, 0, {15, 10});
+    CHECK(corners() == std::vector<int>{2, 4});
+  }
   SECTION("inserting first shifts all") {
     e.insert_point(0, -1, {5, 10});
     CHECK(corners() == std::vector<int>{2, 4});
