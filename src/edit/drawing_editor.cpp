@@ -213,22 +213,16 @@ void DrawingEditor::load(const std::string& path) { set_drawing(read_drawing(pat
 
 void DrawingEditor::save(const std::string& path) const { write_drawing(path, drawing_); }
 
-bool DrawingEditor::undo() {
-  end_drag();
-  if (undo_.empty()) return false;
-  redo_.push_back(state());
-  State s = std::move(undo_.back());
-  undo_.pop_back();
-  restore(std::move(s));
-  return true;
-}
+bool DrawingEditor::undo() { return travel(undo_, redo_); }
 
-bool DrawingEditor::redo() {
+bool DrawingEditor::redo() { return travel(redo_, undo_); }
+
+bool DrawingEditor::travel(std::deque<State>& from, std::deque<State>& to) {
   end_drag();
-  if (redo_.empty()) return false;
-  undo_.push_back(state());
-  State s = std::move(redo_.back());
-  redo_.pop_back();
+  if (from.empty()) return false;
+  to.push_back(state());
+  State s = std::move(from.back());
+  from.pop_back();
   restore(std::move(s));
   return true;
 }

@@ -126,6 +126,8 @@ class DrawingEditor {
   void begin_step();
   State state() const { return {drawing_, selection_}; }
   void restore(State s);
+  // Undo and redo: the state on top of `from` becomes current, the current one goes onto `to`.
+  bool travel(std::deque<State>& from, std::deque<State>& to);
 
   Drawing drawing_;
   Selection selection_;
