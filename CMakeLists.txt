@@ -53,6 +53,19 @@ target_link_libraries(rotowarp PRIVATE rotowarp_core CLI11::CLI11)
 target_compile_definitions(rotowarp PRIVATE ROTOWARP_ASSETS_DIR="${CMAKE_SOURCE_DIR}/assets")
 target_compile_options(rotowarp PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
 
+# The preview window (src/app/preview): its own front end, so that the library and its tests
+# never link GLFW or ImGui. Debian's libimgui-dev holds the GLFW and Vulkan backends.
+option(ROTOWARP_PREVIEW "Build rotowarp preview (GLFW, Dear ImGui)" ON)
+if(ROTOWARP_PREVIEW)
+  pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
+  pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+  file(GLOB PREVIEW_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/preview/*.cpp)
+  target_sources(rotowarp PRIVATE ${PREVIEW_SOURCES})
+  target_compile_definitions(rotowarp PRIVATE ROTOWARP_HAVE_PREVIEW=1)
+  target_include_directories(rotowarp SYSTEM PRIVATE /usr/include/imgui/backends)
+  target_link_libraries(rotowarp PRIVATE PkgConfig::IMGUI PkgConfig::GLFW)
+endif()
+
 if(ROTOWARP_OPENCV)
   find_package(OpenCV QUIET COMPONENTS core imgproc)
   if(OpenCV_FOUND)

@@ -11,6 +11,7 @@ packages=(
   libopencv-dev
   libavformat-dev libavcodec-dev libswscale-dev libavutil-dev
   libxxhash-dev
+  libglfw3-dev libimgui-dev xvfb xauth
 )
 
 sudo=""

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <stdexcept>
 
 #include <stb_image_resize.h>
 
@@ -21,16 +22,14 @@ FrameRenderer::FrameRenderer(const gpu::Context& ctx, const Drawing& driver0, co
                              const Image& target, const Drawing& target_drawing, const std::string& target_path,
                              int out_width, int out_height, const RenderSettings& settings)
     : settings_(settings),
+      driver0_(driver0),
       driver0_path_(driver0_path),
-      target_(target_drawing),
+      target_path_(target_path),
       width_(out_width),
       height_(out_height),
-      map_(fit_cross_map(driver0, target_drawing, driver0_path, target_path, settings.cross)),
       solver_(ctx),
       warp_(std::make_unique<gpu::WarpKernel>(ctx)) {
-  a0_ = target_curves_uncontrolled(driver0.curves);
-  check_controls(settings_.controls, a0_);
-  from_ = on_output(a0_);
+  fit(target_drawing);
   source_ = target;
   if (out_width != target.width || out_height != target.height) {
     source_ = Image::blank(out_width, out_height);
@@ -40,6 +39,20 @@ FrameRenderer::FrameRenderer(const gpu::Context& ctx, const Drawing& driver0, co
 }
 
 FrameRenderer::~FrameRenderer() = default;
+
+void FrameRenderer::fit(const Drawing& target_drawing) {
+  target_ = target_drawing;
+  map_ = fit_cross_map(driver0_, target_drawing, driver0_path_, target_path_, settings_.cross);
+  a0_ = target_curves_uncontrolled(driver0_.curves);
+  check_controls(settings_.controls, a0_);
+  from_ = on_output(a0_);
+}
+
+void FrameRenderer::set_target_drawing(const Drawing& target_drawing) {
+  if (target_drawing.width != target_.width || target_drawing.height != target_.height)
+    throw std::invalid_argument("FrameRenderer: a target drawing on another canvas");
+  fit(target_drawing);
+}
 
 std::vector<Curve> FrameRenderer::target_curves_uncontrolled(const std::vector<Curve>& driver) const {
   const std::vector<std::string>& keep = map_.paired;

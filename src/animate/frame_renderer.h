@@ -40,6 +40,10 @@ class FrameRenderer {
                 const RenderSettings& settings);
   ~FrameRenderer();
 
+  // A new drawing of the target (edited in the preview): the map fitted again, the solver and
+  // the warp kept.
+  void set_target_drawing(const Drawing& target_drawing);
+
   // The target's curves of a driver frame: mapped, with the target's flags, the controls applied;
   // on the target's canvas, the curves the map carries, in the driver's order.
   std::vector<Curve> target_curves(const std::vector<Curve>& driver) const;
@@ -63,8 +67,11 @@ class FrameRenderer {
   Field solve(const Drawing& to);
   std::vector<Curve> target_curves_uncontrolled(const std::vector<Curve>& driver) const;
 
+  void fit(const Drawing& target_drawing);
+
   RenderSettings settings_;
-  std::string driver0_path_;
+  Drawing driver0_;
+  std::string driver0_path_, target_path_;
   Drawing target_;
   int width_, height_;  // of the output
   CrossMap map_;

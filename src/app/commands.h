@@ -11,6 +11,9 @@ void add_retarget_command(CLI::App& app);
 void add_animate_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
 void add_encode_command(CLI::App& app);
+#ifdef ROTOWARP_HAVE_PREVIEW
+void add_preview_command(CLI::App& app);
+#endif
 void add_bench_command(CLI::App& app);
 // `rotowarp bench snap`, a subcommand of bench.
 void add_bench_snap_command(CLI::App& bench);

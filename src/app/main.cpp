@@ -29,6 +29,9 @@ int main(int argc, char** argv) {
   rw::app::add_animate_command(app);
   rw::app::add_demo_command(app);
   rw::app::add_encode_command(app);
+#ifdef ROTOWARP_HAVE_PREVIEW
+  rw::app::add_preview_command(app);
+#endif
   rw::app::add_bench_command(app);
   try {
     app.parse(argc, argv);

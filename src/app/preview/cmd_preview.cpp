@@ -1,0 +1,295 @@
+// rotowarp preview: the live preview and drawing editor (GLFW window, Vulkan swapchain on the
+// compute Context, Dear ImGui panels). Three panes: the driver's curves, the target with its
+// curves, the animated result, which goes from the warp kernel's buffer to the screen without a
+// trip through host memory. A timeline plays, pauses and scrubs the motion; dragging a target
+// point with the mouse re-solves and re-warps the frame under the cursor. Headless for tests:
+// --script plays UI actions (edit/ui_script.h), --screenshot writes the presented image and
+// exits, --stats prints the frame rate.
+#include <imgui.h>
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <optional>
+
+#include "animate/contact_sheet.h"
+#include "animate/frame_renderer.h"
+#include "app/commands.h"
+#include "app/preview/preview_window.h"
+#include "drawing/drawing_io.h"
+#include "edit/drawing_editor.h"
+#include "edit/ui_script.h"
+#include "image/draw.h"
+#include "image/image_io.h"
+#include "io/user_error.h"
+
+namespace rw::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr int kGap = 8, kTop = 8;
+
+// What the preview holds: the motion (the driver's curves, frame by frame), the target and the
+// two drawings being edited, and the renderer made from them.
+struct PreviewState {
+  Motion motion;
+  std::string motion_path = "the motion";
+  Image target;
+  std::string target_path;
+  DrawingEditor source, target_drawing;
+  std::string target_drawing_path = "the target drawing";
+  int frame = 0;
+  bool playing = false;
+  std::unique_ptr<FrameRenderer> renderer;
+  uint64_t rendered_revision = ~0ull;
+  std::string status;  // the last problem, shown in the window
+
+  bool ready() const { return !motion.frames.empty() && target.width > 0 && !target_drawing.drawing().curves.empty(); }
+};
+
+// The driver's frame 0 as a drawing: the motion's curves, the target's flags.
+Drawing driver0(const PreviewState& s) {
+  Drawing d{s.motion.width, s.motion.height, s.motion.frames.front().curves};
+  for (Curve& c : d.curves)
+    if (const Curve* t = s.target_drawing.drawing().find(c.name)) {
+      c.closed = t->closed;
+      c.tear = t->tear;
+    }
+  return d;
+}
+
+// (Re)makes the renderer when what it is made from changed.
+void update_renderer(const gpu::Context& ctx, PreviewState& s) {
+  if (!s.ready()) return;
+  if (s.renderer && s.rendered_revision == s.target_drawing.revision()) return;
+  const Drawing& t = s.target_drawing.drawing();
+  if (s.renderer) {
+    s.renderer->set_target_drawing(t);
+  } else {
+    RenderSettings settings;
+    settings.cross.ignore_unmatched = true;
+    s.renderer = std::make_unique<FrameRenderer>(ctx, driver0(s), s.motion_path, s.target, t, s.target_drawing_path,
+                                                 s.target.width, s.target.height, settings);
+  }
+  s.rendered_revision = s.target_drawing.revision();
+}
+
+Image with_curves(const Image& base, const std::vector<Curve>& curves, Rgba8 colour, const Selection* sel) {
+  Image out = base;
+  for (size_t c = 0; c < curves.size(); ++c) {
+    const Curve& k = curves[c];
+    if (k.points.size() == 1)
+      draw_marker(out, k.points[0], colour, 3);
+    else
+      draw_polyline(out, k.points, k.closed, colour, 1.2);
+    for (size_t i = 0; i < k.points.size(); ++i) {
+      const bool picked = sel && sel->curve == int(c) && sel->point == int(i);
+      draw_marker(out, k.points[i], picked ? Rgba8{255, 255, 255, 255} : colour, picked ? 5 : 2.5);
+    }
+  }
+  return out;
+}
+
+Image gray_canvas(int w, int h) {
+  Image g = Image::blank(w, h);
+  for (size_t i = 0; i < g.rgba.size(); i += 4) {
+    g.rgba[i] = g.rgba[i + 1] = g.rgba[i + 2] = 60;
+    g.rgba[i + 3] = 255;
+  }
+  return g;
+}
+
+struct Layout {
+  int driver_x = kGap, target_x = 0, result_x = 0, y = kTop;
+};
+
+Layout layout_of(const PreviewState& s) {
+  Layout l;
+  l.target_x = l.driver_x + (s.motion.width > 0 ? s.motion.width : 0) + kGap;
+  l.result_x = l.target_x + s.target.width + kGap;
+  return l;
+}
+
+void load(PreviewState& s, UiFile what, const std::string& path) {
+  switch (what) {
+    case UiFile::motion:
+      s.motion = read_motion(path);
+      s.motion_path = path;
+      s.frame = 0;
+      s.renderer.reset();
+      break;
+    case UiFile::target_image:
+      s.target = load_image(path);
+      s.target_path = path;
+      s.renderer.reset();
+      break;
+    case UiFile::target_drawing:
+      s.target_drawing.load(path);
+      s.target_drawing_path = path;
+      break;
+    case UiFile::source_drawing:
+      s.source.load(path);
+      break;
+    case UiFile::video:
+      throw UserError(path + ": the preview plays motions; track the video first (rotowarp track) and load the motion");
+  }
+}
+
+}  // namespace
+
+void add_preview_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("preview", "Live preview and drawing editor in a window (GLFW, Vulkan, ImGui)");
+  static std::string motion, video, source_drawing, target, target_drawing, script, screenshot;
+  static bool stats = false;
+  static int width = 1600, height = 720;
+  cmd->add_option("--motion", motion, "A tracked motion (*.motion.json)");
+  cmd->add_option("--video", video, "A driving video, tracked first with --source-drawing");
+  cmd->add_option("--source-drawing", source_drawing, "Drawing of the driver's first frame");
+  cmd->add_option("--target", target, "Image to animate");
+  cmd->add_option("--target-drawing", target_drawing, "Drawing of the target");
+  cmd->add_option("--script", script, "Play these UI actions (see src/edit/ui_script.h), then exit");
+  cmd->add_option("--screenshot", screenshot, "Write the presented image (PNG) once the script has run, then exit");
+  cmd->add_flag("--stats", stats, "Print the frame rate as N fps (and where the result pane is) on exit");
+  cmd->add_option("--width", width, "Window width")->capture_default_str();
+  cmd->add_option("--height", height, "Window height")->capture_default_str();
+  cmd->callback([] {
+    const std::vector<UiAction> actions = script.empty() ? std::vector<UiAction>{} : read_ui_script(script);
+    // Made in this order and destroyed in the reverse: the native window, the Context with its
+    // surface, the swapchain and ImGui, then what renders on them.
+    const GlfwWindow native(width, height, "rotowarp preview");
+    const gpu::Context ctx(native.context_options());
+    PreviewWindow window(native, ctx);
+    PreviewState s;
+    if (!video.empty())
+      throw UserError("preview: --video is not supported yet; track it with `rotowarp track` and pass --motion");
+    if (!motion.empty()) load(s, UiFile::motion, motion);
+    if (!source_drawing.empty()) load(s, UiFile::source_drawing, source_drawing);
+    if (!target.empty()) load(s, UiFile::target_image, target);
+    if (!target_drawing.empty()) load(s, UiFile::target_drawing, target_drawing);
+
+    size_t next_action = 0;
+    int frames_left = 0;  // of a scripted `play`
+    bool exit_after = !screenshot.empty() || !script.empty();
+    double play_seconds = 0;
+    int play_frames = 0;
+    std::optional<PointHit> dragging;
+    Image shot;
+    int shot_frame = -1;
+    for (;;) {
+      window.poll();
+      if (window.should_close()) break;
+      // Script actions run between frames: edits at once, `play N` over the next N frames.
+      while (frames_left == 0 && next_action < actions.size()) {
+        const UiAction& a = actions[next_action++];
+        if (is_drawing_edit(a)) {
+          apply_edit(a, s.source, s.target_drawing);
+        } else if (a.kind == UiActionKind::load) {
+          load(s, a.what, a.path);
+        } else if (a.kind == UiActionKind::play) {
+          frames_left = a.count;
+          break;
+        } else if (a.kind == UiActionKind::frame) {
+          s.frame = a.count;
+        } else if (a.kind == UiActionKind::screenshot) {
+          --next_action;  // taken after the next frame is shown
+          break;
+        } else if (a.kind == UiActionKind::save) {
+          if (a.what != UiFile::motion) throw UserError(a.where() + ": unexpected save");
+          write_motion(a.path, s.motion);
+        }
+      }
+      if (!window.begin_frame()) continue;
+      const auto t0 = Clock::now();
+      const Layout l = layout_of(s);
+      const int showing = s.frame;
+      try {
+        update_renderer(ctx, s);
+      } catch (const UserError& e) {
+        s.status = e.what();
+        s.renderer.reset();
+      }
+      if (!s.motion.frames.empty()) {
+        s.frame = std::clamp(s.frame, 0, int(s.motion.frames.size()) - 1);
+        const std::vector<Curve>& driver = s.motion.frames[size_t(s.frame)].curves;
+        window.picture(window.upload(0, with_curves(gray_canvas(s.motion.width, s.motion.height), driver,
+                                                    Rgba8{80, 255, 120, 255}, nullptr)),
+                       s.motion.width, s.motion.height, l.driver_x, l.y);
+        if (s.renderer) {
+          const std::vector<Curve> a = s.renderer->target_curves(driver);
+          const Drawing to = s.renderer->on_output(a);
+          window.picture(s.renderer->render_on_device(to), s.target.width, s.target.height, l.result_x, l.y);
+        }
+      }
+      if (s.target.width > 0) {
+        const Selection sel = s.target_drawing.selection();
+        window.picture(window.upload(1, with_curves(s.target, s.target_drawing.drawing().curves,
+                                                    Rgba8{255, 170, 40, 255}, &sel)),
+                       s.target.width, s.target.height, l.target_x, l.y);
+      }
+      // Dragging a target point with the mouse: the nearest point within 6 px, moved with the
+      // cursor; the next frame re-solves with it (the renderer follows the editor's revision).
+      ImGuiIO& io = ImGui::GetIO();
+      const glm::dvec2 m(io.MousePos.x - l.target_x, io.MousePos.y - l.y);
+      if (!io.WantCaptureMouse && s.target.width > 0) {
+        if (ImGui::IsMouseClicked(0)) {
+          dragging = s.target_drawing.nearest_point(m, 6.0);
+          if (dragging) {
+            s.target_drawing.select(dragging->curve, dragging->point);
+            s.target_drawing.begin_drag();
+          }
+        } else if (dragging && ImGui::IsMouseDown(0)) {
+          s.target_drawing.move_point(dragging->curve, dragging->point, m);
+        } else if (dragging && !ImGui::IsMouseDown(0)) {
+          s.target_drawing.end_drag();
+          dragging.reset();
+        }
+      }
+
+      ImGui::SetNextWindowPos(ImVec2(float(kGap), float(window.height() - 120)), ImGuiCond_Always);
+      ImGui::SetNextWindowSize(ImVec2(float(window.width() - 2 * kGap), 112), ImGuiCond_Always);
+      ImGui::Begin("Timeline", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+      if (ImGui::Button(s.playing ? "Pause" : "Play")) s.playing = !s.playing;
+      ImGui::SameLine();
+      int last = std::max(0, int(s.motion.frames.size()) - 1);
+      ImGui::SliderInt("frame", &s.frame, 0, last);
+      ImGui::SameLine();
+      if (ImGui::Button("Undo") && s.target_drawing.can_undo()) s.target_drawing.undo();
+      ImGui::SameLine();
+      if (ImGui::Button("Redo") && s.target_drawing.can_redo()) s.target_drawing.redo();
+      ImGui::Text("%.1f fps   %s", io.Framerate, s.status.c_str());
+      ImGui::End();
+
+      const bool take = next_action < actions.size() && actions[next_action].kind == UiActionKind::screenshot;
+      const bool last_shot = !screenshot.empty() && frames_left <= 1 && next_action >= actions.size();
+      window.end_frame(take || last_shot ? &shot : nullptr);
+      if (take || last_shot) shot_frame = showing;
+      const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+      if (s.playing || frames_left > 0) {
+        play_seconds += ms / 1000;
+        ++play_frames;
+        if (!s.motion.frames.empty()) s.frame = (s.frame + 1) % int(s.motion.frames.size());
+        if (frames_left > 0) --frames_left;
+      }
+      if (take) {
+        save_png(actions[next_action].path, shot);
+        ++next_action;
+      }
+      if (exit_after && frames_left == 0 && next_action >= actions.size()) {
+        if (!screenshot.empty()) save_png(screenshot, shot);
+        break;
+      }
+    }
+    if (stats) {
+      const Layout l = layout_of(s);
+      std::printf("%.1f fps\n", play_frames > 0 ? play_frames / play_seconds : 0.0);
+      std::printf("result pane at %d %d size %d %d\n", l.result_x, l.y, s.target.width, s.target.height);
+      if (shot_frame >= 0) std::printf("screenshot of frame %d\n", shot_frame);
+    }
+    if (ctx.validation_enabled() && ctx.validation_messages() > 0)
+      throw std::runtime_error(std::to_string(ctx.validation_messages()) + " validation messages");
+  });
+}
+
+}  // namespace rw::app

@@ -1,0 +1,141 @@
+// `rotowarp preview` under Xvfb (a real X server in memory; lavapipe presents to it), as CI runs
+// it: a scripted drag of a target mouth point and 10 frames played, then the screenshot. The
+// result pane must differ from the unedited run's around the mouth and be, within 1 LSB, the
+// single-frame `rotowarp warp --pin-border` of the same drawings. Validation is on (the preview
+// exits non-zero on any message), through window creation, presentation and shutdown.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <sstream>
+
+#include "animate/synthetic_drive.h"
+#include "cli_sandbox.h"
+#include "drawing/drawing_io.h"
+#include "image/image_io.h"
+
+using namespace rw;
+using test::Run;
+using test::Sandbox;
+
+namespace {
+
+const std::string kFace = ROTOWARP_ASSETS "/astronaut.png";
+const std::string kFaceDrawing = ROTOWARP_ASSETS "/astronaut.drawing.json";
+
+struct PreviewRun {
+  int status;
+  std::string out, err;
+};
+
+// Under xvfb-run, with its stdout kept.
+PreviewRun run_preview(const Sandbox& box, const std::string& args) {
+  const std::string cmd = "xvfb-run -a -s '-screen 0 1920x1080x24' " + std::string(ROTOWARP_BINARY) + " preview " + args +
+                          " > " + box.path("out.txt") + " 2> " + box.path("err.txt");
+  const int raw = std::system(cmd.c_str());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, box.bytes("out.txt"), box.bytes("err.txt")};
+}
+
+// "result pane at X Y size W H" and "screenshot of frame K" from --stats.
+void parse_stats(const std::string& out, int& x, int& y, int& w, int& h, int& frame) {
+  std::istringstream in(out);
+  std::string line;
+  x = y = w = h = frame = -1;
+  while (std::getline(in, line)) {
+    std::sscanf(line.c_str(), "result pane at %d %d size %d %d", &x, &y, &w, &h);
+    std::sscanf(line.c_str(), "screenshot of frame %d", &frame);
+  }
+}
+
+Image crop(const Image& im, int x0, int y0, int w, int h) {
+  Image out = Image::blank(w, h);
+  for (int y = 0; y < h; ++y)
+    std::copy(im.pixel(x0, y0 + y), im.pixel(x0, y0 + y) + size_t(w) * 4, out.pixel(0, y));
+  return out;
+}
+
+int max_difference(const Image& a, const Image& b, int x0 = 0, int y0 = 0, int x1 = -1, int y1 = -1) {
+  REQUIRE(a.width == b.width);
+  REQUIRE(a.height == b.height);
+  if (x1 < 0) x1 = a.width;
+  if (y1 < 0) y1 = a.height;
+  int worst = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x)
+      for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(int(a.pixel(x, y)[c]) - int(b.pixel(x, y)[c])));
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("preview: a scripted drag and 10 frames, screenshot against rotowarp warp", "[gpu][cli][preview][slow]") {
+  Sandbox box;
+  SyntheticDrive drive;
+  drive.period = 12;
+  drive.jaw_px = 6;
+  const Drawing face = read_drawing(kFaceDrawing);
+  write_motion(box.path("m.motion.json"), drive.motion(face, 12, 24));
+  const std::string common = "--motion " + box.path("m.motion.json") + " --target " + kFace + " --target-drawing " +
+                             kFaceDrawing + " --stats";
+  box.write("plain.txt", "play 10\n");
+  box.write("edit.txt", "drag target mouth_lower 3 224 161  # the lower lip's middle, 8.5 px down\nplay 10\n");
+
+  const PreviewRun plain = run_preview(box, common + " --script " + box.path("plain.txt") + " --screenshot " +
+                                                box.path("plain.png"));
+  INFO(plain.err);
+  REQUIRE(plain.status == 0);
+  const PreviewRun edited = run_preview(box, common + " --script " + box.path("edit.txt") + " --screenshot " +
+                                                 box.path("edit.png"));
+  INFO(edited.err);
+  REQUIRE(edited.status == 0);
+  int x, y, w, h, frame;
+  parse_stats(edited.out, x, y, w, h, frame);
+  INFO(edited.out);
+  REQUIRE(w == 512);
+  REQUIRE(frame == 9);
+  CHECK(edited.out.find(" fps") != std::string::npos);
+  const Image a = crop(load_image(box.path("plain.png")), x, y, w, h);
+  const Image b = crop(load_image(box.path("edit.png")), x, y, w, h);
+  // The edit shows around the mouth (200–250 × 140–175).
+  CHECK(max_difference(a, b, 195, 135, 255, 180) > 20);
+
+  // The same frame by rotowarp warp: the edited target drawing, the motion retargeted onto it,
+  // from its frame 0 to the frame shown.
+  Drawing edited_face = face;
+  for (Curve& c : edited_face.curves)
+    if (c.name == "mouth_lower") c.points[3] = glm::dvec2(224, 161);
+  write_drawing(box.path("edited.drawing.json"), edited_face);
+  const Motion m = read_motion(box.path("m.motion.json"));
+  Drawing source{m.width, m.height, m.frames[0].curves};
+  for (Curve& c : source.curves) c.closed = face.find(c.name)->closed;
+  write_drawing(box.path("source.drawing.json"), source);
+  const Run rt = test::run_rotowarp(box, "retarget --motion " + box.path("m.motion.json") + " --source " +
+                                              box.path("source.drawing.json") + " --target " +
+                                              box.path("edited.drawing.json") + " -o " + box.path("t.motion.json"));
+  INFO(rt.err);
+  REQUIRE(rt.status == 0);
+  const Motion t = read_motion(box.path("t.motion.json"));
+  const auto drawing_of = [&](int k) {
+    Drawing d{t.width, t.height, t.frames[size_t(k)].curves};
+    for (Curve& c : d.curves) c.closed = face.find(c.name)->closed;
+    return d;
+  };
+  write_drawing(box.path("a0.drawing.json"), drawing_of(0));
+  write_drawing(box.path("ak.drawing.json"), drawing_of(frame));
+  const Run wr = test::run_rotowarp(box, "warp --pin-border --image " + kFace + " --from " + box.path("a0.drawing.json") +
+                                              " --to " + box.path("ak.drawing.json") + " -o " + box.path("warp.png"));
+  INFO(wr.err);
+  REQUIRE(wr.status == 0);
+  CHECK(max_difference(b, load_image(box.path("warp.png"))) <= 1);
+}
+
+TEST_CASE("preview: opens empty, and refuses a bad script with one line", "[gpu][cli][preview]") {
+  Sandbox box;
+  const PreviewRun empty = run_preview(box, "--screenshot " + box.path("empty.png"));
+  INFO(empty.err);
+  CHECK(empty.status == 0);
+  CHECK(load_image(box.path("empty.png")).width == 1600);
+  box.write("bad.txt", "play ten\n");
+  const PreviewRun bad = run_preview(box, "--script " + box.path("bad.txt"));
+  CHECK(bad.status == 2);
+  CHECK(bad.err.find("bad.txt:1:") != std::string::npos);
+}
