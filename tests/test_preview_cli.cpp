@@ -139,3 +139,20 @@ TEST_CASE("preview: opens empty, and refuses a bad script with one line", "[gpu]
   CHECK(bad.status == 2);
   CHECK(bad.err.find("bad.txt:1:") != std::string::npos);
 }
+
+// Validation stays clean through resizes, each of which makes the swapchain and canvas again;
+// the screenshot is the window's last size.
+TEST_CASE("preview: resized while it plays, validation clean", "[gpu][cli][preview]") {
+  Sandbox box;
+  SyntheticDrive drive;
+  write_motion(box.path("m.motion.json"), drive.motion(read_drawing(kFaceDrawing), 6, 24));
+  box.write("resize.txt", "play 2\nresize 1100 640\nplay 3\nresize 1500 700\nplay 3\n");
+  const PreviewRun r = run_preview(box, "--motion " + box.path("m.motion.json") + " --target " + kFace +
+                                            " --target-drawing " + kFaceDrawing + " --script " + box.path("resize.txt") +
+                                            " --screenshot " + box.path("shot.png"));
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const Image shot = load_image(box.path("shot.png"));
+  CHECK(shot.width == 1500);
+  CHECK(shot.height == 700);
+}

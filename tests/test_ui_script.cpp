@@ -220,3 +220,14 @@ TEST_CASE("ui script: apply_edit loads, saves and snaps the drawing named", "[cp
   CHECK(eye.points.size() > 4);  // resampled, as `rotowarp snap` does
   for (const glm::dvec2& p : eye.points) CHECK(std::abs(glm::length(p - glm::dvec2(50, 40)) - 20) < 1.0);
 }
+
+TEST_CASE("ui script: resize takes a width and a height", "[cpu][edit]") {
+  const std::vector<UiAction> a = parse_ui_script("resize 1100 640\n", "r.txt");
+  REQUIRE(a.size() == 1);
+  CHECK(a[0].kind == UiActionKind::resize);
+  CHECK(a[0].count == 1100);
+  CHECK(a[0].point == 640);
+  CHECK_FALSE(is_drawing_edit(a[0]));
+  CHECK_THROWS_AS(parse_ui_script("resize 0 640\n", "r.txt"), UserError);
+  CHECK_THROWS_AS(parse_ui_script("resize 1100\n", "r.txt"), UserError);
+}

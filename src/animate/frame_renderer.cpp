@@ -85,15 +85,18 @@ Drawing FrameRenderer::on_output(const std::vector<Curve>& curves) const {
   return d;
 }
 
-Field FrameRenderer::solve(const Drawing& to) {
+Field FrameRenderer::solve(const Drawing& to, bool interactive) {
   const auto t0 = Clock::now();
   const std::vector<CurvePair> pairs = pair_curves(from_, to, driver0_path_, driver0_path_, settings_.spacing);
   std::vector<PlateConstraint> constraints = constraints_from_pairs(pairs);
   if (settings_.pin_border) pin_border(constraints, width_, height_);
   ThinPlateOptions opt;
-  opt.grid = settings_.grid;
+  opt.grid = interactive ? settings_.interactive_grid : settings_.grid;
   opt.plate.beta = settings_.beta;
-  Field field = solver_.solve(width_, height_, constraints, tears_from_pairs(pairs), opt);
+  // The solver ignores a warm start on another grid.
+  const Field* warm = interactive && !last_interactive_.d.empty() ? &last_interactive_ : nullptr;
+  Field field = solver_.solve(width_, height_, constraints, tears_from_pairs(pairs), opt, warm);
+  if (interactive) last_interactive_ = field;
   solve_ms_ += ms_since(t0);
   return field;
 }
@@ -105,8 +108,8 @@ void FrameRenderer::render(const Drawing& to, Image& out) {
   warp_ms_ += ms_since(t0);
 }
 
-const gpu::Buffer& FrameRenderer::render_on_device(const Drawing& to) {
-  const Field field = solve(to);
+const gpu::Buffer& FrameRenderer::render_on_device(const Drawing& to, bool interactive) {
+  const Field field = solve(to, interactive);
   const auto t0 = Clock::now();
   const gpu::Buffer& b = warp_->run_on_device(source_, field, width_, height_);
   warp_ms_ += ms_since(t0);

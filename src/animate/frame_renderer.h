@@ -26,6 +26,9 @@ struct RenderSettings {
   double beta = 10.0;    // spring stiffness
   double spacing = 2.0;  // px between resampled curve points, as `warp --spacing`
   bool pin_border = true;
+  // The solve grid of an interactive frame (render_on_device with interactive set: the preview
+  // while it plays or a point is dragged), warm-started from the interactive frame before.
+  int interactive_grid = 65;
   CurveControls controls;
   CrossMapOptions cross;
 };
@@ -51,9 +54,10 @@ class FrameRenderer {
   Drawing on_output(const std::vector<Curve>& curves) const;
 
   // Solve and warp towards `to` (on the output canvas): into `out` (its size the output's), or
-  // left on the device (gpu::WarpKernel::run_on_device).
+  // left on the device (gpu::WarpKernel::run_on_device). Interactive: on the coarser
+  // interactive_grid, warm-started; otherwise exactly as `animate` renders the frame.
   void render(const Drawing& to, Image& out);
-  const gpu::Buffer& render_on_device(const Drawing& to);
+  const gpu::Buffer& render_on_device(const Drawing& to, bool interactive = false);
 
   const CrossMap& map() const { return map_; }
   const std::vector<std::string>& kept() const { return map_.paired; }
@@ -64,7 +68,7 @@ class FrameRenderer {
   double warp_ms() const { return warp_ms_; }
 
  private:
-  Field solve(const Drawing& to);
+  Field solve(const Drawing& to, bool interactive = false);
   std::vector<Curve> target_curves_uncontrolled(const std::vector<Curve>& driver) const;
 
   void fit(const Drawing& target_drawing);
@@ -81,6 +85,7 @@ class FrameRenderer {
   ThinPlateSolver solver_;
   std::unique_ptr<gpu::WarpKernel> warp_;
   double solve_ms_ = 0, warp_ms_ = 0;
+  Field last_interactive_;
 };
 
 }  // namespace rw

@@ -40,6 +40,7 @@ constexpr Grammar grammar[] = {
     {"play", UiActionKind::play, "N", 1, 1},
     {"frame", UiActionKind::frame, "N", 1, 1},
     {"screenshot", UiActionKind::screenshot, "FILE", 1, 1},
+    {"resize", UiActionKind::resize, "WIDTH HEIGHT", 2, 2},
 };
 
 std::string action_names() {
@@ -165,6 +166,10 @@ UiAction parse_line(const LineParser& p, const Grammar& g) {
     case UiActionKind::frame:
       a.count = p.whole(1, "N", 0);
       break;
+    case UiActionKind::resize:
+      a.count = p.whole(1, "WIDTH", 1);
+      a.point = p.whole(2, "HEIGHT", 1);
+      break;
     case UiActionKind::undo:
     case UiActionKind::redo:
       a.drawing = p.which(1);
@@ -263,6 +268,7 @@ bool is_drawing_edit(const UiAction& a) {
     case UiActionKind::play:
     case UiActionKind::frame:
     case UiActionKind::screenshot:
+    case UiActionKind::resize:
       return false;
     default:
       return true;

@@ -31,6 +31,7 @@
 //   play N                                    advance N ≥ 1 frames, showing each
 //   frame N                                   go to frame N (the motion's N-th frame, from 0)
 //   screenshot FILE                           write the presented image now, as PNG
+//   resize WIDTH HEIGHT                       resize the window (its swapchain is made again)
 //
 // - Words are separated by spaces or tabs. A word holding a space, a tab, '#' or '"' is written
 //   in double quotes, with \" and \\ for a quote and a backslash inside ("left brow").
@@ -62,7 +63,7 @@ enum class UiActionKind {
   load, save,
   select, add_curve, rename_curve, delete_curve, set_flag,
   add_point, insert_point, drag, delete_point, snap, undo, redo,
-  play, frame, screenshot,
+  play, frame, screenshot, resize,
 };
 
 enum class UiFile { motion, video, target_image, source_drawing, target_drawing };
@@ -86,7 +87,8 @@ struct UiAction {
   bool closed = false, tear = false;      // add_curve
   UiFlag flag = UiFlag::closed;           // set
   bool on = false;                        // set
-  int count = 0;                          // play: frames; frame: the index
+  int count = 0;                          // play: frames; frame: the index; resize: the width
+                                          // (and `point` the height)
 
   // "FILE:LINE", the start of every message about this action.
   std::string where() const { return file + ":" + std::to_string(line); }

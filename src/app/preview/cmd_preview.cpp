@@ -5,6 +5,8 @@
 // point with the mouse re-solves and re-warps the frame under the cursor. Headless for tests:
 // --script plays UI actions (edit/ui_script.h), --screenshot writes the presented image and
 // exits, --stats prints the frame rate.
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
 #include <imgui.h>
 
 #include <chrono>
@@ -45,6 +47,7 @@ struct PreviewState {
   std::unique_ptr<FrameRenderer> renderer;
   uint64_t rendered_revision = ~0ull;
   std::string status;  // the last problem, shown in the window
+  int generation = 0;  // counts loads and renderers: what was made before is stale
 
   bool ready() const { return !motion.frames.empty() && target.width > 0 && !target_drawing.drawing().curves.empty(); }
 };
@@ -72,6 +75,7 @@ void update_renderer(const gpu::Context& ctx, PreviewState& s) {
     settings.cross.ignore_unmatched = true;
     s.renderer = std::make_unique<FrameRenderer>(ctx, driver0(s), s.motion_path, s.target, t, s.target_drawing_path,
                                                  s.target.width, s.target.height, settings);
+    ++s.generation;
   }
   s.rendered_revision = s.target_drawing.revision();
 }
@@ -113,6 +117,7 @@ Layout layout_of(const PreviewState& s) {
 }
 
 void load(PreviewState& s, UiFile what, const std::string& path) {
+  ++s.generation;
   switch (what) {
     case UiFile::motion:
       s.motion = read_motion(path);
@@ -176,7 +181,23 @@ void add_preview_command(CLI::App& app) {
     int play_frames = 0;
     std::optional<PointHit> dragging;
     Image shot;
-    int shot_frame = -1;
+    // What the result pane shows, and what it was made from: an unchanged frame at rest is not
+    // solved again.
+    struct Key {
+      int generation, frame;
+      uint64_t revision;
+      bool interactive;
+      bool operator==(const Key&) const = default;
+    };
+    const gpu::Buffer* result = nullptr;
+    Key result_key{-1, -1, 0, false};
+    const gpu::Buffer* target_pane = nullptr;
+    uint64_t target_pane_revision = 0;
+    int target_pane_generation = -1;
+    Selection target_pane_selection;
+    int shot_frame = -1, shown_frames = 0;
+    double frame_ms_total = 0, host_ms_total = 0, present_ms_total = 0;
+    Image driver_base;
     for (;;) {
       window.poll();
       if (window.should_close()) break;
@@ -192,6 +213,8 @@ void add_preview_command(CLI::App& app) {
           break;
         } else if (a.kind == UiActionKind::frame) {
           s.frame = a.count;
+        } else if (a.kind == UiActionKind::resize) {
+          glfwSetWindowSize(native.handle(), a.count, a.point);
         } else if (a.kind == UiActionKind::screenshot) {
           --next_action;  // taken after the next frame is shown
           break;
@@ -209,24 +232,45 @@ void add_preview_command(CLI::App& app) {
       } catch (const UserError& e) {
         s.status = e.what();
         s.renderer.reset();
+        ++s.generation;
       }
+      // A screenshot shows the frame as `animate` renders it; so does a frame at rest. While it
+      // plays or a point is dragged, frames are solved on the coarser interactive grid,
+      // warm-started (FrameRenderer).
+      const bool take = next_action < actions.size() && actions[next_action].kind == UiActionKind::screenshot;
+      const bool last_shot = !screenshot.empty() && frames_left <= 1 && next_action >= actions.size();
+      const bool moving = (s.playing || frames_left > 0 || dragging.has_value()) && !take && !last_shot;
       if (!s.motion.frames.empty()) {
         s.frame = std::clamp(s.frame, 0, int(s.motion.frames.size()) - 1);
         const std::vector<Curve>& driver = s.motion.frames[size_t(s.frame)].curves;
-        window.picture(window.upload(0, with_curves(gray_canvas(s.motion.width, s.motion.height), driver,
-                                                    Rgba8{80, 255, 120, 255}, nullptr)),
+        if (driver_base.width != s.motion.width || driver_base.height != s.motion.height)
+          driver_base = gray_canvas(s.motion.width, s.motion.height);
+        const auto th = Clock::now();
+        window.picture(window.upload(0, with_curves(driver_base, driver, Rgba8{80, 255, 120, 255}, nullptr)),
                        s.motion.width, s.motion.height, l.driver_x, l.y);
+        host_ms_total += std::chrono::duration<double, std::milli>(Clock::now() - th).count();
         if (s.renderer) {
-          const std::vector<Curve> a = s.renderer->target_curves(driver);
-          const Drawing to = s.renderer->on_output(a);
-          window.picture(s.renderer->render_on_device(to), s.target.width, s.target.height, l.result_x, l.y);
+          const Key key{s.generation, s.frame, s.target_drawing.revision(), moving};
+          if (moving || key != result_key) {
+            const Drawing to = s.renderer->on_output(s.renderer->target_curves(driver));
+            result = &s.renderer->render_on_device(to, moving);
+            result_key = key;
+          }
+          window.picture(*result, s.target.width, s.target.height, l.result_x, l.y);
         }
       }
       if (s.target.width > 0) {
+        // Drawn again only when the drawing or its selection changed.
         const Selection sel = s.target_drawing.selection();
-        window.picture(window.upload(1, with_curves(s.target, s.target_drawing.drawing().curves,
-                                                    Rgba8{255, 170, 40, 255}, &sel)),
-                       s.target.width, s.target.height, l.target_x, l.y);
+        if (target_pane_generation != s.generation || target_pane_revision != s.target_drawing.revision() ||
+            !(target_pane_selection == sel)) {
+          target_pane = &window.upload(1, with_curves(s.target, s.target_drawing.drawing().curves,
+                                                      Rgba8{255, 170, 40, 255}, &sel));
+          target_pane_revision = s.target_drawing.revision();
+          target_pane_generation = s.generation;
+          target_pane_selection = sel;
+        }
+        window.picture(*target_pane, s.target.width, s.target.height, l.target_x, l.y);
       }
       // Dragging a target point with the mouse: the nearest point within 6 px, moved with the
       // cursor; the next frame re-solves with it (the renderer follows the editor's revision).
@@ -261,11 +305,13 @@ void add_preview_command(CLI::App& app) {
       ImGui::Text("%.1f fps   %s", io.Framerate, s.status.c_str());
       ImGui::End();
 
-      const bool take = next_action < actions.size() && actions[next_action].kind == UiActionKind::screenshot;
-      const bool last_shot = !screenshot.empty() && frames_left <= 1 && next_action >= actions.size();
+      const auto tp = Clock::now();
       window.end_frame(take || last_shot ? &shot : nullptr);
+      present_ms_total += std::chrono::duration<double, std::milli>(Clock::now() - tp).count();
       if (take || last_shot) shot_frame = showing;
       const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+      frame_ms_total += ms;
+      ++shown_frames;
       if (s.playing || frames_left > 0) {
         play_seconds += ms / 1000;
         ++play_frames;
@@ -284,6 +330,10 @@ void add_preview_command(CLI::App& app) {
     if (stats) {
       const Layout l = layout_of(s);
       std::printf("%.1f fps\n", play_frames > 0 ? play_frames / play_seconds : 0.0);
+      if (s.renderer && shown_frames > 0)
+        std::printf("per frame: solve %.1f ms, warp %.1f ms, driver pane %.1f ms, compose and present %.1f ms, all %.1f ms\n",
+                    s.renderer->solve_ms() / shown_frames, s.renderer->warp_ms() / shown_frames,
+                    host_ms_total / shown_frames, present_ms_total / shown_frames, frame_ms_total / shown_frames);
       std::printf("result pane at %d %d size %d %d\n", l.result_x, l.y, s.target.width, s.target.height);
       if (shot_frame >= 0) std::printf("screenshot of frame %d\n", shot_frame);
     }
