@@ -134,6 +134,7 @@ TEST_CASE("preview: opens empty, and refuses a bad script with one line", "[gpu]
   INFO(empty.err);
   CHECK(empty.status == 0);
   CHECK(load_image(box.path("empty.png")).width == 1600);
+  CHECK(load_image(box.path("empty.png")).height == 900);
   box.write("bad.txt", "play ten\n");
   const PreviewRun bad = run_preview(box, "--script " + box.path("bad.txt"));
   CHECK(bad.status == 2);

@@ -97,6 +97,7 @@ Field FrameRenderer::solve(const Drawing& to, bool interactive) {
   const Field* warm = interactive && !last_interactive_.d.empty() ? &last_interactive_ : nullptr;
   Field field = solver_.solve(width_, height_, constraints, tears_from_pairs(pairs), opt, warm);
   if (interactive) last_interactive_ = field;
+  last_field_ = field;
   solve_ms_ += ms_since(t0);
   return field;
 }

@@ -64,6 +64,8 @@ class FrameRenderer {
   const Drawing& from() const { return from_; }  // a⁰ on the output canvas
   const Image& source() const { return source_; }  // the target at the output's size
   const RenderSettings& settings() const { return settings_; }
+  // The displacement of the last frame rendered (for the preview's field overlay).
+  const Field& last_field() const { return last_field_; }
   double solve_ms() const { return solve_ms_; }
   double warp_ms() const { return warp_ms_; }
 
@@ -85,7 +87,7 @@ class FrameRenderer {
   ThinPlateSolver solver_;
   std::unique_ptr<gpu::WarpKernel> warp_;
   double solve_ms_ = 0, warp_ms_ = 0;
-  Field last_interactive_;
+  Field last_interactive_, last_field_;
 };
 
 }  // namespace rw

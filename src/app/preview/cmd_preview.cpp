@@ -23,6 +23,8 @@
 #include "edit/ui_script.h"
 #include "image/draw.h"
 #include "image/image_io.h"
+#include "snap/edge_image.h"
+#include "snap/snap_job.h"
 #include "io/user_error.h"
 
 namespace rw::app {
@@ -84,10 +86,13 @@ Image with_curves(const Image& base, const std::vector<Curve>& curves, Rgba8 col
   Image out = base;
   for (size_t c = 0; c < curves.size(); ++c) {
     const Curve& k = curves[c];
+    const bool selected = sel && sel->curve == int(c);
+    // Tears in red, where the plate is cut; the selected curve drawn thicker.
+    const Rgba8 line = k.tear ? Rgba8{255, 60, 60, 255} : colour;
     if (k.points.size() == 1)
-      draw_marker(out, k.points[0], colour, 3);
+      draw_marker(out, k.points[0], line, 3);
     else
-      draw_polyline(out, k.points, k.closed, colour, 1.2);
+      draw_polyline(out, k.points, k.closed, line, selected ? 2.2 : 1.2);
     for (size_t i = 0; i < k.points.size(); ++i) {
       const bool picked = sel && sel->curve == int(c) && sel->point == int(i);
       draw_marker(out, k.points[i], picked ? Rgba8{255, 255, 255, 255} : colour, picked ? 5 : 2.5);
@@ -142,13 +147,73 @@ void load(PreviewState& s, UiFile what, const std::string& path) {
   }
 }
 
+// Files dropped on the window, loaded between frames by their extension.
+std::vector<std::string> dropped_files;
+
+void on_drop(GLFWwindow*, int count, const char** paths) {
+  for (int i = 0; i < count; ++i) dropped_files.emplace_back(paths[i]);
+}
+
+void load_dropped(PreviewState& s, const std::string& path) {
+  const auto ends = [&](const char* e) {
+    const std::string x(e);
+    return path.size() >= x.size() && path.compare(path.size() - x.size(), x.size(), x) == 0;
+  };
+  if (ends(".motion.json"))
+    load(s, UiFile::motion, path);
+  else if (ends(".drawing.json"))
+    load(s, UiFile::target_drawing, path);
+  else if (ends(".png") || ends(".PNG") || ends(".jpg") || ends(".jpeg") || ends(".JPG"))
+    load(s, UiFile::target_image, path);
+  else
+    throw UserError(path + ": drop a .motion.json, a .drawing.json or a PNG/JPEG image");
+}
+
+// The drawing panel: the target's curves, and what the mouse cannot do alone.
+void drawing_panel(PreviewState& s, const EdgeImage* edges, bool& show_field) {
+  DrawingEditor& e = s.target_drawing;
+  static char name[64] = "new_curve";
+  static char save_path[512] = "";
+  static bool closed = false, tear = false;
+  if (!save_path[0] && !s.target_drawing_path.empty())
+    std::snprintf(save_path, sizeof save_path, "%s", s.target_drawing_path.c_str());
+  ImGui::Begin("Target drawing");
+  const Drawing& d = e.drawing();
+  for (size_t c = 0; c < d.curves.size(); ++c) {
+    const Curve& k = d.curves[c];
+    const std::string label = k.name + (k.closed ? "  (closed)" : "") + (k.tear ? "  (tear)" : "") + "##" + std::to_string(c);
+    if (ImGui::Selectable(label.c_str(), e.selection().curve == int(c))) e.select(int(c));
+  }
+  ImGui::Separator();
+  ImGui::InputText("name", name, sizeof name);
+  ImGui::Checkbox("closed", &closed);
+  ImGui::SameLine();
+  ImGui::Checkbox("tear", &tear);
+  if (ImGui::Button("Add curve")) e.select(e.add_curve(name, closed, tear));
+  const int sel = e.selection().curve;
+  if (sel >= 0 && sel < int(d.curves.size())) {
+    ImGui::SameLine();
+    if (ImGui::Button("Rename")) e.rename_curve(sel, name);
+    ImGui::SameLine();
+    if (ImGui::Button("Delete curve")) e.delete_curve(sel);
+  }
+  if (e.selection().curve >= 0 && e.selection().point >= 0 && ImGui::Button("Delete point"))
+    e.delete_point(e.selection().curve, e.selection().point);
+  if (edges && e.selection().curve >= 0 && ImGui::Button("Snap curve")) e.snap(e.selection().curve, *edges);
+  ImGui::TextUnformatted("click: pick a point, drag: move it; shift+click: add to the selected curve");
+  ImGui::InputText("file", save_path, sizeof save_path);
+  if (ImGui::Button("Save drawing")) e.save(save_path);
+  ImGui::Checkbox("field overlay", &show_field);
+  ImGui::End();
+}
+
 }  // namespace
 
 void add_preview_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("preview", "Live preview and drawing editor in a window (GLFW, Vulkan, ImGui)");
   static std::string motion, video, source_drawing, target, target_drawing, script, screenshot;
   static bool stats = false;
-  static int width = 1600, height = 720;
+  static int width = 1600, height = 900;
   cmd->add_option("--motion", motion, "A tracked motion (*.motion.json)");
   cmd->add_option("--video", video, "A driving video, tracked first with --source-drawing");
   cmd->add_option("--source-drawing", source_drawing, "Drawing of the driver's first frame");
@@ -166,7 +231,11 @@ void add_preview_command(CLI::App& app) {
     const GlfwWindow native(width, height, "rotowarp preview");
     const gpu::Context ctx(native.context_options());
     PreviewWindow window(native, ctx);
+    glfwSetDropCallback(native.handle(), on_drop);
     PreviewState s;
+    std::optional<EdgeImage> target_edges;  // for snapping, made on first need
+    int edges_generation = -1;
+    bool show_field = false;
     if (!video.empty())
       throw UserError("preview: --video is not supported yet; track it with `rotowarp track` and pass --motion");
     if (!motion.empty()) load(s, UiFile::motion, motion);
@@ -201,6 +270,14 @@ void add_preview_command(CLI::App& app) {
     for (;;) {
       window.poll();
       if (window.should_close()) break;
+      for (const std::string& f : dropped_files) {
+        try {
+          load_dropped(s, f);
+        } catch (const UserError& e) {
+          s.status = e.what();
+        }
+      }
+      dropped_files.clear();
       // Script actions run between frames: edits at once, `play N` over the next N frames.
       while (frames_left == 0 && next_action < actions.size()) {
         const UiAction& a = actions[next_action++];
@@ -277,7 +354,11 @@ void add_preview_command(CLI::App& app) {
       ImGuiIO& io = ImGui::GetIO();
       const glm::dvec2 m(io.MousePos.x - l.target_x, io.MousePos.y - l.y);
       if (!io.WantCaptureMouse && s.target.width > 0) {
-        if (ImGui::IsMouseClicked(0)) {
+        const bool inside = m.x >= 0 && m.y >= 0 && m.x < s.target.width && m.y < s.target.height;
+        if (ImGui::IsMouseClicked(0) && io.KeyShift && inside && s.target_drawing.selection().curve >= 0) {
+          const int c = s.target_drawing.selection().curve;
+          s.target_drawing.select(c, s.target_drawing.add_point(c, m));
+        } else if (ImGui::IsMouseClicked(0) && inside) {
           dragging = s.target_drawing.nearest_point(m, 6.0);
           if (dragging) {
             s.target_drawing.select(dragging->curve, dragging->point);
@@ -289,6 +370,36 @@ void add_preview_command(CLI::App& app) {
           s.target_drawing.end_drag();
           dragging.reset();
         }
+      }
+
+      if (s.target.width > 0) {
+        if (edges_generation != s.generation) {
+          target_edges.emplace(edge_image(s.target, snap_sigma(s.target, SnapOptions{})));
+          edges_generation = s.generation;
+        }
+        // Below the panes, so that it never covers the result.
+        const int below = kTop + std::max(s.motion.height, s.target.height) + kGap;
+        ImGui::SetNextWindowPos(ImVec2(float(kGap), float(below)), ImGuiCond_FirstUseEver);
+        ImGui::SetNextWindowSize(ImVec2(620, float(std::max(160, window.height() - 128 - below))), ImGuiCond_FirstUseEver);
+        try {
+          drawing_panel(s, &*target_edges, show_field);
+        } catch (const UserError& e) {
+          s.status = e.what();
+          ImGui::End();
+        }
+      }
+      // The displacement over the result: from each node of a 32 px grid, where that pixel's
+      // colour comes from (the backward field), in cyan.
+      if (show_field && s.renderer && !s.renderer->last_field().d.empty()) {
+        ImDrawList* dl = ImGui::GetBackgroundDrawList();
+        const Field& f = s.renderer->last_field();
+        for (int y = 16; y < s.target.height; y += 32)
+          for (int x = 16; x < s.target.width; x += 32) {
+            const glm::vec2 d = f.sample(float(x), float(y));
+            const ImVec2 a(float(l.result_x + x), float(l.y + y));
+            dl->AddLine(a, ImVec2(a.x + d.x, a.y + d.y), IM_COL32(0, 230, 255, 255), 1.5f);
+            dl->AddCircleFilled(a, 1.5f, IM_COL32(0, 230, 255, 255));
+          }
       }
 
       ImGui::SetNextWindowPos(ImVec2(float(kGap), float(window.height() - 120)), ImGuiCond_Always);
