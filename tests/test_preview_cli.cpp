@@ -6,7 +6,10 @@
 #include <catch2/catch.hpp>
 
 #include <fstream>
+#include <random>
 #include <sstream>
+
+#include <glm/geometric.hpp>
 
 #include "animate/synthetic_drive.h"
 #include "cli_sandbox.h"
@@ -156,4 +159,46 @@ TEST_CASE("preview: resized while it plays, validation clean", "[gpu][cli][previ
   const Image shot = load_image(box.path("shot.png"));
   CHECK(shot.width == 1500);
   CHECK(shot.height == 700);
+}
+
+// With a video, the preview tracks it; a driver point dragged on frame 3 becomes frame 3's and the
+// frames after it are tracked again from there, the frames before left as they were.
+TEST_CASE("preview: an edited driver frame re-tracks the frames after it", "[gpu][cli][preview][track]") {
+  Sandbox box;
+  const Image face = load_image(kFace);
+  SyntheticDrive drive;
+  drive.period = 8;
+  std::mt19937 rng(3);
+  test::fs::create_directories(box.path("frames"));
+  for (int k = 0; k < 6; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frames/%04d.png", k);
+    save_png(box.path(name), k == 0 ? face : drive.frame(face, k, rng));
+  }
+  const std::string common = "--video " + box.path("frames") + " --source-drawing " + kFaceDrawing + " --target " + kFace +
+                             " --target-drawing " + kFaceDrawing;
+  box.write("plain.txt", "save motion " + box.path("plain.motion.json") + "\n");
+  box.write("edit.txt", "frame 3\ndrag source jaw 3 222 186\nsave motion " + box.path("edit.motion.json") + "\n");
+  const PreviewRun plain = run_preview(box, common + " --script " + box.path("plain.txt"));
+  INFO(plain.err);
+  REQUIRE(plain.status == 0);
+  const PreviewRun edited = run_preview(box, common + " --script " + box.path("edit.txt"));
+  INFO(edited.err);
+  REQUIRE(edited.status == 0);
+  const Motion a = read_motion(box.path("plain.motion.json")), b = read_motion(box.path("edit.motion.json"));
+  REQUIRE(a.frames.size() == 6);
+  REQUIRE(b.frames.size() == 6);
+  const auto jaw = [](const MotionFrame& f) -> const Curve& {
+    for (const Curve& c : f.curves)
+      if (c.name == "jaw") return c;
+    FAIL("no jaw");
+    return f.curves.front();
+  };
+  for (int k = 0; k < 3; ++k) CHECK(jaw(b.frames[size_t(k)]).points == jaw(a.frames[size_t(k)]).points);
+  CHECK(jaw(b.frames[3]).points[3] == glm::dvec2(222, 186));
+  // The frames after follow the corrected point (the flow carries it from where it now is).
+  for (int k = 4; k < 6; ++k) {
+    INFO("frame " << k);
+    CHECK(glm::length(jaw(b.frames[size_t(k)]).points[3] - jaw(a.frames[size_t(k)]).points[3]) > 3);
+  }
 }

@@ -23,6 +23,9 @@
 #include "edit/ui_script.h"
 #include "image/draw.h"
 #include "image/image_io.h"
+#include "track/track_overlay.h"
+#include "track/tracker.h"
+#include "video/frame_source.h"
 #include "snap/edge_image.h"
 #include "snap/snap_job.h"
 #include "io/user_error.h"
@@ -48,6 +51,13 @@ struct PreviewState {
   bool playing = false;
   std::unique_ptr<FrameRenderer> renderer;
   uint64_t rendered_revision = ~0ull;
+  // With --video: its frames, and what the tracker knew of each point (an edit of a driver
+  // frame re-tracks the frames after it from there).
+  std::vector<Image> frames;
+  std::vector<TrackedFrame> tracked;
+  Drawing source0;             // the driver's frame 0 as snapped, with its flags and corners
+  int source_frame = -1;       // the frame whose curves the source editor holds
+  uint64_t source_committed = 0;
   std::string status;  // the last problem, shown in the window
   int generation = 0;  // counts loads and renderers: what was made before is stale
 
@@ -127,6 +137,8 @@ void load(PreviewState& s, UiFile what, const std::string& path) {
     case UiFile::motion:
       s.motion = read_motion(path);
       s.motion_path = path;
+      s.frames.clear();  // a stored motion has no frames to track again from
+      s.tracked.clear();
       s.frame = 0;
       s.renderer.reset();
       break;
@@ -143,7 +155,86 @@ void load(PreviewState& s, UiFile what, const std::string& path) {
       s.source.load(path);
       break;
     case UiFile::video:
-      throw UserError(path + ": the preview plays motions; track the video first (rotowarp track) and load the motion");
+      throw UserError(path + ": a video needs the drawing of its first frame: pass --video and --source-drawing");
+  }
+}
+
+// The preview keeps the driver's frames to show them and to track again from any of them.
+constexpr int kMaxVideoFrames = 3000;
+
+// The curves of a motion frame as a drawing of the driver, with frame 0's flags and corners.
+Drawing driver_drawing(const PreviewState& s, const std::vector<Curve>& curves) {
+  Drawing d{s.motion.width, s.motion.height, curves};
+  for (size_t c = 0; c < d.curves.size() && c < s.source0.curves.size(); ++c) {
+    d.curves[c].closed = s.source0.curves[c].closed;
+    d.curves[c].tear = s.source0.curves[c].tear;
+    d.curves[c].corners = s.source0.curves[c].corners;
+  }
+  return d;
+}
+
+// Tracks frames k+1.. from frame k's curves, as `rotowarp track` would from a drawing of frame k.
+void retrack_from(const gpu::Context& ctx, PreviewState& s, int k) {
+  const Drawing start = driver_drawing(s, s.motion.frames[size_t(k)].curves);
+  TrackOptions opt;
+  opt.sigma = snap_sigma(s.frames[size_t(k)], SnapOptions{});
+  Tracker tracker(start, s.frames[size_t(k)], opt, &ctx);
+  s.tracked[size_t(k)] = tracker.current();
+  for (size_t j = size_t(k) + 1; j < s.frames.size(); ++j) {
+    s.tracked[j] = tracker.step(s.frames[j]);
+    s.motion.frames[j].curves.clear();
+    for (const Curve& c : s.tracked[j].curves) s.motion.frames[j].curves.push_back(Curve{c.name, false, false, c.points, {}});
+  }
+}
+
+void track_video(const gpu::Context& ctx, PreviewState& s, const std::string& video, const std::string& drawing) {
+  const Drawing rough = read_drawing(drawing);
+  FrameSource src = FrameSource::open(video);
+  Frame f;
+  s.frames.clear();
+  while (src.next(f)) {
+    if (int(s.frames.size()) == kMaxVideoFrames)
+      throw file_error(video, "over " + std::to_string(kMaxVideoFrames) + " frames, more than the preview keeps; track it with `rotowarp track` and pass --motion");
+    s.frames.push_back(f.image);
+  }
+  check_same_canvas(rough, s.frames.front().width, s.frames.front().height, drawing);
+  const SnapOptions snap;
+  s.source0 = snap_drawing(edge_image(s.frames.front(), snap_sigma(s.frames.front(), snap)), rough, snap);
+  s.motion = Motion{s.source0.width, s.source0.height, src.fps(), {}};
+  for (size_t k = 0; k < s.frames.size(); ++k) {
+    MotionFrame m{int(k), {}};
+    if (k == 0)
+      for (const Curve& c : s.source0.curves) m.curves.push_back(Curve{c.name, false, false, c.points, {}});
+    s.motion.frames.push_back(std::move(m));
+  }
+  s.tracked.assign(s.frames.size(), TrackedFrame{});
+  s.motion_path = video;
+  retrack_from(ctx, s, 0);
+  ++s.generation;
+}
+
+// The source editor holds the shown frame's curves; an edit made there (a drag ended, a script
+// action) becomes that frame's curves and the frames after it are tracked again.
+void sync_source(const gpu::Context& ctx, PreviewState& s, bool dragging) {
+  if (s.frames.empty() || s.motion.frames.empty()) return;
+  if (s.source_frame == s.frame && s.source.revision() != s.source_committed && !dragging) {
+    MotionFrame& m = s.motion.frames[size_t(s.frame)];
+    const Drawing& d = s.source.drawing();
+    if (d.curves.size() != m.curves.size()) throw UserError("preview: a driver frame's curves can be moved, not added or removed");
+    for (size_t c = 0; c < m.curves.size(); ++c) {
+      if (d.curves[c].points.size() != m.curves[c].points.size())
+        throw UserError("preview: a driver frame keeps its curves' point counts (" + m.curves[c].name + ")");
+      m.curves[c].points = d.curves[c].points;
+    }
+    retrack_from(ctx, s, s.frame);
+    if (s.frame == 0) s.renderer.reset();  // frame 0 is what the map is fitted on
+    ++s.generation;
+    s.source_committed = s.source.revision();
+  }
+  if (s.source_frame != s.frame && !dragging) {
+    s.source = DrawingEditor(driver_drawing(s, s.motion.frames[size_t(s.frame)].curves));
+    s.source_frame = s.frame;
+    s.source_committed = s.source.revision();
   }
 }
 
@@ -236,10 +327,13 @@ void add_preview_command(CLI::App& app) {
     std::optional<EdgeImage> target_edges;  // for snapping, made on first need
     int edges_generation = -1;
     bool show_field = false;
-    if (!video.empty())
-      throw UserError("preview: --video is not supported yet; track it with `rotowarp track` and pass --motion");
+    if (!video.empty()) {
+      if (source_drawing.empty()) throw UserError("--video needs --source-drawing (the drawing of its first frame)");
+      if (!motion.empty()) throw UserError("--video and --motion are one or the other");
+    }
     if (!motion.empty()) load(s, UiFile::motion, motion);
-    if (!source_drawing.empty()) load(s, UiFile::source_drawing, source_drawing);
+    if (!video.empty()) track_video(ctx, s, video, source_drawing);
+    else if (!source_drawing.empty()) load(s, UiFile::source_drawing, source_drawing);
     if (!target.empty()) load(s, UiFile::target_image, target);
     if (!target_drawing.empty()) load(s, UiFile::target_drawing, target_drawing);
 
@@ -248,7 +342,7 @@ void add_preview_command(CLI::App& app) {
     bool exit_after = !screenshot.empty() || !script.empty();
     double play_seconds = 0;
     int play_frames = 0;
-    std::optional<PointHit> dragging;
+    std::optional<PointHit> dragging, source_dragging;
     Image shot;
     // What the result pane shows, and what it was made from: an unchanged frame at rest is not
     // solved again.
@@ -280,6 +374,7 @@ void add_preview_command(CLI::App& app) {
       dropped_files.clear();
       // Script actions run between frames: edits at once, `play N` over the next N frames.
       while (frames_left == 0 && next_action < actions.size()) {
+        sync_source(ctx, s, false);
         const UiAction& a = actions[next_action++];
         if (is_drawing_edit(a)) {
           apply_edit(a, s.source, s.target_drawing);
@@ -299,6 +394,11 @@ void add_preview_command(CLI::App& app) {
           if (a.what != UiFile::motion) throw UserError(a.where() + ": unexpected save");
           write_motion(a.path, s.motion);
         }
+      }
+      try {
+        sync_source(ctx, s, source_dragging.has_value());
+      } catch (const UserError& e) {
+        s.status = e.what();
       }
       if (!window.begin_frame()) continue;
       const auto t0 = Clock::now();
@@ -323,8 +423,16 @@ void add_preview_command(CLI::App& app) {
         if (driver_base.width != s.motion.width || driver_base.height != s.motion.height)
           driver_base = gray_canvas(s.motion.width, s.motion.height);
         const auto th = Clock::now();
-        window.picture(window.upload(0, with_curves(driver_base, driver, Rgba8{80, 255, 120, 255}, nullptr)),
-                       s.motion.width, s.motion.height, l.driver_x, l.y);
+        if (!s.frames.empty()) {
+          // The video frame, its points coloured by where the tracker got them (track_overlay).
+          TrackedFrame shown = s.tracked[size_t(s.frame)];
+          shown.curves = s.source.drawing().curves;
+          window.picture(window.upload(0, track_overlay(s.frames[size_t(s.frame)], shown, TrackOptions{}.min_confidence)),
+                         s.motion.width, s.motion.height, l.driver_x, l.y);
+        } else {
+          window.picture(window.upload(0, with_curves(driver_base, driver, Rgba8{80, 255, 120, 255}, nullptr)),
+                         s.motion.width, s.motion.height, l.driver_x, l.y);
+        }
         host_ms_total += std::chrono::duration<double, std::milli>(Clock::now() - th).count();
         if (s.renderer) {
           const Key key{s.generation, s.frame, s.target_drawing.revision(), moving};
@@ -353,6 +461,22 @@ void add_preview_command(CLI::App& app) {
       // cursor; the next frame re-solves with it (the renderer follows the editor's revision).
       ImGuiIO& io = ImGui::GetIO();
       const glm::dvec2 m(io.MousePos.x - l.target_x, io.MousePos.y - l.y);
+      // The same on the driver pane, for a video: the edit re-tracks the frames after this one
+      // once the drag ends (sync_source).
+      const glm::dvec2 md(io.MousePos.x - l.driver_x, io.MousePos.y - l.y);
+      if (!io.WantCaptureMouse && !s.frames.empty() && md.x >= 0 && md.y >= 0 && md.x < s.motion.width &&
+          md.y < s.motion.height) {
+        if (ImGui::IsMouseClicked(0)) {
+          source_dragging = s.source.nearest_point(md, 6.0);
+          if (source_dragging) s.source.begin_drag();
+        } else if (source_dragging && ImGui::IsMouseDown(0)) {
+          s.source.move_point(source_dragging->curve, source_dragging->point, md);
+        }
+      }
+      if (source_dragging && !ImGui::IsMouseDown(0)) {
+        s.source.end_drag();
+        source_dragging.reset();
+      }
       if (!io.WantCaptureMouse && s.target.width > 0) {
         const bool inside = m.x >= 0 && m.y >= 0 && m.x < s.target.width && m.y < s.target.height;
         if (ImGui::IsMouseClicked(0) && io.KeyShift && inside && s.target_drawing.selection().curve >= 0) {
