@@ -196,6 +196,11 @@ TEST_CASE("animate: a gain of 0 on every curve, or a lock on every curve, gives 
     REQUIRE(r.status == 0);
     for (int k = 0; k < 3; ++k) CHECK(max_difference(load_image(box.path("held/" + frame_name(k))), target) == 0);
   }
+  // At full size, the target image itself, byte for byte.
+  const Run full = run_rotowarp(box, animate_args(box, "full", gains + " --frames 2 -q"));
+  INFO(full.err);
+  REQUIRE(full.status == 0);
+  CHECK(load_image(box.path("full/" + frame_name(2))).rgba == load_image(kFace).rgba);
   // A gain on one curve changes the frames; 1 is no gain at all.
   REQUIRE(run_rotowarp(box, animate_args(box, "one", " --gain mouth_lower=2" + half)).status == 0);
   REQUIRE(run_rotowarp(box, animate_args(box, "ones", " --gain jaw=1 --gain nose=1" + half)).status == 0);
