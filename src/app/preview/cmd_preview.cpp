@@ -36,7 +36,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-constexpr int kGap = 8, kTop = 8;
+constexpr int kGap = 8, kTop = 28;  // below the menu bar
 
 // What the preview holds: the motion (the driver's curves, frame by frame), the target and the
 // two drawings being edited, and the renderer made from them.
@@ -258,6 +258,50 @@ void load_dropped(PreviewState& s, const std::string& path) {
     load(s, UiFile::target_image, path);
   else
     throw UserError(path + ": drop a .motion.json, a .drawing.json or a PNG/JPEG image");
+}
+
+// The File menu: load or save by path (a file dialog is not in ImGui; dropping files on the
+// window loads them too).
+void file_menu(PreviewState& s) {
+  static char path[512] = "";
+  static int kind = -1;  // what the popup loads or saves
+  static const char* const kinds[] = {"Load motion", "Load target image", "Load target drawing", "Save target drawing",
+                                      "Save motion"};
+  if (ImGui::BeginMainMenuBar()) {
+    if (ImGui::BeginMenu("File")) {
+      for (int k = 0; k < 5; ++k)
+        if (ImGui::MenuItem(kinds[k])) kind = k;
+      ImGui::EndMenu();
+    }
+    ImGui::EndMainMenuBar();
+  }
+  if (kind >= 0) {
+    ImGui::OpenPopup("file");
+    if (ImGui::BeginPopupModal("file", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+      ImGui::TextUnformatted(kinds[kind]);
+      ImGui::InputText("path", path, sizeof path);
+      if (ImGui::Button("OK")) {
+        try {
+          if (kind == 0) load(s, UiFile::motion, path);
+          if (kind == 1) load(s, UiFile::target_image, path);
+          if (kind == 2) load(s, UiFile::target_drawing, path);
+          if (kind == 3) s.target_drawing.save(path);
+          if (kind == 4) write_motion(path, s.motion);
+          s.status.clear();
+        } catch (const UserError& e) {
+          s.status = e.what();
+        }
+        kind = -1;
+        ImGui::CloseCurrentPopup();
+      }
+      ImGui::SameLine();
+      if (ImGui::Button("Cancel")) {
+        kind = -1;
+        ImGui::CloseCurrentPopup();
+      }
+      ImGui::EndPopup();
+    }
+  }
 }
 
 // The drawing panel: the target's curves, and what the mouse cannot do alone.
@@ -526,6 +570,7 @@ void add_preview_command(CLI::App& app) {
           }
       }
 
+      file_menu(s);
       ImGui::SetNextWindowPos(ImVec2(float(kGap), float(window.height() - 120)), ImGuiCond_Always);
       ImGui::SetNextWindowSize(ImVec2(float(window.width() - 2 * kGap), 112), ImGuiCond_Always);
       ImGui::Begin("Timeline", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
