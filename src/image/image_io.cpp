@@ -70,6 +70,35 @@ DeclaredSize jpeg_size(const std::vector<uint8_t>& b, const std::string& path) {
   throw file_error(path, "corrupt JPEG: no frame header before the image data");
 }
 
+// Debian 12's stb_image (git 2022-09-08) copies a DHT table's 16 code counts into a 257-byte
+// array without checking that they sum to at most 256 (upstream added that check in 2023), so a
+// table claiming more codes writes past it: found by tests/fuzz/fuzz_image.cpp, regression test
+// in tests/test_fuzz_regressions.cpp. stb reads a DHT wherever it finds the bytes FF C4 as a
+// marker, so every FF C4 pair in the file is read here as stb would read a DHT (its tables in
+// turn, a byte past the end read as 0, as stbi__get8 does) and the file refused if any table
+// holds more than 256 codes. A pair that is not a marker (inside an APPn or DQT payload) is
+// checked too: that can refuse a valid file only if those bytes also read as such a table.
+// Returns the offset of the first such table, or 0 for none.
+std::size_t jpeg_oversized_huffman_table(const std::vector<uint8_t>& b) {
+  const auto byte = [&](std::size_t i) -> int { return i < b.size() ? b[i] : 0; };
+  for (std::size_t m = 0; m + 1 < b.size(); ++m) {
+    if (b[m] != 0xFF || b[m + 1] != 0xC4) continue;
+    std::size_t at = m + 2;
+    long remaining = long(byte(at) << 8 | byte(at + 1)) - 2;
+    at += 2;
+    while (remaining > 0 && at < b.size()) {
+      const int q = byte(at++);
+      if ((q >> 4) > 1 || (q & 15) > 3) break;  // stb refuses the table itself
+      long codes = 0;
+      for (int i = 0; i < 16; ++i) codes += byte(at++);
+      if (codes > 256) return m;
+      at += std::size_t(codes);
+      remaining -= 17 + codes;
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 
 Image load_image(const std::string& path, const ImageLimits& limits) {
@@ -92,6 +121,13 @@ Image load_image(const std::string& path, const ImageLimits& limits) {
   if (w * h > limits.max_pixels) {
     throw file_error(path, "image is " + size_text(w, h) + " (" + std::to_string(w * h) +
                                " pixels), over the limit of " + std::to_string(limits.max_pixels) + " pixels");
+  }
+
+  if (!png) {
+    if (const std::size_t at = jpeg_oversized_huffman_table(bytes); at != 0) {
+      throw file_error(path, "corrupt JPEG: the Huffman table at byte " + std::to_string(at) +
+                                 " defines more than 256 codes");
+    }
   }
 
   // stb takes the length as an int; the file cap (1 GiB) keeps it in range.
