@@ -99,6 +99,64 @@ std::size_t jpeg_oversized_huffman_table(const std::vector<uint8_t>& b) {
   return 0;
 }
 
+// The same stb decodes a scan with whatever its Huffman table structs held when they were
+// allocated (malloc, not zeroed) when the scan names a table that no DHT defined: an
+// out-of-bounds heap read in a release build (an assertion at stb_image.h:2115 in the fuzz
+// build), found by tests/fuzz/fuzz_image.cpp. The marker segments are walked here as stb walks
+// them, the tables each DHT defines recorded, and the file refused at the first scan that uses
+// one before it is defined: a sequential scan uses its components' DC and AC tables, a
+// progressive one its DC tables in a first DC scan (Ss = 0, Ah = 0) and its AC tables in an AC
+// scan (Ss > 0), as stbi__parse_entropy_coded_data does. Returns the scan's offset, or 0.
+std::size_t jpeg_scan_with_undefined_table(const std::vector<uint8_t>& b) {
+  bool defined[2][4] = {};  // [DC, AC][table id]
+  bool progressive = false;
+  std::size_t at = 2;
+  while (at + 1 < b.size()) {
+    if (b[at] != 0xFF) return 0;  // not where a marker must be: stb refuses the file itself
+    while (at < b.size() && b[at] == 0xFF) ++at;
+    if (at >= b.size()) return 0;
+    const std::size_t marker_at = at - 1;
+    const uint8_t marker = b[at++];
+    if (marker == 0x01 || (marker >= 0xD0 && marker <= 0xD8)) continue;
+    if (marker == 0xD9 || at + 2 > b.size()) return 0;
+    const std::size_t length = be16(&b[at]);
+    if (length < 2 || at + length > b.size()) return 0;
+    const uint8_t* seg = &b[at + 2];
+    const std::size_t n = length - 2;
+    if (marker == 0xC4) {
+      for (std::size_t i = 0; i + 17 <= n;) {
+        const int tc = seg[i] >> 4, th = seg[i] & 15;
+        if (tc > 1 || th > 3) break;
+        std::size_t codes = 0;
+        for (int k = 1; k <= 16; ++k) codes += seg[i + size_t(k)];
+        defined[tc][th] = true;
+        i += 17 + codes;
+      }
+    } else if (marker >= 0xC0 && marker <= 0xCF && marker != 0xC8 && marker != 0xCC) {
+      progressive = marker == 0xC2;
+    } else if (marker == 0xDA) {
+      if (n < 1) return 0;
+      const std::size_t ns = seg[0];
+      if (n < 1 + 2 * ns + 3) return 0;
+      const int ss = seg[1 + 2 * ns], ah = seg[3 + 2 * ns] >> 4;
+      for (std::size_t c = 0; c < ns; ++c) {
+        const int td = seg[2 + 2 * c] >> 4, ta = seg[2 + 2 * c] & 15;
+        if (td > 3 || ta > 3) return 0;  // stb refuses these itself
+        const bool uses_dc = !progressive || (ss == 0 && ah == 0), uses_ac = !progressive || ss > 0;
+        if ((uses_dc && !defined[0][td]) || (uses_ac && !defined[1][ta])) return marker_at;
+      }
+      // The entropy-coded data runs to the next marker: FF followed by neither 00 (a stuffed
+      // FF) nor a restart marker.
+      at += length;
+      while (at + 1 < b.size() && !(b[at] == 0xFF && b[at + 1] != 0x00 && !(b[at + 1] >= 0xD0 && b[at + 1] <= 0xD7)))
+        ++at;
+      continue;
+    }
+    at += length;
+  }
+  return 0;
+}
+
 }  // namespace
 
 Image load_image(const std::string& path, const ImageLimits& limits) {
@@ -128,6 +186,9 @@ Image load_image(const std::string& path, const ImageLimits& limits) {
       throw file_error(path, "corrupt JPEG: the Huffman table at byte " + std::to_string(at) +
                                  " defines more than 256 codes");
     }
+    if (const std::size_t at = jpeg_scan_with_undefined_table(bytes); at != 0)
+      throw file_error(path, "corrupt JPEG: the scan at byte " + std::to_string(at) +
+                                 " uses a Huffman table that no table before it defines");
   }
 
   // stb takes the length as an int; the file cap (1 GiB) keeps it in range.
