@@ -1,7 +1,6 @@
 #include "animate/animate_job.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -14,6 +13,7 @@
 #include "gpu/context.h"
 #include "image/image_io.h"
 #include "io/output_path.h"
+#include "io/elapsed.h"
 #include "io/user_error.h"
 #include "snap/edge_image.h"
 #include "snap/snap_job.h"
@@ -27,8 +27,6 @@ namespace rw {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 // Bumped whenever a change makes the same inputs render other bytes, so that --resume does not
 // keep frames an older build made.

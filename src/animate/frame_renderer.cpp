@@ -1,11 +1,11 @@
 #include "animate/frame_renderer.h"
 
 #include <algorithm>
-#include <chrono>
 #include <stdexcept>
 
 #include <stb_image_resize.h>
 
+#include "io/elapsed.h"
 #include "drawing/resample.h"
 #include "gpu/kernels/warp.h"
 
@@ -13,8 +13,6 @@ namespace rw {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 }  // namespace
 

@@ -2,16 +2,13 @@
 // Timing for the benchmarks: this machine is shared and noisy, so every figure is the median of
 // several runs.
 #include <algorithm>
-#include <chrono>
 #include <vector>
+
+#include "io/elapsed.h"
 
 namespace rw::app {
 
-using BenchClock = std::chrono::steady_clock;
-
-inline double ms_since(BenchClock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(BenchClock::now() - t0).count();
-}
+using BenchClock = Clock;
 
 template <class F>
 double median_ms(int repeat, F&& f) {

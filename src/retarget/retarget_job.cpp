@@ -1,19 +1,17 @@
 #include "retarget/retarget_job.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include "drawing/drawing_io.h"
 #include "io/output_path.h"
+#include "io/elapsed.h"
 #include "io/user_error.h"
 
 namespace rw {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 void check_options(const CrossMapOptions& o) {
   if (!(o.spacing >= 0.5) || !std::isfinite(o.spacing)) throw UserError("--spacing must be at least 0.5 px");

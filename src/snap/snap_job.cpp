@@ -1,12 +1,12 @@
 #include "snap/snap_job.h"
 
-#include <chrono>
 
 #include "drawing/drawing_io.h"
 #include "drawing/resample.h"
 #include "image/draw.h"
 #include "image/image_io.h"
 #include "io/output_path.h"
+#include "io/elapsed.h"
 #include "io/user_error.h"
 #include "snap/edge_image.h"
 
@@ -14,8 +14,6 @@ namespace rw {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 }  // namespace
 

@@ -1,6 +1,5 @@
 #include "track/track_job.h"
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -9,6 +8,7 @@
 #include "gpu/context.h"
 #include "image/image_io.h"
 #include "io/output_path.h"
+#include "io/elapsed.h"
 #include "io/user_error.h"
 #include "snap/edge_image.h"
 #include "snap/snap_job.h"
@@ -18,8 +18,6 @@
 namespace rw {
 
 namespace {
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 MotionFrame motion_frame(const TrackedFrame& f, int index) {
   MotionFrame m;

@@ -1,13 +1,13 @@
 #include "track/tracker.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
 
 #include <glm/geometric.hpp>
 
+#include "io/elapsed.h"
 #include "gpu/kernels/block_match.h"
 #include "gpu/kernels/edge.h"
 #include "gpu/kernels/horn_schunck.h"
@@ -60,10 +60,6 @@ GrayFrame match_brightness(const GrayFrame& a, const GrayFrame& b, const Region&
   return out;
 }
 
-double ms_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-}
-
 }  // namespace
 
 std::vector<int> Tracker::anchors(const Curve& c) {
@@ -95,10 +91,10 @@ Tracker::~Tracker() = default;
 const TrackedFrame& Tracker::step(const Image& next_image) {
   if (next_image.width != prev_.width || next_image.height != prev_.height)
     throw std::invalid_argument("Tracker: a frame of another size");
-  auto t0 = std::chrono::steady_clock::now();
+  auto t0 = Clock::now();
   const GrayFrame next = to_gray(next_image);
   timings_.gray_ms += ms_since(t0);
-  t0 = std::chrono::steady_clock::now();
+  t0 = Clock::now();
   // The flow only where the curves are, with room for how far they may move: from the first
   // frame, around where they were and where they are now.
   std::vector<Curve> around = frame_.curves;
@@ -113,7 +109,7 @@ const TrackedFrame& Tracker::step(const Image& next_image) {
                                 : horn_schunck(from, matched, options_.flow, &region, start);
 
   timings_.flow_ms += ms_since(t0);
-  t0 = std::chrono::steady_clock::now();
+  t0 = Clock::now();
   std::vector<std::pair<size_t, int>> anchor_of;  // (curve, point) of each anchor
   std::vector<glm::dvec2> before;                 // where each was in frame k−1
   for (size_t c = 0; c < frame_.curves.size(); ++c)
@@ -153,7 +149,7 @@ const TrackedFrame& Tracker::step(const Image& next_image) {
     frame_.source[c][size_t(k)] = PointSource::BlockMatch;
   }
   timings_.match_ms += ms_since(t0);
-  t0 = std::chrono::steady_clock::now();
+  t0 = Clock::now();
   if (options_.refine) {
     if (edge_kernel_)
       edge_kernel_->run(next_image, options_.sigma, edges_);

@@ -1,6 +1,5 @@
 #include "warp/warp_job.h"
 
-#include <chrono>
 #include <cmath>
 
 #include "drawing/drawing_io.h"
@@ -9,6 +8,7 @@
 #include "image/flo.h"
 #include "image/image_io.h"
 #include "io/output_path.h"
+#include "io/elapsed.h"
 #include "io/user_error.h"
 #include "solve/thin_plate.h"
 
@@ -16,8 +16,6 @@ namespace rw {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
 }  // namespace
 
