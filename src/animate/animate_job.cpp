@@ -15,8 +15,7 @@
 #include "io/output_path.h"
 #include "io/elapsed.h"
 #include "io/user_error.h"
-#include "snap/edge_image.h"
-#include "snap/snap_job.h"
+#include "track/track_job.h"
 #include "video/frame_source.h"
 #include "video/video_writer.h"
 #include "warp/warp_job.h"
@@ -85,16 +84,10 @@ class VideoDriver : public Driver {
     source_.emplace(FrameSource::open(job.video, FrameRange{0, last}));
     if (!source_->next(frame_)) throw file_error(job.video, "no frames");
     decode_ms += ms_since(t0);
-    if (rough.width != frame_.image.width || rough.height != frame_.image.height)
-      throw file_error(job.source_drawing, "drawing is " + std::to_string(rough.width) + "x" +
-                                               std::to_string(rough.height) + " but the frames of " + job.video +
-                                               " are " + std::to_string(frame_.image.width) + "x" +
-                                               std::to_string(frame_.image.height));
+    check_drawing_on_frames(rough, job.source_drawing, frame_.image, job.video);
     t0 = Clock::now();
-    const SnapOptions snap;
     TrackOptions opt = job.track;
-    opt.sigma = snap_sigma(frame_.image, snap);
-    frame0 = job.snap_first ? snap_drawing(edge_image(frame_.image, opt.sigma), rough, snap) : rough;
+    frame0 = first_frame_drawing(rough, frame_.image, job.snap_first, opt);
     tracker_.emplace(frame0, frame_.image, opt, &ctx);
     track_ms += ms_since(t0);
     frame0_path = job.source_drawing;

@@ -71,6 +71,20 @@ class OverlayOut {
 
 }  // namespace
 
+void check_drawing_on_frames(const Drawing& d, const std::string& drawing_path, const Image& frame,
+                             const std::string& video_path) {
+  if (d.width != frame.width || d.height != frame.height)
+    throw file_error(drawing_path, "drawing is " + std::to_string(d.width) + "x" + std::to_string(d.height) +
+                                       " but the frames of " + video_path + " are " + std::to_string(frame.width) +
+                                       "x" + std::to_string(frame.height));
+}
+
+Drawing first_frame_drawing(const Drawing& rough, const Image& first, bool snap, TrackOptions& options) {
+  const SnapOptions s;
+  options.sigma = snap_sigma(first, s);
+  return snap ? snap_drawing(edge_image(first, options.sigma), rough, s) : rough;
+}
+
 TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int)>& progress,
                           const gpu::Context* device) {
   check_output_path(job.output, ".json", "the output motion");
@@ -82,10 +96,7 @@ TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int
   FrameSource source = FrameSource::open(job.video, job.range);
   Frame frame;
   if (!source.next(frame)) throw file_error(job.video, "no frames in the range");
-  if (rough.width != frame.image.width || rough.height != frame.image.height)
-    throw file_error(job.drawing, "drawing is " + std::to_string(rough.width) + "x" + std::to_string(rough.height) +
-                                      " but the frames of " + job.video + " are " + std::to_string(frame.image.width) +
-                                      "x" + std::to_string(frame.image.height));
+  check_drawing_on_frames(rough, job.drawing, frame.image, job.video);
   rep.width = frame.image.width;
   rep.height = frame.image.height;
   rep.fps = source.fps();
@@ -97,10 +108,8 @@ TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int
   rep.device_ms = ms_since(t0);
 
   t0 = Clock::now();
-  SnapOptions snap;
   TrackOptions opt = job.options;
-  opt.sigma = snap_sigma(frame.image, snap);
-  const Drawing first = job.snap_first ? snap_drawing(edge_image(frame.image, opt.sigma), rough, snap) : rough;
+  const Drawing first = first_frame_drawing(rough, frame.image, job.snap_first, opt);
   Tracker tracker(first, frame.image, opt, job.on_device ? device : nullptr);
   Motion motion;
   motion.width = rep.width;

@@ -26,6 +26,16 @@ struct TrackReport {
   double decode_ms = 0, device_ms = 0, track_ms = 0, write_ms = 0;  // device_ms: making a context
 };
 
+// Throws "DRAWING: drawing is WxH but the frames of VIDEO are WxH" unless the drawing of a
+// video's first frame is on the frames' canvas.
+void check_drawing_on_frames(const Drawing& drawing, const std::string& drawing_path, const Image& frame,
+                             const std::string& video_path);
+
+// The drawing of a video's first frame made ready to track from, as `track`, `animate` and the
+// preview start: snapped onto the frame unless `snap` is false, and options.sigma (the snake's
+// smoothing) set from the frame's noise.
+Drawing first_frame_drawing(const Drawing& rough, const Image& first, bool snap, TrackOptions& options);
+
 // progress(frames done, frames expected or −1) is called after every frame. With on_device, the
 // matching runs on `device`, or on a context of its own made once the inputs are checked (on
 // lavapipe that takes ~0.5 s, which a refused input should not wait for).

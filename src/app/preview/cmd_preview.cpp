@@ -23,6 +23,7 @@
 #include "edit/ui_script.h"
 #include "image/draw.h"
 #include "image/image_io.h"
+#include "track/track_job.h"
 #include "track/track_overlay.h"
 #include "track/tracker.h"
 #include "video/frame_source.h"
@@ -197,9 +198,9 @@ void track_video(const gpu::Context& ctx, PreviewState& s, const std::string& vi
       throw file_error(video, "over " + std::to_string(kMaxVideoFrames) + " frames, more than the preview keeps; track it with `rotowarp track` and pass --motion");
     s.frames.push_back(f.image);
   }
-  check_same_canvas(rough, s.frames.front().width, s.frames.front().height, drawing);
-  const SnapOptions snap;
-  s.source0 = snap_drawing(edge_image(s.frames.front(), snap_sigma(s.frames.front(), snap)), rough, snap);
+  check_drawing_on_frames(rough, drawing, s.frames.front(), video);
+  TrackOptions opt;
+  s.source0 = first_frame_drawing(rough, s.frames.front(), true, opt);
   s.motion = Motion{s.source0.width, s.source0.height, src.fps(), {}};
   for (size_t k = 0; k < s.frames.size(); ++k) {
     MotionFrame m{int(k), {}};
