@@ -49,14 +49,7 @@ class MotionDriver : public Driver {
  public:
   MotionDriver(const std::string& path, const Drawing& target) : motion_(read_motion(path)) {
     if (motion_.frames.empty()) throw file_error(path, "no frames");
-    // A motion keeps names and points only: whether a curve is closed comes from the target's
-    // drawing of it, which the map pairs it with.
-    frame0 = Drawing{motion_.width, motion_.height, motion_.frames.front().curves};
-    for (Curve& c : frame0.curves)
-      if (const Curve* t = target.find(c.name)) {
-        c.closed = t->closed;
-        c.tear = t->tear;
-      }
+    frame0 = motion_frame_drawing(motion_, motion_.frames.front(), target);
     frame0_path = path;
     first_index = motion_.frames.front().index;
     last_index = motion_.frames.back().index;

@@ -49,4 +49,14 @@ CrossMap fit_cross_map(const Drawing& source, const Drawing& target, const std::
   return map;
 }
 
+Drawing motion_frame_drawing(const Motion& motion, const MotionFrame& frame, const Drawing& target) {
+  Drawing d{motion.width, motion.height, frame.curves};
+  for (Curve& c : d.curves)
+    if (const Curve* t = target.find(c.name)) {
+      c.closed = t->closed;
+      c.tear = t->tear;
+    }
+  return d;
+}
+
 }  // namespace rw

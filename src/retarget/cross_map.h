@@ -9,6 +9,7 @@
 #include <glm/vec2.hpp>
 
 #include "drawing/drawing.h"
+#include "drawing/motion.h"
 #include "retarget/mba.h"
 
 namespace rw {
@@ -40,5 +41,10 @@ struct CrossMap {
 // run the same way round.
 CrossMap fit_cross_map(const Drawing& source, const Drawing& target, const std::string& source_path,
                        const std::string& target_path, const CrossMapOptions& options = {});
+
+// A frame of a motion as a drawing of the source, for the map to be fitted on: a motion keeps
+// names and points only, so whether a curve is closed or a tear comes from the target's drawing
+// of it (curves the target lacks stay open).
+Drawing motion_frame_drawing(const Motion& motion, const MotionFrame& frame, const Drawing& target);
 
 }  // namespace rw

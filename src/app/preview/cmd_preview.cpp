@@ -67,13 +67,7 @@ struct PreviewState {
 
 // The driver's frame 0 as a drawing: the motion's curves, the target's flags.
 Drawing driver0(const PreviewState& s) {
-  Drawing d{s.motion.width, s.motion.height, s.motion.frames.front().curves};
-  for (Curve& c : d.curves)
-    if (const Curve* t = s.target_drawing.drawing().find(c.name)) {
-      c.closed = t->closed;
-      c.tear = t->tear;
-    }
-  return d;
+  return motion_frame_drawing(s.motion, s.motion.frames.front(), s.target_drawing.drawing());
 }
 
 // (Re)makes the renderer when what it is made from changed.
