@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include <stb_image_resize.h>
-
 #include "image/draw.h"
+#include "image/resize.h"
 
 namespace rw {
 
@@ -18,10 +17,7 @@ std::vector<int> evenly_spaced_frames(int first, int last, int count) {
 }
 
 Image shrink_to_height(const Image& image, int h) {
-  const int w = std::max(1, int(std::lround(double(image.width) * h / image.height)));
-  Image out = Image::blank(w, h);
-  stbir_resize_uint8_srgb(image.rgba.data(), image.width, image.height, 0, out.rgba.data(), w, h, 0, 4, 3, 0);
-  return out;
+  return resized(image, std::max(1, int(std::lround(double(image.width) * h / image.height))), h);
 }
 
 namespace {
@@ -47,12 +43,7 @@ void ContactSheet::add_column(const Image* driver, int driver_w, int driver_h, c
   if (driver) {
     c.rows[0] = shrink_to_height(*driver, row_height_);
   } else {
-    const int w = std::max(1, int(std::lround(double(driver_w) * row_height_ / driver_h)));
-    c.rows[0] = Image::blank(w, row_height_);
-    for (size_t i = 0; i < c.rows[0].rgba.size(); i += 4) {
-      c.rows[0].rgba[i] = c.rows[0].rgba[i + 1] = c.rows[0].rgba[i + 2] = 64;
-      c.rows[0].rgba[i + 3] = 255;
-    }
+    c.rows[0] = Image::gray(std::max(1, int(std::lround(double(driver_w) * row_height_ / driver_h))), row_height_, 64);
   }
   draw_curves(c.rows[0], driver_w, driver_h, driver_curves, Rgba8{80, 255, 120, 255});
   c.rows[1] = shrink_to_height(target, row_height_);
@@ -70,11 +61,7 @@ Image ContactSheet::compose() const {
     width += w + gap;
   }
   const int height = gap + 3 * (row_height_ + gap);
-  Image sheet = Image::blank(width, height);
-  for (size_t i = 0; i < sheet.rgba.size(); i += 4) {
-    sheet.rgba[i] = sheet.rgba[i + 1] = sheet.rgba[i + 2] = 24;
-    sheet.rgba[i + 3] = 255;
-  }
+  Image sheet = Image::gray(width, height, 24);
   int x0 = gap;
   for (const Column& c : columns_) {
     int w = 0;

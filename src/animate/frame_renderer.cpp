@@ -3,11 +3,10 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include <stb_image_resize.h>
-
 #include "io/elapsed.h"
 #include "drawing/resample.h"
 #include "gpu/kernels/warp.h"
+#include "image/resize.h"
 
 namespace rw {
 
@@ -28,12 +27,7 @@ FrameRenderer::FrameRenderer(const gpu::Context& ctx, const Drawing& driver0, co
       solver_(ctx),
       warp_(std::make_unique<gpu::WarpKernel>(ctx)) {
   fit(target_drawing);
-  source_ = target;
-  if (out_width != target.width || out_height != target.height) {
-    source_ = Image::blank(out_width, out_height);
-    stbir_resize_uint8_srgb(target.rgba.data(), target.width, target.height, 0, source_.rgba.data(), out_width,
-                            out_height, 0, 4, 3, 0);
-  }
+  source_ = out_width == target.width && out_height == target.height ? target : resized(target, out_width, out_height);
 }
 
 FrameRenderer::~FrameRenderer() = default;

@@ -16,6 +16,15 @@ struct Image {
   static Image blank(int width, int height) {
     return Image{width, height, std::vector<uint8_t>(std::size_t(width) * std::size_t(height) * 4, 0)};
   }
+  // Opaque gray, the background of overlays and contact sheets.
+  static Image gray(int width, int height, uint8_t level) {
+    Image g = blank(width, height);
+    for (std::size_t i = 0; i < g.rgba.size(); i += 4) {
+      g.rgba[i] = g.rgba[i + 1] = g.rgba[i + 2] = level;
+      g.rgba[i + 3] = 255;
+    }
+    return g;
+  }
 
   uint8_t* pixel(int x, int y) { return rgba.data() + (std::size_t(y) * std::size_t(width) + std::size_t(x)) * 4; }
   const uint8_t* pixel(int x, int y) const {

@@ -106,14 +106,6 @@ Image with_curves(const Image& base, const std::vector<Curve>& curves, Rgba8 col
   return out;
 }
 
-Image gray_canvas(int w, int h) {
-  Image g = Image::blank(w, h);
-  for (size_t i = 0; i < g.rgba.size(); i += 4) {
-    g.rgba[i] = g.rgba[i + 1] = g.rgba[i + 2] = 60;
-    g.rgba[i + 3] = 255;
-  }
-  return g;
-}
 
 struct Layout {
   int driver_x = kGap, target_x = 0, result_x = 0, y = kTop;
@@ -460,7 +452,7 @@ void add_preview_command(CLI::App& app) {
         s.frame = std::clamp(s.frame, 0, int(s.motion.frames.size()) - 1);
         const std::vector<Curve>& driver = s.motion.frames[size_t(s.frame)].curves;
         if (driver_base.width != s.motion.width || driver_base.height != s.motion.height)
-          driver_base = gray_canvas(s.motion.width, s.motion.height);
+          driver_base = Image::gray(s.motion.width, s.motion.height, 60);
         const auto th = Clock::now();
         if (!s.frames.empty()) {
           // The video frame, its points coloured by where the tracker got them (track_overlay).
