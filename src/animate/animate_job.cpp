@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <memory>
 #include <optional>
 
@@ -25,7 +24,6 @@ namespace rw {
 
 namespace {
 
-namespace fs = std::filesystem;
 
 // Bumped whenever a change makes the same inputs render other bytes, so that --resume does not
 // keep frames an older build made.
@@ -172,9 +170,7 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
   } else {
     if (!lower_extension(job.output).empty() && lower_extension(job.output) != ".")
       throw file_error(job.output, "the output must be a .mp4 video or a folder (for numbered PNG frames)");
-    if (fs::exists(job.output) && !fs::is_directory(job.output)) throw file_error(job.output, "the output must be a folder");
-    const fs::path parent = fs::path(job.output).parent_path();
-    if (!parent.empty() && !fs::is_directory(parent)) throw file_error(job.output, "the folder " + parent.string() + " does not exist");
+    check_output_folder(job.output, "the output");
   }
   if (!job.contact_sheet.empty()) check_output_path(job.contact_sheet, ".png", "the contact sheet");
   check_solve_settings(job.grid, job.beta, job.spacing);
@@ -239,9 +235,7 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
   if (to_video) {
     video.emplace(VideoWriter::open(job.output, ow, oh, driver->fps));
   } else {
-    std::error_code ec;
-    fs::create_directories(job.output, ec);
-    if (ec) throw file_error(job.output, "cannot make the folder: " + ec.message());
+    make_output_folder(job.output, "the output");
     if (job.resume) remove_stale_temporaries(job.output);
   }
 

@@ -13,6 +13,7 @@
 #include "app/progress_bar.h"
 #include "gpu/context.h"
 #include "image/image_io.h"
+#include "io/output_path.h"
 #include "io/user_error.h"
 #include "video/video_writer.h"
 
@@ -30,9 +31,7 @@ void add_demo_command(CLI::App& app) {
     namespace fs = std::filesystem;
     const std::string assets = ROTOWARP_ASSETS_DIR;
     const fs::path out(dir);
-    std::error_code ec;
-    fs::create_directories(out, ec);
-    if (ec) throw file_error(dir, "cannot make the folder: " + ec.message());
+    make_output_folder(dir, "the demo's output");
 
     // One cycle of the expression over the clip: neutral, the mouth open and brows up, neutral.
     const Image face = load_image(assets + "/astronaut.png");

@@ -21,4 +21,19 @@ void check_output_path(const std::string& path, const std::string& extension, co
     throw file_error(path, "the folder " + parent.string() + " does not exist");
 }
 
+void check_output_folder(const std::string& path, const char* what) {
+  namespace fs = std::filesystem;
+  if (fs::exists(path) && !fs::is_directory(path)) throw file_error(path, std::string(what) + " must be a folder");
+  const fs::path parent = fs::path(path).parent_path();
+  if (!parent.empty() && !fs::is_directory(parent))
+    throw file_error(path, "the folder " + parent.string() + " does not exist");
+}
+
+void make_output_folder(const std::string& path, const char* what) {
+  check_output_folder(path, what);
+  std::error_code ec;
+  std::filesystem::create_directories(path, ec);
+  if (ec) throw file_error(path, "cannot make the folder: " + ec.message());
+}
+
 }  // namespace rw

@@ -25,18 +25,6 @@ MotionFrame motion_frame(const TrackedFrame& f, int index) {
   for (const Curve& c : f.curves) m.curves.push_back(Curve{c.name, false, false, c.points, {}});
   return m;
 }
-// A folder for the overlay frames: made if missing, its parent must exist.
-void prepare_overlay_folder(const std::string& dir) {
-  namespace fs = std::filesystem;
-  const fs::path p(dir);
-  if (fs::exists(p) && !fs::is_directory(p)) throw file_error(dir, "the overlay must be a folder");
-  if (!p.parent_path().empty() && !fs::is_directory(p.parent_path()))
-    throw file_error(dir, "the folder " + p.parent_path().string() + " does not exist");
-  std::error_code ec;
-  fs::create_directories(p, ec);
-  if (ec) throw file_error(dir, "cannot make the overlay folder: " + ec.message());
-}
-
 // The overlay: into a video when it names an .mp4, else frame by frame into a folder.
 class OverlayOut {
  public:
@@ -46,7 +34,7 @@ class OverlayOut {
     if (lower_extension(where) == ".mp4")
       video_.emplace(VideoWriter::open(where, width, height, fps));
     else
-      prepare_overlay_folder(where);
+      make_output_folder(where, "the overlay");
   }
   void add(const Image& frame, const TrackedFrame& f, int index) {
     if (where_.empty()) return;
