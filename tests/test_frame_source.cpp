@@ -22,6 +22,7 @@ extern "C" {
 #include <libswscale/swscale.h>
 }
 
+#include "square_clip.h"
 #include "temp_dir.h"
 #include "user_error_check.h"
 #include "image/image_io.h"
@@ -55,23 +56,7 @@ rw::Image coded_frame(int w, int h, int i) {
 
 // Frame i of the lossy clips: a flat colour coded by the index with an 8x8 white square moving
 // right 3 px a frame; flat areas survive a lossy codec to within a few levels.
-constexpr int square_y = 20;
-int square_x(int i) { return 2 + 3 * i; }
-std::array<int, 3> flat_colour(int i) { return {i * 12, 200 - i * 10, 40 + i * 8}; }
-
-rw::Image square_frame(int w, int h, int i) {
-  rw::Image image = rw::Image::blank(w, h);
-  const auto c = flat_colour(i);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const bool in_square = x >= square_x(i) && x < square_x(i) + 8 && y >= square_y && y < square_y + 8;
-      uint8_t* p = image.pixel(x, y);
-      for (int k = 0; k < 3; ++k) p[k] = in_square ? 255 : uint8_t(c[std::size_t(k)]);
-      p[3] = 255;
-    }
-  }
-  return image;
-}
+const rw::test::SquareClip clip{2, 3, {0, 200, 40}, {12, -10, 8}};
 
 void check(int ret, const char* what) {
   if (ret < 0) {
@@ -236,7 +221,7 @@ TEST_CASE("a lossy MP4 decodes to approximately the colours it was made of", "[c
     spec.codec = "mpeg4";
     spec.pix_fmt = AV_PIX_FMT_YUV420P;
     spec.fps = 25;
-    spec.paint = square_frame;
+    spec.paint = [](int w, int h, int i) { return clip.frame(w, h, i); };
     write_clip(path, spec);
     rw::FrameSource source = rw::FrameSource::open(path);
     CHECK(source.fps() == Approx(25.0));
@@ -248,9 +233,9 @@ TEST_CASE("a lossy MP4 decodes to approximately the colours it was made of", "[c
       const rw::Image& image = frames[std::size_t(i)].image;
       REQUIRE(image.width == 64);
       const uint8_t* background = image.pixel(60, 4);
-      const uint8_t* square = image.pixel(square_x(i) + 4, square_y + 4);
+      const uint8_t* square = image.pixel(clip.square_x(i) + 4, clip.y + 4);
       for (int k = 0; k < 3; ++k) {
-        CHECK(std::abs(int(background[k]) - flat_colour(i)[std::size_t(k)]) <= 6);
+        CHECK(std::abs(int(background[k]) - clip.colour(i)[std::size_t(k)]) <= 6);
         CHECK(int(square[k]) >= 245);
       }
       CHECK(background[3] == 255);

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "square_clip.h"
 #include "temp_dir.h"
 #include "user_error_check.h"
 #include "io/user_error.h"
@@ -26,23 +27,7 @@ using rw::test::require_user_error;
 namespace {
 
 // Frame i: a flat colour coded by the index with an 8x8 white square moving right 2 px a frame.
-constexpr int square_y = 20;
-int square_x(int i) { return 4 + 2 * i; }
-std::array<int, 3> flat_colour(int i) { return {20 + i * 10, 220 - i * 9, 60 + i * 7}; }
-
-rw::Image square_frame(int w, int h, int i) {
-  rw::Image image = rw::Image::blank(w, h);
-  const auto c = flat_colour(i);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const bool in_square = x >= square_x(i) && x < square_x(i) + 8 && y >= square_y && y < square_y + 8;
-      uint8_t* p = image.pixel(x, y);
-      for (int k = 0; k < 3; ++k) p[k] = in_square ? 255 : uint8_t(c[std::size_t(k)]);
-      p[3] = 255;
-    }
-  }
-  return image;
-}
+const rw::test::SquareClip clip{4, 2, {20, 220, 60}, {10, -9, 7}};
 
 void check_colour(const rw::Image& image, int x, int y, const std::array<int, 3>& expected, int tolerance) {
   INFO("pixel " << x << "," << y);
@@ -73,7 +58,7 @@ TEST_CASE("VideoWriter writes an MP4 that FrameSource reads back", "[cpu][video]
       CHECK((codec == "libx264" || codec == "mpeg4"));
       CHECK(writer.encoded_width() == c.w + c.w % 2);
       CHECK(writer.encoded_height() == c.h + c.h % 2);
-      for (int i = 0; i < frames; ++i) writer.write(square_frame(c.w, c.h, i));
+      for (int i = 0; i < frames; ++i) writer.write(clip.frame(c.w, c.h, i));
       CHECK(writer.frames_written() == frames);
       CHECK_FALSE(fs::exists(path));  // only the temporary file until close()
       writer.close();
@@ -98,15 +83,15 @@ TEST_CASE("VideoWriter writes an MP4 that FrameSource reads back", "[cpu][video]
       const rw::Image& image = read[std::size_t(i)].image;
       REQUIRE(image.width == ew);
       REQUIRE(image.height == eh);
-      check_colour(image, c.w - 6, 4, flat_colour(i), 10);
-      check_colour(image, 3, c.h - 4, flat_colour(i), 10);
+      check_colour(image, c.w - 6, 4, clip.colour(i), 10);
+      check_colour(image, 3, c.h - 4, clip.colour(i), 10);
       // The small moving square is no flat area: x264 at crf 18 leaves it up to ~13 levels off.
-      check_colour(image, square_x(i) + 4, square_y + 4, {255, 255, 255}, 20);
+      check_colour(image, clip.square_x(i) + 4, clip.y + 4, {255, 255, 255}, 20);
       // Where the square was 3 frames ago is background again: the square moved.
-      if (i >= 3) check_colour(image, square_x(i) - 6, square_y + 4, flat_colour(i), 10);
+      if (i >= 3) check_colour(image, clip.square_x(i) - 6, clip.y + 4, clip.colour(i), 10);
       if (ew != c.w || eh != c.h) {
         // The padding repeats the edge.
-        check_colour(image, ew - 1, eh - 1, flat_colour(i), 10);
+        check_colour(image, ew - 1, eh - 1, clip.colour(i), 10);
       }
     }
   }
@@ -117,7 +102,7 @@ TEST_CASE("VideoWriter keeps fractional frame rates", "[cpu][video]") {
   const std::string path = dir.file("ntsc.mp4");
   {
     rw::VideoWriter writer = rw::VideoWriter::open(path, 32, 16, 30000.0 / 1001.0);
-    for (int i = 0; i < 5; ++i) writer.write(square_frame(32, 16, i));
+    for (int i = 0; i < 5; ++i) writer.write(clip.frame(32, 16, i));
     writer.close();
   }
   rw::FrameSource source = rw::FrameSource::open(path);
@@ -130,11 +115,11 @@ TEST_CASE("a VideoWriter destroyed without close() leaves nothing", "[cpu][video
   const std::string path = dir.file("partial.mp4");
   {
     rw::VideoWriter writer = rw::VideoWriter::open(path, 64, 48, 30.0);
-    for (int i = 0; i < 5; ++i) writer.write(square_frame(64, 48, i));
+    for (int i = 0; i < 5; ++i) writer.write(clip.frame(64, 48, i));
     CHECK(dir.names().size() == 1);  // the temporary file
     CHECK_FALSE(fs::exists(path));
     rw::VideoWriter moved = std::move(writer);  // moving hands the file over; still not closed
-    moved.write(square_frame(64, 48, 5));
+    moved.write(clip.frame(64, 48, 5));
   }
   CHECK_FALSE(fs::exists(path));
   CHECK(dir.names().empty());
@@ -160,8 +145,8 @@ TEST_CASE("VideoWriter errors name the file", "[cpu][video]") {
   // A frame of the wrong size is refused and nothing is written under the final name.
   {
     rw::VideoWriter writer = rw::VideoWriter::open(path, 64, 48, 25.0);
-    writer.write(square_frame(64, 48, 0));
-    require_user_error([&] { writer.write(square_frame(48, 64, 1)); }, path, "frame 1 is 48x64, the video is 64x48");
+    writer.write(clip.frame(64, 48, 0));
+    require_user_error([&] { writer.write(clip.frame(48, 64, 1)); }, path, "frame 1 is 48x64, the video is 64x48");
   }
   CHECK(dir.names().empty());
 
