@@ -17,7 +17,6 @@
 #include "track/track_job.h"
 #include "video/frame_source.h"
 #include "video/video_writer.h"
-#include "warp/warp_job.h"
 
 
 namespace rw {
@@ -173,7 +172,7 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
     check_output_folder(job.output, "the output");
   }
   if (!job.contact_sheet.empty()) check_output_path(job.contact_sheet, ".png", "the contact sheet");
-  check_solve_settings(job.grid, job.beta, job.spacing);
+  job.solve.check();
 
   AnimateReport rep;
   auto t0 = Clock::now();
@@ -198,10 +197,7 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
   // The map, and the curves it carries: those of the driver that the target has too.
   t0 = Clock::now();
   RenderSettings settings;
-  settings.grid = job.grid;
-  settings.beta = job.beta;
-  settings.spacing = job.spacing;
-  settings.pin_border = job.pin_border;
+  settings.solve = job.solve;
   settings.controls = job.controls;
   settings.cross = job.cross;
   settings.cross.ignore_unmatched = job.ignore_unmatched;
@@ -218,10 +214,10 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
   base.add(ctx.device_name());
   base.add(std::span<const uint8_t>(renderer.source().rgba));
   add_drawing(base, renderer.from());
-  base.add(int64_t(job.grid));
-  base.add(job.beta);
-  base.add(job.spacing);
-  base.add(int64_t(job.pin_border));
+  base.add(int64_t(job.solve.grid));
+  base.add(job.solve.beta);
+  base.add(job.solve.spacing);
+  base.add(int64_t(job.solve.pin_border));
 
   const int last = job.last >= 0 ? job.last : driver->last_index;
   const int total = last >= 0 ? std::max(0, last - std::max(job.first, driver->first_index) + 1) : -1;

@@ -16,6 +16,7 @@
 
 #include "animate/curve_controls.h"
 #include "retarget/cross_map.h"
+#include "solve/thin_plate.h"
 #include "track/tracker.h"
 
 namespace rw {
@@ -40,12 +41,9 @@ struct AnimateJob {
   bool ignore_unmatched = false;
   TrackOptions track;
   CrossMapOptions cross;
-  int grid = 0;        // solve grid cap (0: default_solve_grid)
-  double beta = 10.0;  // spring stiffness
-  double spacing = 2.0;  // px between resampled curve points, as `warp --spacing`
-  // Hold the output's border still (`warp --pin-border`): a driver's head that turns or moves
-  // would otherwise turn or move the target's whole picture with it.
-  bool pin_border = true;
+  // As `warp` takes it; the output's border held still (`warp --pin-border`): a driver's head
+  // that turns or moves would otherwise turn or move the target's whole picture with it.
+  DrawingSolve solve{.pin_border = true};
 };
 
 struct AnimateReport {

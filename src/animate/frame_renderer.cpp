@@ -3,10 +3,9 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "io/elapsed.h"
-#include "drawing/resample.h"
 #include "gpu/kernels/warp.h"
 #include "image/resize.h"
+#include "io/elapsed.h"
 
 namespace rw {
 
@@ -79,15 +78,11 @@ Drawing FrameRenderer::on_output(const std::vector<Curve>& curves) const {
 
 Field FrameRenderer::solve(const Drawing& to, bool interactive) {
   const auto t0 = Clock::now();
-  const std::vector<CurvePair> pairs = pair_curves(from_, to, driver0_path_, driver0_path_, settings_.spacing);
-  std::vector<PlateConstraint> constraints = constraints_from_pairs(pairs);
-  if (settings_.pin_border) pin_border(constraints, width_, height_);
-  ThinPlateOptions opt;
-  opt.grid = interactive ? settings_.interactive_grid : settings_.grid;
-  opt.plate.beta = settings_.beta;
+  DrawingSolve settings = settings_.solve;
+  if (interactive) settings.grid = settings_.interactive_grid;
   // The solver ignores a warm start on another grid.
   const Field* warm = interactive && !last_interactive_.d.empty() ? &last_interactive_ : nullptr;
-  Field field = solver_.solve(width_, height_, constraints, tears_from_pairs(pairs), opt, warm);
+  Field field = solve_drawings(solver_, from_, to, driver0_path_, driver0_path_, width_, height_, settings, warm);
   if (interactive) last_interactive_ = field;
   last_field_ = field;
   solve_ms_ += ms_since(t0);

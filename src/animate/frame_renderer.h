@@ -22,10 +22,7 @@ class WarpKernel;
 }  // namespace gpu
 
 struct RenderSettings {
-  int grid = 0;          // solve grid cap (0: default_solve_grid)
-  double beta = 10.0;    // spring stiffness
-  double spacing = 2.0;  // px between resampled curve points, as `warp --spacing`
-  bool pin_border = true;
+  DrawingSolve solve{.pin_border = true};  // as `warp --pin-border`
   // The solve grid of an interactive frame (render_on_device with interactive set: the preview
   // while it plays or a point is dragged), warm-started from the interactive frame before.
   int interactive_grid = 65;

@@ -71,10 +71,10 @@ void add_animate_command(CLI::App& app) {
   cmd->add_flag("--resume", job.resume, "Skip frames of the output folder already rendered from the same inputs");
   cmd->add_flag("--no-snap", no_snap, "Take the source drawing as already on the first frame's edges");
   cmd->add_flag("--ignore-unmatched", job.ignore_unmatched, "Leave out curves that only one drawing has");
-  cmd->add_option("--grid", job.grid, "Solve grid: at most N nodes along the long side (0: default, 129)")
+  cmd->add_option("--grid", job.solve.grid, "Solve grid: at most N nodes along the long side (0: default, 129)")
       ->capture_default_str();
-  cmd->add_option("--beta", job.beta, "Spring stiffness pulling the field onto the drawn points")->capture_default_str();
-  cmd->add_option("--spacing", job.spacing, "Pixels between the points curves are resampled to")->capture_default_str();
+  cmd->add_option("--beta", job.solve.beta, "Spring stiffness pulling the field onto the drawn points")->capture_default_str();
+  cmd->add_option("--spacing", job.solve.spacing, "Pixels between the points curves are resampled to")->capture_default_str();
   cmd->add_flag("--free-border", free_border, "Let the image's border move with the curves (default: held still)");
   cmd->add_flag("-q,--quiet", quiet, "Print nothing on success");
   cmd->callback([] {
@@ -83,7 +83,7 @@ void add_animate_command(CLI::App& app) {
     for (const std::string& g : gains) job.controls.gain.insert(parse_gain(g));
     for (const std::string& l : locks) job.controls.lock.insert(l);
     job.snap_first = !no_snap;
-    job.pin_border = !free_border;
+    job.solve.pin_border = !free_border;
     gpu::Context ctx;
     ProgressBar bar("animating", "frames", quiet);
     const AnimateReport r = run_animate_job(ctx, job, [&](int done, int total) { bar.update(done, total); });

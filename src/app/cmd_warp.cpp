@@ -16,11 +16,11 @@ void add_warp_command(CLI::App& app) {
   cmd->add_option("--to", job.to, "Drawing of where its curves should go (same curve names)")->required();
   cmd->add_option("-o,--output", job.output, "Output image (PNG)")->required();
   cmd->add_option("--flow-out", job.flow_out, "Also write the backward displacement field (Middlebury .flo)");
-  cmd->add_option("--grid", job.grid, "Solve grid: at most N nodes along the long side (0: default, 129)")
+  cmd->add_option("--grid", job.solve.grid, "Solve grid: at most N nodes along the long side (0: default, 129)")
       ->capture_default_str();
-  cmd->add_option("--beta", job.beta, "Spring stiffness pulling the field onto the drawn points")->capture_default_str();
-  cmd->add_option("--spacing", job.spacing, "Pixels between the points curves are resampled to")->capture_default_str();
-  cmd->add_flag("--pin-border", job.pin_border, "Hold the image's border still (as `animate` does by default)");
+  cmd->add_option("--beta", job.solve.beta, "Spring stiffness pulling the field onto the drawn points")->capture_default_str();
+  cmd->add_option("--spacing", job.solve.spacing, "Pixels between the points curves are resampled to")->capture_default_str();
+  cmd->add_flag("--pin-border", job.solve.pin_border, "Hold the image's border still (as `animate` does by default)");
   cmd->add_flag("-q,--quiet", quiet, "Print nothing on success");
   cmd->callback([] {
     gpu::Context ctx;

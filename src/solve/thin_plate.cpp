@@ -1,5 +1,9 @@
 #include "solve/thin_plate.h"
 
+#include <cmath>
+
+#include "io/user_error.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -14,6 +18,25 @@ std::vector<PlateConstraint> constraints_from_pairs(const std::vector<CurvePair>
   for (const CurvePair& p : pairs)
     for (size_t k = 0; k < p.to.size(); ++k) out.push_back({p.to[k], p.from[k] - p.to[k]});
   return out;
+}
+
+void DrawingSolve::check() const {
+  if (grid < 0 || grid == 1) throw UserError("--grid must be at least 2 nodes (or 0 for the default)");
+  if (!(beta > 0) || !std::isfinite(beta)) throw UserError("--beta must be a positive number");
+  if (!(spacing > 0) || !std::isfinite(spacing)) throw UserError("--spacing must be a positive number");
+}
+
+Field solve_drawings(ThinPlateSolver& solver, const Drawing& from, const Drawing& to, const std::string& from_path,
+                     const std::string& to_path, int width, int height, const DrawingSolve& settings,
+                     const Field* warm, size_t* constraints) {
+  const std::vector<CurvePair> pairs = pair_curves(from, to, from_path, to_path, settings.spacing);
+  std::vector<PlateConstraint> c = constraints_from_pairs(pairs);
+  if (settings.pin_border) pin_border(c, width, height);
+  if (constraints) *constraints = c.size();
+  ThinPlateOptions opt;
+  opt.grid = settings.grid;
+  opt.plate.beta = settings.beta;
+  return solver.solve(width, height, c, tears_from_pairs(pairs), opt, warm);
 }
 
 void pin_border(std::vector<PlateConstraint>& constraints, int width, int height, int per_side) {

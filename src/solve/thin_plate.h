@@ -7,6 +7,7 @@
 // a margin of a quarter of the canvas on each side, solved and discarded, brings that to
 // ~0.06 px for 2.25× the nodes.
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "drawing/resample.h"
@@ -46,6 +47,27 @@ std::vector<PlateConstraint> constraints_from_pairs(const std::vector<CurvePair>
 void pin_border(std::vector<PlateConstraint>& constraints, int width, int height, int per_side = 65);
 // Tear curves of the output drawing, as polylines (a closed tear comes back to its start).
 std::vector<Polyline> tears_from_pairs(const std::vector<CurvePair>& pairs);
+
+// How `warp` and `animate` solve one image's field from two drawings of it, as their flags set it.
+struct DrawingSolve {
+  int grid = 0;             // solve grid cap (nodes along the long side); 0: default_solve_grid
+  double beta = 10.0;       // spring stiffness (plate_system.h)
+  double spacing = 2.0;     // px between resampled curve points
+  bool pin_border = false;  // hold the canvas' border still (pin_border above)
+
+  // UserError for a value out of range, naming its flag (--grid, --beta, --spacing).
+  void check() const;
+};
+
+class ThinPlateSolver;
+
+// The backward field over a width × height canvas that carries the curves of `from` onto those
+// of `to`: the curves paired by name and resampled (pair_curves, whose errors name the paths),
+// their constraints and tears, the border pinned if asked. `constraints`, if given, gets their
+// count; `warm` as ThinPlateSolver::solve takes it.
+Field solve_drawings(ThinPlateSolver& solver, const Drawing& from, const Drawing& to, const std::string& from_path,
+                     const std::string& to_path, int width, int height, const DrawingSolve& settings,
+                     const Field* warm = nullptr, size_t* constraints = nullptr);
 
 class ThinPlateSolver {
  public:

@@ -7,10 +7,10 @@
 
 #include <glm/geometric.hpp>
 
-#include "io/elapsed.h"
 #include "gpu/kernels/block_match.h"
 #include "gpu/kernels/edge.h"
 #include "gpu/kernels/horn_schunck.h"
+#include "io/elapsed.h"
 #include "snap/edge_image.h"
 
 namespace rw {

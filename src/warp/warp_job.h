@@ -6,6 +6,7 @@
 
 #include "solve/plate_ref.h"
 #include "solve/plate_system.h"
+#include "solve/thin_plate.h"
 
 namespace rw {
 namespace gpu {
@@ -15,10 +16,7 @@ class Context;
 struct WarpJob {
   std::string image, from, to, output;
   std::string flow_out;     // optional Middlebury .flo of the backward displacement
-  int grid = 0;             // solve grid cap (nodes along the long side); 0: the default
-  double beta = 10.0;       // spring stiffness (plate_system.h)
-  double spacing = 2.0;     // px between resampled curve points
-  bool pin_border = false;  // hold the image's border still (thin_plate.h, pin_border)
+  DrawingSolve solve;
 };
 
 struct WarpReport {
@@ -30,9 +28,5 @@ struct WarpReport {
 };
 
 WarpReport run_warp_job(const gpu::Context& ctx, const WarpJob& job);
-
-// The solve's settings as --grid, --beta and --spacing give them (warp and animate): a UserError
-// for a value out of range.
-void check_solve_settings(int grid, double beta, double spacing);
 
 }  // namespace rw
