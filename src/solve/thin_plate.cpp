@@ -1,13 +1,11 @@
 #include "solve/thin_plate.h"
 
-#include <cmath>
-
-#include "io/user_error.h"
-
 #include <algorithm>
 #include <cmath>
 
 #include "gpu/kernels/plate.h"
+#include "io/user_error.h"
+#include "solve/plate_ref.h"
 
 namespace rw {
 
@@ -24,19 +22,85 @@ void DrawingSolve::check() const {
   if (grid < 0 || grid == 1) throw UserError("--grid must be at least 2 nodes (or 0 for the default)");
   if (!(beta > 0) || !std::isfinite(beta)) throw UserError("--beta must be a positive number");
   if (!(spacing > 0) || !std::isfinite(spacing)) throw UserError("--spacing must be a positive number");
+  if (!(margin >= 0) || margin > 4) throw UserError("the solve margin must be between 0 and 4 times the canvas");
 }
+
+namespace {
+
+// What solve_drawings and solve_drawings_on_host hand their solver: constraints, tears, options.
+struct DrawingProblem {
+  std::vector<PlateConstraint> constraints;
+  std::vector<Polyline> tears;
+  ThinPlateOptions options;
+};
+
+DrawingProblem drawing_problem(const Drawing& from, const Drawing& to, const std::string& from_path,
+                               const std::string& to_path, int width, int height, const DrawingSolve& settings) {
+  const std::vector<CurvePair> pairs = pair_curves(from, to, from_path, to_path, settings.spacing);
+  DrawingProblem p{constraints_from_pairs(pairs), tears_from_pairs(pairs), {}};
+  if (settings.pin_border) pin_border(p.constraints, width, height);
+  p.options.grid = settings.grid;
+  p.options.plate.beta = settings.beta;
+  p.options.margin = settings.margin;
+  return p;
+}
+
+// The grid, the system and the multigrid settings of one solve, and its initial guess: `warm`
+// where it lies on the same grid (then it replaces full multigrid), else empty.
+struct PlateProblem {
+  PlateGrid grid;
+  PlateSystem sys;
+  MultigridOptions mg;
+  std::vector<glm::vec2> u;
+};
+
+PlateGrid problem_grid(int width, int height, const ThinPlateOptions& options) {
+  const int nodes = options.grid > 0 ? options.grid : default_solve_grid(width, height);
+  return choose_plate_grid(width, height, nodes, options.margin, options.plate.coarsest_nodes);
+}
+
+PlateProblem plate_problem(const PlateGrid& grid, const std::vector<PlateConstraint>& constraints,
+                           const std::vector<Polyline>& tears, const ThinPlateOptions& options, const Field* warm) {
+  PlateProblem p{grid, build_plate_system(grid, constraints, tears, options.plate), options.multigrid, {}};
+  if (warm && warm->nx == grid.nx && warm->ny == grid.ny && warm->step == grid.step && warm->origin_x == grid.origin_x &&
+      warm->origin_y == grid.origin_y) {
+    p.u = warm->d;
+    p.mg.fmg = false;
+    p.mg.min_cycles = p.mg.max_cycles = p.mg.warm_cycles;
+  }
+  if (!tears.empty()) {
+    p.mg.max_cycles = std::max(p.mg.max_cycles, options.tear_steps);
+    p.mg.tolerance = std::max(p.mg.tolerance, options.tear_tolerance);
+  }
+  return p;
+}
+
+}  // namespace
 
 Field solve_drawings(ThinPlateSolver& solver, const Drawing& from, const Drawing& to, const std::string& from_path,
                      const std::string& to_path, int width, int height, const DrawingSolve& settings,
                      const Field* warm, size_t* constraints) {
-  const std::vector<CurvePair> pairs = pair_curves(from, to, from_path, to_path, settings.spacing);
-  std::vector<PlateConstraint> c = constraints_from_pairs(pairs);
-  if (settings.pin_border) pin_border(c, width, height);
-  if (constraints) *constraints = c.size();
-  ThinPlateOptions opt;
-  opt.grid = settings.grid;
-  opt.plate.beta = settings.beta;
-  return solver.solve(width, height, c, tears_from_pairs(pairs), opt, warm);
+  const DrawingProblem p = drawing_problem(from, to, from_path, to_path, width, height, settings);
+  if (constraints) *constraints = p.constraints.size();
+  return solver.solve(width, height, p.constraints, p.tears, p.options, warm);
+}
+
+Field solve_on_host(int width, int height, const std::vector<PlateConstraint>& constraints,
+                    const std::vector<Polyline>& tears, const ThinPlateOptions& options, const Field* warm) {
+  const PlateGrid grid = problem_grid(width, height, options);
+  Field field(grid.nx, grid.ny, grid.origin_x, grid.origin_y, grid.step);
+  if (constraints.empty()) return field;
+  PlateProblem p = plate_problem(grid, constraints, tears, options, warm);
+  solve_plate_ref(p.sys, p.u, p.mg);
+  field.d = std::move(p.u);
+  return field;
+}
+
+Field solve_drawings_on_host(const Drawing& from, const Drawing& to, const std::string& from_path,
+                             const std::string& to_path, int width, int height, const DrawingSolve& settings,
+                             const Field* warm) {
+  const DrawingProblem p = drawing_problem(from, to, from_path, to_path, width, height, settings);
+  return solve_on_host(width, height, p.constraints, p.tears, p.options, warm);
 }
 
 void pin_border(std::vector<PlateConstraint>& constraints, int width, int height, int per_side) {
@@ -65,27 +129,13 @@ ThinPlateSolver::~ThinPlateSolver() = default;
 
 Field ThinPlateSolver::solve(int width, int height, const std::vector<PlateConstraint>& constraints,
                              const std::vector<Polyline>& tears, const ThinPlateOptions& options, const Field* warm) {
-  const int nodes = options.grid > 0 ? options.grid : default_solve_grid(width, height);
-  grid_ = choose_plate_grid(width, height, nodes, options.margin, options.plate.coarsest_nodes);
+  grid_ = problem_grid(width, height, options);
   Field field(grid_.nx, grid_.ny, grid_.origin_x, grid_.origin_y, grid_.step);
   stats_ = SolveStats{};
   if (constraints.empty()) return field;  // nothing asks for motion: the identity
-
-  const PlateSystem sys = build_plate_system(grid_, constraints, tears, options.plate);
-  MultigridOptions mg = options.multigrid;
-  std::vector<glm::vec2> u;
-  if (warm && warm->nx == field.nx && warm->ny == field.ny && warm->step == field.step &&
-      warm->origin_x == field.origin_x && warm->origin_y == field.origin_y) {
-    u = warm->d;
-    mg.fmg = false;
-    mg.min_cycles = mg.max_cycles = mg.warm_cycles;
-  }
-  if (!tears.empty()) {
-    mg.max_cycles = std::max(mg.max_cycles, options.tear_steps);
-    mg.tolerance = std::max(mg.tolerance, options.tear_tolerance);
-  }
-  stats_ = solver_->solve(sys, u, mg);
-  field.d = std::move(u);
+  PlateProblem p = plate_problem(grid_, constraints, tears, options, warm);
+  stats_ = solver_->solve(p.sys, p.u, p.mg);
+  field.d = std::move(p.u);
   return field;
 }
 

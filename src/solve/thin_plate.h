@@ -54,8 +54,10 @@ struct DrawingSolve {
   double beta = 10.0;       // spring stiffness (plate_system.h)
   double spacing = 2.0;     // px between resampled curve points
   bool pin_border = false;  // hold the canvas' border still (pin_border above)
+  double margin = ThinPlateOptions{}.margin;  // free plate around the canvas, of its size a side
 
-  // UserError for a value out of range, naming its flag (--grid, --beta, --spacing).
+  // UserError for a value out of range, naming its flag (--grid, --beta, --spacing; the margin
+  // has none).
   void check() const;
 };
 
@@ -68,6 +70,16 @@ class ThinPlateSolver;
 Field solve_drawings(ThinPlateSolver& solver, const Drawing& from, const Drawing& to, const std::string& from_path,
                      const std::string& to_path, int width, int height, const DrawingSolve& settings,
                      const Field* warm = nullptr, size_t* constraints = nullptr);
+
+// The same fields solved on the host by the CPU reference multigrid (solve_plate_ref, held to the
+// device's kernels): for a thread of its own while the device is busy, as when the preview
+// solves its next frame on a CPU device while the last one is presented. Neither touches a
+// ThinPlateSolver or the device.
+Field solve_on_host(int width, int height, const std::vector<PlateConstraint>& constraints,
+                    const std::vector<Polyline>& tears, const ThinPlateOptions& options, const Field* warm = nullptr);
+Field solve_drawings_on_host(const Drawing& from, const Drawing& to, const std::string& from_path,
+                             const std::string& to_path, int width, int height, const DrawingSolve& settings,
+                             const Field* warm = nullptr);
 
 class ThinPlateSolver {
  public:
