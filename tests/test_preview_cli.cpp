@@ -96,7 +96,12 @@ TEST_CASE("preview: a scripted drag and 10 frames, screenshot against rotowarp w
   REQUIRE(w == 512);
   REQUIRE(frame == 9);
   CHECK(edited.out.find(" fps") != std::string::npos);
-  const Image a = crop(load_image(box.path("plain.png")), x, y, w, h);
+  // The window, left to its default, is fitted to the panes: 8 px right of the result pane, and
+  // below the panes the panels' 216 px.
+  const Image plain_shot = load_image(box.path("plain.png"));
+  CHECK(plain_shot.width == x + w + 8);
+  CHECK(plain_shot.height == y + h + 216);
+  const Image a = crop(plain_shot, x, y, w, h);
   const Image b = crop(load_image(box.path("edit.png")), x, y, w, h);
   // The edit shows around the mouth (200–250 × 140–175).
   CHECK(max_difference(a, b, 195, 135, 255, 180) > 20);
@@ -136,8 +141,8 @@ TEST_CASE("preview: opens empty, and refuses a bad script with one line", "[gpu]
   const PreviewRun empty = run_preview(box, "--screenshot " + box.path("empty.png"));
   INFO(empty.err);
   CHECK(empty.status == 0);
-  CHECK(load_image(box.path("empty.png")).width == 1600);
-  CHECK(load_image(box.path("empty.png")).height == 900);
+  CHECK(load_image(box.path("empty.png")).width == 1280);
+  CHECK(load_image(box.path("empty.png")).height == 720);
   box.write("bad.txt", "play ten\n");
   const PreviewRun bad = run_preview(box, "--script " + box.path("bad.txt"));
   CHECK(bad.status == 2);

@@ -11,6 +11,15 @@ namespace rw {
 
 namespace {
 
+// Whether two drawings ask for the same solve: the same curves, flags and points.
+bool same_curves(const Drawing& a, const Drawing& b) {
+  if (a.width != b.width || a.height != b.height || a.curves.size() != b.curves.size()) return false;
+  for (size_t c = 0; c < a.curves.size(); ++c)
+    if (a.curves[c].name != b.curves[c].name || a.curves[c].closed != b.curves[c].closed ||
+        a.curves[c].tear != b.curves[c].tear || a.curves[c].points != b.curves[c].points)
+      return false;
+  return true;
+}
 
 }  // namespace
 
@@ -27,9 +36,10 @@ FrameRenderer::FrameRenderer(const gpu::Context& ctx, const Drawing& driver0, co
       warp_(std::make_unique<gpu::WarpKernel>(ctx)) {
   fit(target_drawing);
   source_ = out_width == target.width && out_height == target.height ? target : resized(target, out_width, out_height);
+  if (settings.bgra) source_.swap_red_blue();
 }
 
-FrameRenderer::~FrameRenderer() = default;
+FrameRenderer::~FrameRenderer() { drop_prefetch(); }
 
 void FrameRenderer::fit(const Drawing& target_drawing) {
   target_ = target_drawing;
@@ -42,6 +52,7 @@ void FrameRenderer::fit(const Drawing& target_drawing) {
 void FrameRenderer::set_target_drawing(const Drawing& target_drawing) {
   if (target_drawing.width != target_.width || target_drawing.height != target_.height)
     throw std::invalid_argument("FrameRenderer: a target drawing on another canvas");
+  drop_prefetch();
   fit(target_drawing);
 }
 
@@ -76,13 +87,48 @@ Drawing FrameRenderer::on_output(const std::vector<Curve>& curves) const {
   return d;
 }
 
+DrawingSolve FrameRenderer::solve_settings(bool interactive) const {
+  DrawingSolve settings = settings_.solve;
+  if (interactive) {
+    settings.grid = settings_.interactive_grid;
+    settings.margin = settings_.interactive_margin;
+  }
+  return settings;
+}
+
+void FrameRenderer::drop_prefetch() {
+  if (!prefetched_.valid()) return;
+  try {
+    prefetched_.get();
+  } catch (...) {
+    // Its error, if any, is the synchronous solve's to report.
+  }
+}
+
+void FrameRenderer::prefetch(const Drawing& to) {
+  if (!settings_.host_prefetch) return;
+  drop_prefetch();
+  prefetched_to_ = to;
+  // Copies: the main thread goes on using the renderer while this runs.
+  prefetched_ = std::async(std::launch::async, [from = from_, to, path = driver0_path_, w = width_, h = height_,
+                                                settings = solve_settings(true), warm = last_interactive_] {
+    return solve_drawings_on_host(from, to, path, path, w, h, settings, warm.d.empty() ? nullptr : &warm);
+  });
+}
+
 Field FrameRenderer::solve(const Drawing& to, bool interactive) {
   const auto t0 = Clock::now();
-  DrawingSolve settings = settings_.solve;
-  if (interactive) settings.grid = settings_.interactive_grid;
-  // The solver ignores a warm start on another grid.
-  const Field* warm = interactive && !last_interactive_.d.empty() ? &last_interactive_ : nullptr;
-  Field field = solve_drawings(solver_, from_, to, driver0_path_, driver0_path_, width_, height_, settings, warm);
+  Field field;
+  if (interactive && prefetched_.valid() && same_curves(prefetched_to_, to)) {
+    field = prefetched_.get();
+    ++prefetched_frames_;
+  } else {
+    drop_prefetch();
+    // The solver ignores a warm start on another grid.
+    const Field* warm = interactive && !last_interactive_.d.empty() ? &last_interactive_ : nullptr;
+    field = solve_drawings(solver_, from_, to, driver0_path_, driver0_path_, width_, height_, solve_settings(interactive),
+                           warm);
+  }
   if (interactive) last_interactive_ = field;
   last_field_ = field;
   solve_ms_ += ms_since(t0);

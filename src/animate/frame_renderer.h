@@ -3,6 +3,7 @@
 // `rotowarp animate` and the preview: the driver's curves through the cross map onto the target
 // (aᵏ = M(sᵏ)), the per-curve controls, the thin-plate solve from a⁰ to aᵏ (the border held
 // still unless asked otherwise) and the warp of the target, to the host or left on the device.
+#include <future>
 #include <memory>
 #include <string>
 #include <vector>
@@ -26,8 +27,19 @@ struct RenderSettings {
   // The solve grid of an interactive frame (render_on_device with interactive set: the preview
   // while it plays or a point is dragged), warm-started from the interactive frame before.
   int interactive_grid = 65;
+  // ... and its margin of free plate (thin_plate.h): a narrower one than the exact frame's.
+  // Measured on the 512² astronaut, 681 constraints: the host's warm-started solve took 16 ms
+  // with the default 0.375 (121² nodes) and 10 ms with 0.2 (97²).
+  double interactive_margin = 0.2;
   CurveControls controls;
   CrossMapOptions cross;
+  // Interactive frames asked for ahead (prefetch) are solved on the host while the device
+  // presents the frame before: worth it where the device is the CPU itself (lavapipe), whose
+  // solve runs on the same cores as the host's but cannot share the queue with presenting.
+  bool host_prefetch = false;
+  // The output's bytes in B, G, R, A order, for a window's swapchain (the warp treats the four
+  // channels alike, so the target is swapped once instead of every frame).
+  bool bgra = false;
 };
 
 class FrameRenderer {
@@ -55,19 +67,28 @@ class FrameRenderer {
   // interactive_grid, warm-started; otherwise exactly as `animate` renders the frame.
   void render(const Drawing& to, Image& out);
   const gpu::Buffer& render_on_device(const Drawing& to, bool interactive = false);
+  // With settings().host_prefetch: starts solving the interactive frame towards `to` on a host
+  // thread, warm-started from the last interactive frame; an interactive render_on_device of the
+  // same drawing then waits for it instead of solving. Any other solve, and a new target
+  // drawing, drop it. Without host_prefetch, nothing.
+  void prefetch(const Drawing& to);
 
   const CrossMap& map() const { return map_; }
   const std::vector<std::string>& kept() const { return map_.paired; }
   const Drawing& from() const { return from_; }  // a⁰ on the output canvas
-  const Image& source() const { return source_; }  // the target at the output's size
+  const Image& source() const { return source_; }  // the target at the output's size, in its byte order
   const RenderSettings& settings() const { return settings_; }
   // The displacement of the last frame rendered (for the preview's field overlay).
   const Field& last_field() const { return last_field_; }
   double solve_ms() const { return solve_ms_; }
   double warp_ms() const { return warp_ms_; }
+  // Frames whose field came from prefetch (solve_ms then counts only the wait for it).
+  int prefetched_frames() const { return prefetched_frames_; }
 
  private:
   Field solve(const Drawing& to, bool interactive = false);
+  DrawingSolve solve_settings(bool interactive) const;
+  void drop_prefetch();
   std::vector<Curve> target_curves_uncontrolled(const std::vector<Curve>& driver) const;
 
   void fit(const Drawing& target_drawing);
@@ -84,7 +105,10 @@ class FrameRenderer {
   ThinPlateSolver solver_;
   std::unique_ptr<gpu::WarpKernel> warp_;
   double solve_ms_ = 0, warp_ms_ = 0;
+  int prefetched_frames_ = 0;
   Field last_interactive_, last_field_;
+  std::future<Field> prefetched_;
+  Drawing prefetched_to_;
 };
 
 }  // namespace rw

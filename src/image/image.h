@@ -26,6 +26,16 @@ struct Image {
     return g;
   }
 
+  // Red and blue exchanged in every pixel: the bytes of a B, G, R, A surface (a window's
+  // swapchain), and back.
+  void swap_red_blue() {
+    for (std::size_t i = 0; i < rgba.size(); i += 4) {
+      const uint8_t r = rgba[i];
+      rgba[i] = rgba[i + 2];
+      rgba[i + 2] = r;
+    }
+  }
+
   uint8_t* pixel(int x, int y) { return rgba.data() + (std::size_t(y) * std::size_t(width) + std::size_t(x)) * 4; }
   const uint8_t* pixel(int x, int y) const {
     return rgba.data() + (std::size_t(y) * std::size_t(width) + std::size_t(x)) * 4;

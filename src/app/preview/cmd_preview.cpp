@@ -38,6 +38,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 constexpr int kGap = 8, kTop = 28;  // below the menu bar
+// Below the panes: the drawing panel on the left, the timeline beside it at the bottom.
+constexpr int kPanelWidth = 620, kPanelHeight = 200, kTimelineHeight = 112;
 
 // What the preview holds: the motion (the driver's curves, frame by frame), the target and the
 // two drawings being edited, and the renderer made from them.
@@ -71,7 +73,8 @@ Drawing driver0(const PreviewState& s) {
 }
 
 // (Re)makes the renderer when what it is made from changed.
-void update_renderer(const gpu::Context& ctx, PreviewState& s) {
+// `bgra`: the window's byte order (PreviewWindow::bgra), which the result is warped in.
+void update_renderer(const gpu::Context& ctx, PreviewState& s, bool bgra) {
   if (!s.ready()) return;
   if (s.renderer && s.rendered_revision == s.target_drawing.revision()) return;
   const Drawing& t = s.target_drawing.drawing();
@@ -80,6 +83,8 @@ void update_renderer(const gpu::Context& ctx, PreviewState& s) {
   } else {
     RenderSettings settings;
     settings.cross.ignore_unmatched = true;
+    settings.bgra = bgra;
+    settings.host_prefetch = ctx.properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
     s.renderer = std::make_unique<FrameRenderer>(ctx, driver0(s), s.motion_path, s.target, t, s.target_drawing_path,
                                                  s.target.width, s.target.height, settings);
     ++s.generation;
@@ -116,6 +121,16 @@ Layout layout_of(const PreviewState& s) {
   l.target_x = l.driver_x + (s.motion.width > 0 ? s.motion.width : 0) + kGap;
   l.result_x = l.target_x + s.target.width + kGap;
   return l;
+}
+
+// The window that holds the panes 1:1 and the panels below them, and no more: on lavapipe every
+// presented pixel goes to the X server through a socket, about 14 ms a megapixel under Xvfb.
+std::pair<int, int> fitted_window(const PreviewState& s) {
+  if (s.motion.width <= 0 && s.target.width <= 0) return {1280, 720};
+  const Layout l = layout_of(s);
+  const int w = std::max(kPanelWidth + 3 * kGap + 480, l.result_x + s.target.width + kGap);
+  const int h = kTop + std::max(s.motion.height, s.target.height) + kGap + kPanelHeight + kGap;
+  return {w, h};
 }
 
 void load(PreviewState& s, UiFile what, const std::string& path) {
@@ -335,7 +350,7 @@ void add_preview_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("preview", "Live preview and drawing editor in a window (GLFW, Vulkan, ImGui)");
   static std::string motion, video, source_drawing, target, target_drawing, script, screenshot;
   static bool stats = false;
-  static int width = 1600, height = 900;
+  static int width = 0, height = 0;
   cmd->add_option("--motion", motion, "A tracked motion (*.motion.json)");
   cmd->add_option("--video", video, "A driving video, tracked first with --source-drawing");
   cmd->add_option("--source-drawing", source_drawing, "Drawing of the driver's first frame");
@@ -343,14 +358,18 @@ void add_preview_command(CLI::App& app) {
   cmd->add_option("--target-drawing", target_drawing, "Drawing of the target");
   cmd->add_option("--script", script, "Play these UI actions (see src/edit/ui_script.h), then exit");
   cmd->add_option("--screenshot", screenshot, "Write the presented image (PNG) once the script has run, then exit");
-  cmd->add_flag("--stats", stats, "Print the frame rate as N fps (and where the result pane is) on exit");
-  cmd->add_option("--width", width, "Window width")->capture_default_str();
-  cmd->add_option("--height", height, "Window height")->capture_default_str();
+  cmd->add_flag("--stats", stats,
+                "Print the frame rate while playing as N fps (frames that loaded files left out), the time of "
+                "each stage and where the result pane is, on exit");
+  cmd->add_option("--width", width, "Window width (default: fitted to the panes)");
+  cmd->add_option("--height", height, "Window height (default: fitted to the panes)");
   cmd->callback([] {
     const std::vector<UiAction> actions = script.empty() ? std::vector<UiAction>{} : read_ui_script(script);
     // Made in this order and destroyed in the reverse: the native window, the Context with its
     // surface, the swapchain and ImGui, then what renders on them.
-    const GlfwWindow native(width, height, "rotowarp preview");
+    if (width < 0 || height < 0 || width > 16384 || height > 16384)
+      throw UserError("--width and --height must be between 1 and 16384 (or left out: fitted to the panes)");
+    const GlfwWindow native(width > 0 ? width : 1280, height > 0 ? height : 720, "rotowarp preview");
     const gpu::Context ctx(native.context_options());
     PreviewWindow window(native, ctx);
     glfwSetDropCallback(native.handle(), on_drop);
@@ -367,6 +386,10 @@ void add_preview_command(CLI::App& app) {
     else if (!source_drawing.empty()) load(s, UiFile::source_drawing, source_drawing);
     if (!target.empty()) load(s, UiFile::target_image, target);
     if (!target_drawing.empty()) load(s, UiFile::target_drawing, target_drawing);
+    if (width == 0 || height == 0) {
+      const auto [w, h] = fitted_window(s);
+      glfwSetWindowSize(native.handle(), width > 0 ? width : w, height > 0 ? height : h);
+    }
 
     size_t next_action = 0;
     int frames_left = 0;  // of a scripted `play`
@@ -392,6 +415,12 @@ void add_preview_command(CLI::App& app) {
     int shot_frame = -1, shown_frames = 0;
     double frame_ms_total = 0, host_ms_total = 0, present_ms_total = 0;
     Image driver_base;
+    // The frame rate counts the time from one presented frame to the next: events, script
+    // actions and the work done ahead for the next frame included.
+    auto frame_start = Clock::now();
+    const auto interactive_frame = [&](bool take, bool last_shot) {
+      return (s.playing || frames_left > 0 || dragging.has_value()) && !take && !last_shot;
+    };
     for (;;) {
       window.poll();
       if (window.should_close()) break;
@@ -435,8 +464,9 @@ void add_preview_command(CLI::App& app) {
       const auto t0 = Clock::now();
       const Layout l = layout_of(s);
       const int showing = s.frame;
+      const int generation = s.generation;
       try {
-        update_renderer(ctx, s);
+        update_renderer(ctx, s, window.bgra());
       } catch (const UserError& e) {
         s.status = e.what();
         s.renderer.reset();
@@ -447,7 +477,7 @@ void add_preview_command(CLI::App& app) {
       // warm-started (FrameRenderer).
       const bool take = next_action < actions.size() && actions[next_action].kind == UiActionKind::screenshot;
       const bool last_shot = !screenshot.empty() && frames_left <= 1 && next_action >= actions.size();
-      const bool moving = (s.playing || frames_left > 0 || dragging.has_value()) && !take && !last_shot;
+      const bool moving = interactive_frame(take, last_shot);
       if (!s.motion.frames.empty()) {
         s.frame = std::clamp(s.frame, 0, int(s.motion.frames.size()) - 1);
         const std::vector<Curve>& driver = s.motion.frames[size_t(s.frame)].curves;
@@ -467,7 +497,7 @@ void add_preview_command(CLI::App& app) {
         host_ms_total += std::chrono::duration<double, std::milli>(Clock::now() - th).count();
         if (s.renderer) {
           const Key key{s.generation, s.frame, s.target_drawing.revision(), moving};
-          if (moving || key != result_key) {
+          if (key != result_key) {
             const Drawing to = s.renderer->on_output(s.renderer->target_curves(driver));
             result = &s.renderer->render_on_device(to, moving);
             result_key = key;
@@ -535,7 +565,8 @@ void add_preview_command(CLI::App& app) {
         // Below the panes, so that it never covers the result.
         const int below = kTop + std::max(s.motion.height, s.target.height) + kGap;
         ImGui::SetNextWindowPos(ImVec2(float(kGap), float(below)), ImGuiCond_FirstUseEver);
-        ImGui::SetNextWindowSize(ImVec2(620, float(std::max(160, window.height() - 128 - below))), ImGuiCond_FirstUseEver);
+        ImGui::SetNextWindowSize(ImVec2(float(kPanelWidth), float(std::max(160, window.height() - below - kGap))),
+                                 ImGuiCond_FirstUseEver);
         try {
           drawing_panel(s, &*target_edges, show_field);
         } catch (const UserError& e) {
@@ -558,8 +589,10 @@ void add_preview_command(CLI::App& app) {
       }
 
       file_menu(s);
-      ImGui::SetNextWindowPos(ImVec2(float(kGap), float(window.height() - 120)), ImGuiCond_Always);
-      ImGui::SetNextWindowSize(ImVec2(float(window.width() - 2 * kGap), 112), ImGuiCond_Always);
+      const int timeline_x = kPanelWidth + 2 * kGap;
+      ImGui::SetNextWindowPos(ImVec2(float(timeline_x), float(window.height() - kTimelineHeight - kGap)), ImGuiCond_Always);
+      ImGui::SetNextWindowSize(ImVec2(float(std::max(240, window.width() - timeline_x - kGap)), float(kTimelineHeight)),
+                               ImGuiCond_Always);
       ImGui::Begin("Timeline", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
       if (ImGui::Button(s.playing ? "Pause" : "Play")) s.playing = !s.playing;
       ImGui::SameLine();
@@ -572,18 +605,45 @@ void add_preview_command(CLI::App& app) {
       ImGui::Text("%.1f fps   %s", io.Framerate, s.status.c_str());
       ImGui::End();
 
+      // While a motion plays, the next frame is solved on the host as this one is presented
+      // (FrameRenderer::prefetch; on a CPU device presenting waits on the X server, and the
+      // solve takes the core it leaves idle). A drag is solved after the mouse moved instead.
+      if (s.renderer && !s.motion.frames.empty() && (s.playing || frames_left > 1) && !dragging) {
+        const int next = (s.frame + 1) % int(s.motion.frames.size());
+        s.renderer->prefetch(s.renderer->on_output(s.renderer->target_curves(s.motion.frames[size_t(next)].curves)));
+      }
       const auto tp = Clock::now();
       window.end_frame(take || last_shot ? &shot : nullptr);
       present_ms_total += std::chrono::duration<double, std::milli>(Clock::now() - tp).count();
       if (take || last_shot) shot_frame = showing;
-      const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-      frame_ms_total += ms;
+      frame_ms_total += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+      const double ms = std::chrono::duration<double, std::milli>(Clock::now() - frame_start).count();
+      frame_start = Clock::now();
       ++shown_frames;
       if (s.playing || frames_left > 0) {
-        play_seconds += ms / 1000;
-        ++play_frames;
+        // The frame rate while playing: a frame that made the renderer (fitting the map,
+        // compiling the kernels) is loading, not playing.
+        if (s.generation == generation) {
+          play_seconds += ms / 1000;
+          ++play_frames;
+        }
         if (!s.motion.frames.empty()) s.frame = (s.frame + 1) % int(s.motion.frames.size());
         if (frames_left > 0) --frames_left;
+        // The next frame warped now, while the X server still takes in the one just presented
+        // (under Xvfb about 8 ms after vkQueuePresentKHR returns): its first round trip in the
+        // next begin_frame would wait for that anyway. Its field was solved ahead (prefetch).
+        const bool next_take = frames_left == 0 && next_action < actions.size() &&
+                               actions[next_action].kind == UiActionKind::screenshot;
+        const bool next_last = !screenshot.empty() && frames_left <= 1 && next_action >= actions.size();
+        if (s.renderer && !s.motion.frames.empty() && !dragging && (frames_left > 0 || s.playing) &&
+            interactive_frame(next_take, next_last)) {
+          const Key key{s.generation, s.frame, s.target_drawing.revision(), true};
+          if (key != result_key) {
+            result = &s.renderer->render_on_device(
+                s.renderer->on_output(s.renderer->target_curves(s.motion.frames[size_t(s.frame)].curves)), true);
+            result_key = key;
+          }
+        }
       }
       if (take) {
         save_png(actions[next_action].path, shot);
@@ -601,6 +661,9 @@ void add_preview_command(CLI::App& app) {
         std::printf("per frame: solve %.1f ms, warp %.1f ms, driver pane %.1f ms, compose and present %.1f ms, all %.1f ms\n",
                     s.renderer->solve_ms() / shown_frames, s.renderer->warp_ms() / shown_frames,
                     host_ms_total / shown_frames, present_ms_total / shown_frames, frame_ms_total / shown_frames);
+      if (s.renderer && s.renderer->prefetched_frames() > 0)
+        std::printf("%d frames solved ahead on the host while the one before was presented\n",
+                    s.renderer->prefetched_frames());
       std::printf("result pane at %d %d size %d %d\n", l.result_x, l.y, s.target.width, s.target.height);
       if (shot_frame >= 0) std::printf("screenshot of frame %d\n", shot_frame);
     }

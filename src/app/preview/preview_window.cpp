@@ -16,7 +16,6 @@ namespace rw::app {
 
 namespace {
 
-constexpr VkFormat kCanvasFormat = VK_FORMAT_R8G8B8A8_UNORM;  // the warp's bytes, as they are
 
 void check_imgui(VkResult r) {
   if (r != VK_SUCCESS) throw std::runtime_error("ImGui's Vulkan backend: VkResult " + std::to_string(int(r)));
@@ -77,7 +76,7 @@ PreviewWindow::~PreviewWindow() {
     ImGui_ImplGlfw_Shutdown();
     ImGui::DestroyContext();
   }
-  destroy_canvas();
+  destroy_framebuffers();
   destroy_swapchain();
   if (render_pass_) vkDestroyRenderPass(dev, render_pass_, nullptr);
   if (imgui_pool_) vkDestroyDescriptorPool(dev, imgui_pool_, nullptr);
@@ -103,10 +102,11 @@ PreviewWindow::PreviewWindow(const GlfwWindow& window, const gpu::Context& ctx) 
   VK_CHECK(vkCreateSemaphore(dev, &si, nullptr, &acquired_));
   VK_CHECK(vkCreateSemaphore(dev, &si, nullptr, &rendered_));
 
-  // ImGui draws over the canvas, which already holds the pictures: load, and leave it ready to
-  // be blitted to the swapchain and read back.
+  make_swapchain();
+  // ImGui draws over the swapchain image, which already holds the pictures: load, and leave it
+  // ready to be read back for a screenshot (then made ready to present).
   VkAttachmentDescription color{};
-  color.format = kCanvasFormat;
+  color.format = swap_format_;
   color.samples = VK_SAMPLE_COUNT_1_BIT;
   color.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
   color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
@@ -140,8 +140,7 @@ PreviewWindow::PreviewWindow(const GlfwWindow& window, const gpu::Context& ctx) 
   rp.pDependencies = deps;
   VK_CHECK(vkCreateRenderPass(dev, &rp, nullptr, &render_pass_));
 
-  make_swapchain();
-  make_canvas();
+  make_framebuffers();
 
   VkDescriptorPoolSize pool_size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 16};
   VkDescriptorPoolCreateInfo dp{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
@@ -190,8 +189,10 @@ void PreviewWindow::make_swapchain() {
   const VkSurfaceKHR surface = ctx_->surface();
   VkSurfaceCapabilitiesKHR caps;
   VK_CHECK(vkGetPhysicalDeviceSurfaceCapabilitiesKHR(pd, surface, &caps));
-  if (!(caps.supportedUsageFlags & VK_IMAGE_USAGE_TRANSFER_DST_BIT))
-    throw std::runtime_error("preview: the window's swapchain images cannot be blitted to");
+  const VkImageUsageFlags usage =
+      VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  if ((caps.supportedUsageFlags & usage) != usage)
+    throw std::runtime_error("preview: the window's swapchain images cannot be drawn, copied to and read back");
   uint32_t n = 0;
   vkGetPhysicalDeviceSurfaceFormatsKHR(pd, surface, &n, nullptr);
   std::vector<VkSurfaceFormatKHR> formats(n);
@@ -201,7 +202,10 @@ void PreviewWindow::make_swapchain() {
     if ((f.format == VK_FORMAT_B8G8R8A8_UNORM || f.format == VK_FORMAT_R8G8B8A8_UNORM) &&
         f.colorSpace == VK_COLOR_SPACE_SRGB_NONLINEAR_KHR)
       format = f;
+  if (swap_format_ != VK_FORMAT_UNDEFINED && format.format != swap_format_)
+    throw std::runtime_error("preview: the window's surface changed its format");  // the render pass is made for one
   swap_format_ = format.format;
+  bgra_ = format.format == VK_FORMAT_B8G8R8A8_UNORM;
   // Not FIFO where there is a choice: the preview's frame rate is what the pipeline sustains
   // (--stats), not the display's.
   vkGetPhysicalDeviceSurfacePresentModesKHR(pd, surface, &n, nullptr);
@@ -225,7 +229,7 @@ void PreviewWindow::make_swapchain() {
   sci.imageColorSpace = format.colorSpace;
   sci.imageExtent = extent;
   sci.imageArrayLayers = 1;
-  sci.imageUsage = VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+  sci.imageUsage = usage;
   sci.imageSharingMode = VK_SHARING_MODE_EXCLUSIVE;
   sci.preTransform = caps.currentTransform;
   sci.compositeAlpha = VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR;
@@ -243,52 +247,36 @@ void PreviewWindow::destroy_swapchain() {
   swap_images_.clear();
 }
 
-void PreviewWindow::make_canvas() {
+void PreviewWindow::make_framebuffers() {
   const VkDevice dev = ctx_->device();
-  VkImageCreateInfo ici{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
-  ici.imageType = VK_IMAGE_TYPE_2D;
-  ici.format = kCanvasFormat;
-  ici.extent = {uint32_t(width_), uint32_t(height_), 1};
-  ici.mipLevels = 1;
-  ici.arrayLayers = 1;
-  ici.samples = VK_SAMPLE_COUNT_1_BIT;
-  ici.tiling = VK_IMAGE_TILING_OPTIMAL;
-  ici.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-  ici.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-  VK_CHECK(vkCreateImage(dev, &ici, nullptr, &canvas_));
-  VkMemoryRequirements req;
-  vkGetImageMemoryRequirements(dev, canvas_, &req);
-  VkMemoryAllocateInfo mai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-  mai.allocationSize = req.size;
-  mai.memoryTypeIndex = ctx_->find_memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-  VK_CHECK(vkAllocateMemory(dev, &mai, nullptr, &canvas_memory_));
-  VK_CHECK(vkBindImageMemory(dev, canvas_, canvas_memory_, 0));
-  VkImageViewCreateInfo vci{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
-  vci.image = canvas_;
-  vci.viewType = VK_IMAGE_VIEW_TYPE_2D;
-  vci.format = kCanvasFormat;
-  vci.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-  VK_CHECK(vkCreateImageView(dev, &vci, nullptr, &canvas_view_));
-  VkFramebufferCreateInfo fci{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
-  fci.renderPass = render_pass_;
-  fci.attachmentCount = 1;
-  fci.pAttachments = &canvas_view_;
-  fci.width = uint32_t(width_);
-  fci.height = uint32_t(height_);
-  fci.layers = 1;
-  VK_CHECK(vkCreateFramebuffer(dev, &fci, nullptr, &framebuffer_));
+  for (VkImage image : swap_images_) {
+    VkImageViewCreateInfo vci{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+    vci.image = image;
+    vci.viewType = VK_IMAGE_VIEW_TYPE_2D;
+    vci.format = swap_format_;
+    vci.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    VkImageView view = VK_NULL_HANDLE;
+    VK_CHECK(vkCreateImageView(dev, &vci, nullptr, &view));
+    swap_views_.push_back(view);
+    VkFramebufferCreateInfo fci{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
+    fci.renderPass = render_pass_;
+    fci.attachmentCount = 1;
+    fci.pAttachments = &view;
+    fci.width = uint32_t(width_);
+    fci.height = uint32_t(height_);
+    fci.layers = 1;
+    VkFramebuffer fb = VK_NULL_HANDLE;
+    VK_CHECK(vkCreateFramebuffer(dev, &fci, nullptr, &fb));
+    framebuffers_.push_back(fb);
+  }
 }
 
-void PreviewWindow::destroy_canvas() {
+void PreviewWindow::destroy_framebuffers() {
   const VkDevice dev = ctx_->device();
-  if (framebuffer_) vkDestroyFramebuffer(dev, framebuffer_, nullptr);
-  if (canvas_view_) vkDestroyImageView(dev, canvas_view_, nullptr);
-  if (canvas_) vkDestroyImage(dev, canvas_, nullptr);
-  if (canvas_memory_) vkFreeMemory(dev, canvas_memory_, nullptr);
-  framebuffer_ = VK_NULL_HANDLE;
-  canvas_view_ = VK_NULL_HANDLE;
-  canvas_ = VK_NULL_HANDLE;
-  canvas_memory_ = VK_NULL_HANDLE;
+  for (VkFramebuffer fb : framebuffers_) vkDestroyFramebuffer(dev, fb, nullptr);
+  for (VkImageView v : swap_views_) vkDestroyImageView(dev, v, nullptr);
+  framebuffers_.clear();
+  swap_views_.clear();
 }
 
 bool PreviewWindow::should_close() const { return glfwWindowShouldClose(window_); }
@@ -300,10 +288,10 @@ bool PreviewWindow::begin_frame() {
   if (w == 0 || h == 0) return false;  // minimised
   if (w != width_ || h != height_) {
     vkDeviceWaitIdle(ctx_->device());
-    destroy_canvas();
+    destroy_framebuffers();
     destroy_swapchain();
     make_swapchain();
-    make_canvas();
+    make_framebuffers();
   }
   pictures_.clear();
   ImGui_ImplVulkan_NewFrame();
@@ -321,7 +309,13 @@ const gpu::Buffer& PreviewWindow::upload(int slot, const Image& image) {
   auto& b = uploads_[size_t(slot)];
   const VkDeviceSize bytes = image.rgba.size();
   if (!b || b->size() < bytes) b = std::make_unique<gpu::Buffer>(*ctx_, bytes, gpu::BufferRole::Upload);
-  b->upload(*ctx_, image.rgba.data(), bytes);
+  if (bgra_) {
+    staged_ = image;
+    staged_.swap_red_blue();
+    b->upload(*ctx_, staged_.rgba.data(), bytes);
+  } else {
+    b->upload(*ctx_, image.rgba.data(), bytes);
+  }
   return *b;
 }
 
@@ -343,14 +337,15 @@ void PreviewWindow::end_frame(Image* screenshot) {
   VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
   bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
   VK_CHECK(vkBeginCommandBuffer(cmd_, &bi));
-  // The pictures: the device's buffers (kernels' outputs among them) copied into the canvas.
-  image_barrier(cmd_, canvas_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 0,
-                VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                VK_PIPELINE_STAGE_TRANSFER_BIT);
+  // The pictures, the device's buffers (kernels' outputs among them), copied straight into the
+  // swapchain image: on lavapipe a blit from a canvas of the window's size cost 6–7 ms a frame.
+  const VkImage target = swap_images_[index];
+  image_barrier(cmd_, target, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 0,
+                VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT);
   const VkClearColorValue background{{0.09f, 0.09f, 0.1f, 1.0f}};
   const VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-  vkCmdClearColorImage(cmd_, canvas_, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &background, 1, &all);
-  // The clear and the copies write the same image: ordered.
+  vkCmdClearColorImage(cmd_, target, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &background, 1, &all);
+  // The clear and the copies write the same image, and the kernels wrote the buffers: ordered.
   VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
   mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_HOST_WRITE_BIT;
   mb.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
@@ -364,43 +359,37 @@ void PreviewWindow::end_frame(Image* screenshot) {
     c.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     c.imageOffset = {p.x, p.y, 0};
     c.imageExtent = {uint32_t(std::min(p.width, width_ - p.x)), uint32_t(std::min(p.height, height_ - p.y)), 1};
-    vkCmdCopyBufferToImage(cmd_, p.buffer->handle(), canvas_, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &c);
+    vkCmdCopyBufferToImage(cmd_, p.buffer->handle(), target, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &c);
   }
   // ImGui over them.
-  image_barrier(cmd_, canvas_, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+  image_barrier(cmd_, target, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                 VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT,
                 VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT);
   VkRenderPassBeginInfo rbi{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
   rbi.renderPass = render_pass_;
-  rbi.framebuffer = framebuffer_;
+  rbi.framebuffer = framebuffers_[index];
   rbi.renderArea = {{0, 0}, {uint32_t(width_), uint32_t(height_)}};
   vkCmdBeginRenderPass(cmd_, &rbi, VK_SUBPASS_CONTENTS_INLINE);
   ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), cmd_);
   vkCmdEndRenderPass(cmd_);
-  // The canvas (now TRANSFER_SRC) to the swapchain image, and read back for a screenshot.
-  const VkImage target = swap_images_[index];
-  image_barrier(cmd_, target, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 0,
-                VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT);
-  VkImageBlit blit{};
-  blit.srcSubresource = blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-  blit.srcOffsets[1] = blit.dstOffsets[1] = {width_, height_, 1};
-  vkCmdBlitImage(cmd_, canvas_, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1,
-                 &blit, VK_FILTER_NEAREST);
-  image_barrier(cmd_, target, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
-                VK_ACCESS_TRANSFER_WRITE_BIT, 0, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT);
+  // Now TRANSFER_SRC: read back for a screenshot, then ready to present.
   const VkDeviceSize shot_bytes = VkDeviceSize(width_) * height_ * 4;
   if (screenshot) {
     if (!readback_ || readback_.size() < shot_bytes) readback_ = gpu::Buffer(*ctx_, shot_bytes, gpu::BufferRole::Readback);
     VkBufferImageCopy c{};
     c.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     c.imageExtent = {uint32_t(width_), uint32_t(height_), 1};
-    vkCmdCopyImageToBuffer(cmd_, canvas_, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback_.handle(), 1, &c);
+    vkCmdCopyImageToBuffer(cmd_, target, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback_.handle(), 1, &c);
     VkMemoryBarrier hb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
     hb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
     hb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
     vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &hb, 0, nullptr, 0,
                          nullptr);
   }
+  // The render pass' dependency made ImGui's writes available to the transfer stage, and the
+  // read-back only reads: an execution dependency orders the transition after both.
+  image_barrier(cmd_, target, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, 0, 0,
+                VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT);
   VK_CHECK(vkEndCommandBuffer(cmd_));
 
   const VkPipelineStageFlags wait = VK_PIPELINE_STAGE_TRANSFER_BIT;
@@ -428,6 +417,7 @@ void PreviewWindow::end_frame(Image* screenshot) {
     VK_CHECK(vkWaitForFences(dev, 1, &fence_, VK_TRUE, UINT64_MAX));
     *screenshot = Image::blank(cw, ch);
     readback_.download(*ctx_, screenshot->rgba.data(), shot_bytes);
+    if (bgra_) screenshot->swap_red_blue();
   }
 }
 

@@ -1,10 +1,9 @@
 #pragma once
 // The preview's window: GLFW, a Vulkan swapchain on the compute Context's device and queue, and
-// Dear ImGui's GLFW and Vulkan backends (Debian's libimgui-dev). Each frame is composed on a
-// canvas image the size of the window: pictures are copied into it from device buffers (the
-// warp's output straight from the kernel's buffer, no trip through host memory), ImGui draws
-// over them, and the canvas is blitted to the swapchain image; a screenshot reads the canvas
-// back, so it is exactly what was presented.
+// Dear ImGui's GLFW and Vulkan backends (Debian's libimgui-dev). Each frame is composed on the
+// swapchain image itself: pictures are copied into it from device buffers (the warp's output
+// straight from the kernel's buffer, no trip through host memory), ImGui draws over them, and a
+// screenshot reads that image back before it is presented, so it is exactly what was shown.
 #include <vulkan/vulkan.h>
 
 #include <memory>
@@ -50,6 +49,10 @@ class PreviewWindow {
   GLFWwindow* handle() const { return window_; }
   int width() const { return width_; }  // of the canvas, in pixels
   int height() const { return height_; }
+  // Whether the swapchain's bytes are B, G, R, A (lavapipe's X11 surfaces offer only that):
+  // device buffers given to picture() must then be in that order. upload() and screenshots
+  // swap red and blue themselves.
+  bool bgra() const { return bgra_; }
 
   // One frame: begin (ImGui's new frame; false when the window is minimised), then the caller
   // builds its ImGui panels and queues pictures, then end (compose, present). A picture is a
@@ -64,23 +67,22 @@ class PreviewWindow {
  private:
   void make_swapchain();
   void destroy_swapchain();
-  void make_canvas();
-  void destroy_canvas();
+  void make_framebuffers();
+  void destroy_framebuffers();
 
   GLFWwindow* window_ = nullptr;
   const gpu::Context* ctx_ = nullptr;
   int width_ = 0, height_ = 0;
   bool imgui_ = false;
+  bool bgra_ = false;
 
   VkSwapchainKHR swapchain_ = VK_NULL_HANDLE;
   VkFormat swap_format_ = VK_FORMAT_UNDEFINED;
   std::vector<VkImage> swap_images_;
-  VkRenderPass render_pass_ = VK_NULL_HANDLE;  // ImGui over the canvas
+  std::vector<VkImageView> swap_views_;
+  std::vector<VkFramebuffer> framebuffers_;  // one a swapchain image
+  VkRenderPass render_pass_ = VK_NULL_HANDLE;  // ImGui over the swapchain image
   VkDescriptorPool imgui_pool_ = VK_NULL_HANDLE;
-  VkImage canvas_ = VK_NULL_HANDLE;
-  VkDeviceMemory canvas_memory_ = VK_NULL_HANDLE;
-  VkImageView canvas_view_ = VK_NULL_HANDLE;
-  VkFramebuffer framebuffer_ = VK_NULL_HANDLE;
   VkCommandBuffer cmd_ = VK_NULL_HANDLE;
   VkFence fence_ = VK_NULL_HANDLE;
   VkSemaphore acquired_ = VK_NULL_HANDLE, rendered_ = VK_NULL_HANDLE;
@@ -91,6 +93,7 @@ class PreviewWindow {
   std::vector<Pending> pictures_;
   std::vector<std::unique_ptr<gpu::Buffer>> uploads_;
   gpu::Buffer readback_;
+  Image staged_;  // an upload with red and blue swapped
 };
 
 }  // namespace rw::app
