@@ -136,6 +136,33 @@ TEST_CASE("preview: a scripted drag and 10 frames, screenshot against rotowarp w
   CHECK(max_difference(b, load_image(box.path("warp.png"))) <= 1);
 }
 
+// A drag shows in the first frame presented after it: the script's edit, then the screenshot of
+// the next frame shown, against the same frame without the edit.
+TEST_CASE("preview: a dragged point moves the result in the next frame shown", "[gpu][cli][preview]") {
+  Sandbox box;
+  SyntheticDrive drive;
+  write_motion(box.path("m.motion.json"), drive.motion(read_drawing(kFaceDrawing), 8, 24));
+  const std::string common = "--motion " + box.path("m.motion.json") + " --target " + kFace + " --target-drawing " +
+                             kFaceDrawing + " --stats";
+  box.write("plain.txt", "frame 4\n");
+  box.write("drag.txt", "frame 4\ndrag target mouth_lower 3 224 161\n");
+  const PreviewRun plain = run_preview(box, common + " --script " + box.path("plain.txt") + " --screenshot " +
+                                                box.path("plain.png"));
+  INFO(plain.err);
+  REQUIRE(plain.status == 0);
+  const PreviewRun dragged = run_preview(box, common + " --script " + box.path("drag.txt") + " --screenshot " +
+                                                  box.path("drag.png"));
+  INFO(dragged.err);
+  REQUIRE(dragged.status == 0);
+  int x, y, w, h, frame;
+  parse_stats(dragged.out, x, y, w, h, frame);
+  CHECK(frame == 4);
+  REQUIRE(w == 512);
+  const Image a = crop(load_image(box.path("plain.png")), x, y, w, h);
+  const Image b = crop(load_image(box.path("drag.png")), x, y, w, h);
+  CHECK(max_difference(a, b, 195, 135, 255, 180) > 20);
+}
+
 TEST_CASE("preview: opens empty, and refuses a bad script with one line", "[gpu][cli][preview]") {
   Sandbox box;
   const PreviewRun empty = run_preview(box, "--screenshot " + box.path("empty.png"));

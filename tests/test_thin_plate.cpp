@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "gpu_context.h"
@@ -166,4 +167,39 @@ TEST_CASE("thin plate: a warm start from the last frame converges to the same fi
   CHECK(acc_warm.max_hull <= 0.1);
   CHECK(acc_warm.max_constraint <= 0.05);
   CHECK(acc_warm.rms_central <= acc_cold.rms_central + 0.01);
+}
+
+// The host solve (the CPU reference multigrid on the device solve's grid and schedule) is the
+// device's field, cold and warm-started, tears included; and, through it, the exact spline's.
+TEST_CASE("thin plate: the host solve gives the device's field, cold and warm", "[gpu][solve]") {
+  ThinPlateSolver solver(test::gpu_context());
+  const auto a = test::scattered_constraints(256, 200, 150, 15.0, 3);
+  auto b = a;
+  for (auto& c : b) c.pos += glm::dvec2(0.6, -0.4);
+  ThinPlateOptions opt;
+  opt.margin = 0.2;
+  const auto max_gap = [](const Field& x, const Field& y) {
+    REQUIRE(x.nx == y.nx);
+    REQUIRE(x.ny == y.ny);
+    REQUIRE(x.origin_x == y.origin_x);
+    float worst = 0;
+    for (size_t i = 0; i < x.d.size(); ++i) worst = std::max(worst, glm::length(x.d[i] - y.d[i]));
+    return worst;
+  };
+  const Field device_a = solver.solve(256, 200, a, {}, opt);
+  const Field host_a = solve_on_host(256, 200, a, {}, opt);
+  CHECK(max_gap(device_a, host_a) < 1e-3f);
+  const Field device_b = solver.solve(256, 200, b, {}, opt, &device_a);
+  const Field host_b = solve_on_host(256, 200, b, {}, opt, &host_a);
+  CHECK(max_gap(device_b, host_b) < 1e-3f);
+  const FieldAccuracy acc = field_accuracy(host_b, exact_tps(b, 256, 200), 256, 200, b);
+  CHECK(acc.max_hull <= 0.1);
+
+  // A tear: the torn solve's extra steps on both.
+  const std::vector<Polyline> tear{{glm::dvec2(60, 100), glm::dvec2(190, 100)}};
+  CHECK(max_gap(solver.solve(256, 200, a, tear, opt), solve_on_host(256, 200, a, tear, opt)) < 1e-3f);
+  // No constraints: the identity, on the same grid.
+  const Field none = solve_on_host(256, 200, {}, {}, opt);
+  CHECK(none.nx == device_a.nx);
+  CHECK(std::all_of(none.d.begin(), none.d.end(), [](const glm::vec2& v) { return v == glm::vec2(0); }));
 }

@@ -1,0 +1,106 @@
+// The frame renderer's interactive paths, held to its plain one: a frame prefetched on the host
+// (the preview's playing path) is the frame solved on the device, and a B, G, R, A output is the
+// R, G, B, A one with red and blue exchanged.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cstdlib>
+
+#include <glm/geometric.hpp>
+
+#include "animate/frame_renderer.h"
+#include "animate/synthetic_drive.h"
+#include "drawing/drawing_io.h"
+#include "gpu/buffer.h"
+#include "gpu_context.h"
+#include "image/image_io.h"
+
+using namespace rw;
+
+namespace {
+
+const std::string kFace = ROTOWARP_ASSETS "/astronaut.png";
+const std::string kFaceDrawing = ROTOWARP_ASSETS "/astronaut.drawing.json";
+
+struct Setup {
+  Image target = load_image(kFace);
+  Drawing face = read_drawing(kFaceDrawing);
+  Motion motion;
+  Drawing driver0;
+  Setup() {
+    SyntheticDrive drive;
+    drive.period = 8;
+    motion = drive.motion(face, 6, 24);
+    driver0 = motion_frame_drawing(motion, motion.frames.front(), face);
+  }
+  FrameRenderer renderer(const RenderSettings& settings) const {
+    return FrameRenderer(test::gpu_context(), driver0, "m", target, face, "t", target.width, target.height, settings);
+  }
+};
+
+Image downloaded(const gpu::Buffer& b, int w, int h) {
+  Image out = Image::blank(w, h);
+  b.download(test::gpu_context(), out.rgba.data(), out.rgba.size());
+  return out;
+}
+
+int max_difference(const Image& a, const Image& b) {
+  REQUIRE(a.rgba.size() == b.rgba.size());
+  int worst = 0;
+  for (size_t i = 0; i < a.rgba.size(); ++i) worst = std::max(worst, std::abs(int(a.rgba[i]) - int(b.rgba[i])));
+  return worst;
+}
+
+float field_gap(const Field& a, const Field& b) {
+  REQUIRE(a.d.size() == b.d.size());
+  float worst = 0;
+  for (size_t i = 0; i < a.d.size(); ++i) worst = std::max(worst, glm::length(a.d[i] - b.d[i]));
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("frame renderer: prefetched interactive frames are the device's", "[gpu][animate]") {
+  const Setup s;
+  RenderSettings with, without;
+  with.host_prefetch = true;
+  FrameRenderer a = s.renderer(with);
+  FrameRenderer b = s.renderer(without);
+  const int w = s.target.width, h = s.target.height;
+  const auto to = [&](const FrameRenderer& r, int k) {
+    return r.on_output(r.target_curves(s.motion.frames[size_t(k)].curves));
+  };
+  for (int k = 0; k < 4; ++k) {
+    a.prefetch(to(a, k));
+    const Image ia = downloaded(a.render_on_device(to(a, k), true), w, h);
+    const Image ib = downloaded(b.render_on_device(to(b, k), true), w, h);
+    CHECK(field_gap(a.last_field(), b.last_field()) < 1e-3f);
+    CHECK(max_difference(ia, ib) <= 1);
+  }
+  CHECK(a.prefetched_frames() == 4);
+  CHECK(b.prefetched_frames() == 0);
+  // A prefetch of another frame is dropped: frame 5 is solved as it would be without one.
+  a.prefetch(to(a, 2));
+  const Image ia = downloaded(a.render_on_device(to(a, 5), true), w, h);
+  const Image ib = downloaded(b.render_on_device(to(b, 5), true), w, h);
+  CHECK(a.prefetched_frames() == 4);
+  CHECK(max_difference(ia, ib) <= 1);
+  // Without host_prefetch, prefetch does nothing.
+  b.prefetch(to(b, 1));
+  b.render_on_device(to(b, 1), true);
+  CHECK(b.prefetched_frames() == 0);
+}
+
+TEST_CASE("frame renderer: a B, G, R, A output is the same frame, red and blue exchanged", "[gpu][animate]") {
+  const Setup s;
+  RenderSettings bgra;
+  bgra.bgra = true;
+  FrameRenderer a = s.renderer(RenderSettings{});
+  FrameRenderer b = s.renderer(bgra);
+  const Drawing to = a.on_output(a.target_curves(s.motion.frames[3].curves));
+  Image ia = downloaded(a.render_on_device(to), s.target.width, s.target.height);
+  const Image ib = downloaded(b.render_on_device(to), s.target.width, s.target.height);
+  CHECK(max_difference(ia, ib) > 0);
+  ia.swap_red_blue();
+  CHECK(ia.rgba == ib.rgba);
+}
