@@ -89,10 +89,7 @@ Drawing FrameRenderer::on_output(const std::vector<Curve>& curves) const {
 
 DrawingSolve FrameRenderer::solve_settings(bool interactive) const {
   DrawingSolve settings = settings_.solve;
-  if (interactive) {
-    settings.grid = settings_.interactive_grid;
-    settings.margin = settings_.interactive_margin;
-  }
+  if (interactive) settings.grid = settings_.interactive_grid;
   return settings;
 }
 

@@ -27,10 +27,6 @@ struct RenderSettings {
   // The solve grid of an interactive frame (render_on_device with interactive set: the preview
   // while it plays or a point is dragged), warm-started from the interactive frame before.
   int interactive_grid = 65;
-  // ... and its margin of free plate (thin_plate.h): a narrower one than the exact frame's.
-  // Measured on the 512² astronaut, 681 constraints: the host's warm-started solve took 16 ms
-  // with the default 0.375 (121² nodes) and 10 ms with 0.2 (97²).
-  double interactive_margin = 0.2;
   CurveControls controls;
   CrossMapOptions cross;
   // Interactive frames asked for ahead (prefetch) are solved on the host while the device

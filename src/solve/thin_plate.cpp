@@ -22,7 +22,6 @@ void DrawingSolve::check() const {
   if (grid < 0 || grid == 1) throw UserError("--grid must be at least 2 nodes (or 0 for the default)");
   if (!(beta > 0) || !std::isfinite(beta)) throw UserError("--beta must be a positive number");
   if (!(spacing > 0) || !std::isfinite(spacing)) throw UserError("--spacing must be a positive number");
-  if (!(margin >= 0) || margin > 4) throw UserError("the solve margin must be between 0 and 4 times the canvas");
 }
 
 namespace {
@@ -41,7 +40,6 @@ DrawingProblem drawing_problem(const Drawing& from, const Drawing& to, const std
   if (settings.pin_border) pin_border(p.constraints, width, height);
   p.options.grid = settings.grid;
   p.options.plate.beta = settings.beta;
-  p.options.margin = settings.margin;
   return p;
 }
 

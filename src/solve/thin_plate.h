@@ -54,10 +54,8 @@ struct DrawingSolve {
   double beta = 10.0;       // spring stiffness (plate_system.h)
   double spacing = 2.0;     // px between resampled curve points
   bool pin_border = false;  // hold the canvas' border still (pin_border above)
-  double margin = ThinPlateOptions{}.margin;  // free plate around the canvas, of its size a side
 
-  // UserError for a value out of range, naming its flag (--grid, --beta, --spacing; the margin
-  // has none).
+  // UserError for a value out of range, naming its flag (--grid, --beta, --spacing).
   void check() const;
 };
 
