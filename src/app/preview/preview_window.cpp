@@ -34,6 +34,39 @@ void image_barrier(VkCommandBuffer cmd, VkImage image, VkImageLayout from, VkIma
   vkCmdPipelineBarrier(cmd, src_stage, dst_stage, 0, 0, nullptr, 0, nullptr, 1, &b);
 }
 
+// The parts of a width × height window that no picture covers, as rectangles: cut into bands
+// at the pictures' top and bottom edges, and each band into the runs between the pictures in
+// it. Only these are cleared: on lavapipe clearing the whole swapchain image each frame cost
+// a pass over every presented byte.
+std::vector<VkClearRect> uncovered(int width, int height, const std::vector<VkRect2D>& pictures) {
+  std::vector<int> cuts{0, height};
+  for (const VkRect2D& p : pictures) {
+    cuts.push_back(std::clamp(p.offset.y, 0, height));
+    cuts.push_back(std::clamp(p.offset.y + int(p.extent.height), 0, height));
+  }
+  std::sort(cuts.begin(), cuts.end());
+  cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+  std::vector<VkClearRect> out;
+  for (size_t k = 0; k + 1 < cuts.size(); ++k) {
+    const int y0 = cuts[k], y1 = cuts[k + 1];
+    std::vector<std::pair<int, int>> spans;  // the pictures' columns in this band
+    for (const VkRect2D& p : pictures)
+      if (p.offset.y <= y0 && p.offset.y + int(p.extent.height) >= y1)
+        spans.emplace_back(p.offset.x, p.offset.x + int(p.extent.width));
+    std::sort(spans.begin(), spans.end());
+    int x = 0;
+    const auto gap = [&](int x1) {
+      if (x1 > x) out.push_back({{{x, y0}, {uint32_t(x1 - x), uint32_t(y1 - y0)}}, 0, 1});
+    };
+    for (const auto& [a, b] : spans) {
+      gap(std::min(a, width));
+      x = std::max(x, std::min(b, width));
+    }
+    gap(width);
+  }
+  return out;
+}
+
 }  // namespace
 
 GlfwWindow::GlfwWindow(int width, int height, const std::string& title) {
@@ -342,17 +375,16 @@ void PreviewWindow::end_frame(Image* screenshot) {
   const VkImage target = swap_images_[index];
   image_barrier(cmd_, target, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 0,
                 VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT);
-  const VkClearColorValue background{{0.09f, 0.09f, 0.1f, 1.0f}};
-  const VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-  vkCmdClearColorImage(cmd_, target, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &background, 1, &all);
-  // The clear and the copies write the same image, and the kernels wrote the buffers: ordered.
+  // The kernels wrote the buffers: ordered before the copies.
   VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
   mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_HOST_WRITE_BIT;
   mb.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
   vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_HOST_BIT,
                        VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
+  std::vector<VkRect2D> covered;
   for (const Pending& p : pictures_) {
     if (p.x < 0 || p.y < 0 || p.x >= width_ || p.y >= height_) continue;
+    covered.push_back({{p.x, p.y}, {uint32_t(std::min(p.width, width_ - p.x)), uint32_t(std::min(p.height, height_ - p.y))}});
     VkBufferImageCopy c{};
     c.bufferRowLength = uint32_t(p.width);
     c.bufferImageHeight = uint32_t(p.height);
@@ -370,6 +402,13 @@ void PreviewWindow::end_frame(Image* screenshot) {
   rbi.framebuffer = framebuffers_[index];
   rbi.renderArea = {{0, 0}, {uint32_t(width_), uint32_t(height_)}};
   vkCmdBeginRenderPass(cmd_, &rbi, VK_SUBPASS_CONTENTS_INLINE);
+  // The background, around the pictures.
+  const std::vector<VkClearRect> rects = uncovered(width_, height_, covered);
+  if (!rects.empty()) {
+    VkClearAttachment clear{VK_IMAGE_ASPECT_COLOR_BIT, 0, {}};
+    clear.clearValue.color = {{0.09f, 0.09f, 0.1f, 1.0f}};
+    vkCmdClearAttachments(cmd_, 1, &clear, uint32_t(rects.size()), rects.data());
+  }
   ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), cmd_);
   vkCmdEndRenderPass(cmd_);
   // Now TRANSFER_SRC: read back for a screenshot, then ready to present.
