@@ -10,6 +10,7 @@
 #include <imgui.h>
 
 #include <chrono>
+#include <deque>
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -394,7 +395,8 @@ void add_preview_command(CLI::App& app) {
     size_t next_action = 0;
     int frames_left = 0;  // of a scripted `play`
     bool exit_after = !screenshot.empty() || !script.empty();
-    double play_seconds = 0;
+    double play_seconds = 0, recent_ms = 0;
+    std::deque<double> recent_frames;  // ms of the last played frames, for the rate in the window
     int play_frames = 0;
     std::optional<PointHit> dragging, source_dragging;
     Image shot;
@@ -602,7 +604,11 @@ void add_preview_command(CLI::App& app) {
       if (ImGui::Button("Undo") && s.target_drawing.can_undo()) s.target_drawing.undo();
       ImGui::SameLine();
       if (ImGui::Button("Redo") && s.target_drawing.can_redo()) s.target_drawing.redo();
-      ImGui::Text("%.1f fps   %s", io.Framerate, s.status.c_str());
+      // The rate --stats prints: presented frames while playing, over the last 30.
+      if (!recent_frames.empty())
+        ImGui::Text("%.1f fps   %s", recent_frames.size() * 1000.0 / recent_ms, s.status.c_str());
+      else
+        ImGui::Text("%s", s.status.c_str());
       ImGui::End();
 
       // While a motion plays, the next frame is solved on the host as this one is presented
@@ -626,6 +632,12 @@ void add_preview_command(CLI::App& app) {
         if (s.generation == generation) {
           play_seconds += ms / 1000;
           ++play_frames;
+          recent_frames.push_back(ms);
+          recent_ms += ms;
+          if (recent_frames.size() > 30) {
+            recent_ms -= recent_frames.front();
+            recent_frames.pop_front();
+          }
         }
         if (!s.motion.frames.empty()) s.frame = (s.frame + 1) % int(s.motion.frames.size());
         if (frames_left > 0) --frames_left;
