@@ -112,12 +112,31 @@ Context::Context(const ContextOptions& options) : s_(std::make_unique<State>()) 
   dbg.pfnUserCallback = on_validation_message;
   dbg.pUserData = &s_->messages;
 
+  // The layer's synchronization validation (hazards between commands that the barriers fail
+  // to order) and GPU-assisted validation (out-of-bounds accesses in the shaders), by option
+  // or by ROTOWARP_VALIDATION_FEATURES=sync, gpu or sync,gpu.
+  const char* features_env = std::getenv("ROTOWARP_VALIDATION_FEATURES");
+  const std::string wanted = features_env ? features_env : "";
+  std::vector<VkValidationFeatureEnableEXT> enables;
+  if (options.sync_validation || wanted.find("sync") != std::string::npos)
+    enables.push_back(VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT);
+  if (options.gpu_assisted_validation || wanted.find("gpu") != std::string::npos)
+    enables.push_back(VK_VALIDATION_FEATURE_ENABLE_GPU_ASSISTED_EXT);
+  VkValidationFeaturesEXT features{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
+  features.enabledValidationFeatureCount = uint32_t(enables.size());
+  features.pEnabledValidationFeatures = enables.data();
+
   VkInstanceCreateInfo ici{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
   ici.pApplicationInfo = &app;
   if (s_->validation) {
     layers.push_back(kValidationLayer);
     extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
     ici.pNext = &dbg;  // also catches messages from instance creation itself
+    if (!enables.empty()) {
+      extensions.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);  // the layer's own
+      features.pNext = ici.pNext;
+      ici.pNext = &features;
+    }
   }
   for (const std::string& e : options.instance_extensions) extensions.push_back(e.c_str());
   ici.enabledLayerCount = static_cast<uint32_t>(layers.size());

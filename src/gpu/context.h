@@ -15,6 +15,10 @@ struct ContextOptions {
   // Turn on VK_LAYER_KHRONOS_validation and count every warning and error it reports. Also
   // switched on by ROTOWARP_VALIDATION=1 in the environment (the test suite sets it).
   bool validation = false;
+  // With validation, also the layer's synchronization validation and its GPU-assisted
+  // validation; also switched on by ROTOWARP_VALIDATION_FEATURES=sync, gpu or sync,gpu.
+  bool sync_validation = false;
+  bool gpu_assisted_validation = false;
   // Choose the device whose name contains this; empty means ROTOWARP_DEVICE or the best one.
   std::string device_substring;
   // Print the chosen device as the first log line (stderr).
