@@ -40,7 +40,13 @@ inline Run run_rotowarp(const Sandbox& box, const std::string& args) {
   std::ifstream in(err);
   std::stringstream ss;
   ss << in.rdbuf();
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ss.str()};
+  // Every command a test runs is under the validation layer (ctest sets ROTOWARP_VALIDATION=1,
+  // and ROTOWARP_VALIDATION_FEATURES when asked): a message fails the test even when the
+  // command itself succeeds.
+  const std::string text = ss.str();
+  INFO(text);
+  CHECK(text.find("vulkan validation") == std::string::npos);
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, text};
 }
 
 // One line, naming `file` and saying `what`, exit status 2, and none of `outputs` written.
