@@ -11,6 +11,18 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(ROTOWARP_TESTS "Build the test suite" ON)
 option(ROTOWARP_OPENCV "Use OpenCV in the benchmark (cv::remap baseline)" ON)
+# AddressSanitizer and UndefinedBehaviorSanitizer over everything built here (the test suite's
+# second run, tools/run_tests.sh). Every UBSan report aborts, so that a test fails on it.
+option(ROTOWARP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(ROTOWARP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  # stb_image passes a null destination to memcpy with a length of 0 when a PNG's first IDAT
+  # chunk is empty (legal, no byte copied): only that check is off, and only for stb (as in
+  # tests/fuzz/CMakeLists.txt).
+  set_source_files_properties(${CMAKE_SOURCE_DIR}/src/image/stb_impl.cpp PROPERTIES
+    COMPILE_OPTIONS -fno-sanitize=nonnull-attribute)
+endif()
 
 find_package(Vulkan REQUIRED)
 find_package(glm REQUIRED)
@@ -90,6 +102,15 @@ if(ROTOWARP_TESTS)
     ROTOWARP_ASSETS="${CMAKE_SOURCE_DIR}/assets"
     ROTOWARP_BINARY="$<TARGET_FILE:rotowarp>")
   add_dependencies(rotowarp_tests rotowarp)
+  set(TEST_ENVIRONMENT "ROTOWARP_VALIDATION=1")
+  if(ROTOWARP_SANITIZE)
+    # Leaks inside third-party libraries are not ours to fix (tests/sanitizer/lsan.supp says
+    # which); every other report fails the test.
+    list(APPEND TEST_ENVIRONMENT
+      "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/sanitizer/lsan.supp:print_suppressions=0"
+      "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1"
+      "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0")
+  endif()
   catch_discover_tests(rotowarp_tests
-    PROPERTIES ENVIRONMENT "ROTOWARP_VALIDATION=1")
+    PROPERTIES ENVIRONMENT "${TEST_ENVIRONMENT}")
 endif()
