@@ -1,8 +1,11 @@
 #include "image/image_io.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 
 #include <stb_image.h>
@@ -48,8 +51,8 @@ DeclaredSize png_size(const std::vector<uint8_t>& b, const std::string& path) {
 }
 
 // The size a JPEG declares, from its first frame header (SOFn), found by walking the marker
-// segments that precede it.
-DeclaredSize jpeg_size(const std::vector<uint8_t>& b, const std::string& path) {
+// segments that precede it; none when b ends or the image data starts before one.
+std::optional<DeclaredSize> jpeg_size(const std::vector<uint8_t>& b) {
   std::size_t at = 2;
   while (at < b.size() && b[at] == 0xFF) {
     while (at < b.size() && b[at] == 0xFF) ++at;  // fill bytes may precede a marker
@@ -62,12 +65,12 @@ DeclaredSize jpeg_size(const std::vector<uint8_t>& b, const std::string& path) {
     const bool frame = marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC;
     if (frame) {
       if (length < 7 || at + 7 > b.size()) break;
-      return {be16(&b[at + 5]), be16(&b[at + 3])};
+      return DeclaredSize{be16(&b[at + 5]), be16(&b[at + 3])};
     }
     if (length < 2) break;
     at += length;
   }
-  throw file_error(path, "corrupt JPEG: no frame header before the image data");
+  return std::nullopt;
 }
 
 // Debian 12's stb_image (git 2022-09-08) copies a DHT table's 16 code counts into a 257-byte
@@ -157,10 +160,60 @@ std::size_t jpeg_scan_with_undefined_table(const std::vector<uint8_t>& b) {
   return 0;
 }
 
+// Where a PNG that stb cannot decode was cut short, for a message that says so rather than stb's
+// "outofdata" or the letters of a chunk type cut in half: "" unless its chunks run past the end
+// of the file or stop before the IEND chunk that stb requires.
+std::string png_truncation(const std::vector<uint8_t>& b) {
+  std::size_t at = 8;
+  for (; at + 12 <= b.size(); at += 12 + std::size_t(be32(&b[at]))) {
+    const std::string type(reinterpret_cast<const char*>(&b[at + 4]), 4);
+    const bool named = std::all_of(type.begin(), type.end(), [](char c) { return std::isalpha(uint8_t(c)) != 0; });
+    if (at + 12 + std::size_t(be32(&b[at])) > b.size())
+      return "inside the " + (named ? type + " " : "") + "chunk at byte " + std::to_string(at);
+    if (type == "IEND") return "";
+  }
+  return at < b.size() ? "inside the chunk at byte " + std::to_string(at) : "before the IEND chunk";
+}
+
+// The same for a JPEG, walking its marker segments and the image data of each scan as
+// jpeg_scan_with_undefined_table does: "" unless they run past the end of the file before the
+// end-of-image marker, or when a byte that is not a marker stands where one must (corrupt, not cut short).
+std::string jpeg_truncation(const std::vector<uint8_t>& b) {
+  std::size_t at = 2;
+  while (at < b.size()) {
+    if (b[at] != 0xFF) return "";
+    const std::size_t marker_at = at;
+    while (at < b.size() && b[at] == 0xFF) ++at;
+    if (at >= b.size()) break;
+    const uint8_t marker = b[at++];
+    if (marker == 0xD9) return "";
+    if (marker == 0x01 || (marker >= 0xD0 && marker <= 0xD8)) continue;
+    if (at + 2 > b.size() || at + be16(&b[at]) > b.size())
+      return "inside the segment at byte " + std::to_string(marker_at);
+    if (be16(&b[at]) < 2) return "";
+    at += be16(&b[at]);
+    if (marker != 0xDA) continue;
+    while (at + 1 < b.size() && !(b[at] == 0xFF && b[at + 1] != 0x00 && !(b[at + 1] >= 0xD0 && b[at + 1] <= 0xD7)))
+      ++at;
+    if (at + 1 >= b.size()) return "inside the image data of the scan at byte " + std::to_string(marker_at);
+  }
+  return "before the end-of-image marker";
+}
+
+// Enough of the start of a file for its header, read before the rest so that a file declaring
+// an image over the limits is refused without reading its data: `rotowarp snap` on a 700 MiB file
+// declaring 100000x100000 took 5.5 s and 750 MB to refuse it when the file was read whole first,
+// 0.1 s and 36 MB now. A JPEG's metadata segments (EXIF, ICC) can push its frame header further;
+// then the whole file is read to find it.
+constexpr std::size_t image_header_bytes = 64 << 10;
+
 }  // namespace
 
 Image load_image(const std::string& path, const ImageLimits& limits) {
-  const std::vector<uint8_t> bytes = read_file(path, max_image_file_bytes, "an image");
+  std::vector<uint8_t> bytes = read_file_start(path, max_image_file_bytes, "an image", image_header_bytes);
+  const auto read_whole = [&] {
+    if (bytes.size() == image_header_bytes) bytes = read_file(path, max_image_file_bytes, "an image");
+  };
   if (bytes.empty()) throw file_error(path, "file is empty");
   // Checked here rather than left to stb so the message says what was expected.
   const bool png = is_png(bytes);
@@ -170,7 +223,13 @@ Image load_image(const std::string& path, const ImageLimits& limits) {
   // The declared size is read from the header by hand, not with stbi_info_from_memory: stb
   // refuses any header over 2^30 bytes of pixels and then reports only "unknown image type",
   // so it cannot say how big the image claims to be, which is the message the user needs.
-  const auto [w, h] = png ? png_size(bytes, path) : jpeg_size(bytes, path);
+  std::optional<DeclaredSize> declared = png ? png_size(bytes, path) : jpeg_size(bytes);
+  if (!declared) {
+    read_whole();
+    declared = jpeg_size(bytes);
+  }
+  if (!declared) throw file_error(path, "corrupt JPEG: no frame header before the image data");
+  const auto [w, h] = *declared;
   if (w <= 0 || h <= 0) throw file_error(path, "image is " + size_text(w, h) + ", it has no pixels");
   if (w > limits.max_side || h > limits.max_side) {
     throw file_error(path, "image is " + size_text(w, h) + ", over the limit of " + std::to_string(limits.max_side) +
@@ -181,6 +240,7 @@ Image load_image(const std::string& path, const ImageLimits& limits) {
                                " pixels), over the limit of " + std::to_string(limits.max_pixels) + " pixels");
   }
 
+  read_whole();
   if (!png) {
     if (const std::size_t at = jpeg_oversized_huffman_table(bytes); at != 0) {
       throw file_error(path, "corrupt JPEG: the Huffman table at byte " + std::to_string(at) +
@@ -194,7 +254,13 @@ Image load_image(const std::string& path, const ImageLimits& limits) {
   // stb takes the length as an int; the file cap (1 GiB) keeps it in range.
   int dw = 0, dh = 0, channels = 0;
   stbi_uc* pixels = stbi_load_from_memory(bytes.data(), static_cast<int>(bytes.size()), &dw, &dh, &channels, 4);
-  if (pixels == nullptr) throw file_error(path, std::string("cannot decode ") + kind + ": " + stb_reason());
+  if (pixels == nullptr) {
+    const std::string cut = png ? png_truncation(bytes) : jpeg_truncation(bytes);
+    throw file_error(path, std::string("cannot decode ") + kind + ": " +
+                               (cut.empty() ? stb_reason()
+                                            : "the file is truncated (its " + std::to_string(bytes.size()) +
+                                                  " bytes end " + cut + ")"));
+  }
   Image image;
   image.width = dw;
   image.height = dh;

@@ -11,4 +11,9 @@ namespace rw {
 // max_bytes ("... over the limit of N for <what>").
 std::vector<uint8_t> read_file(const std::string& path, std::uintmax_t max_bytes, const std::string& what);
 
+// Its first `count` bytes (all of them when it is shorter), refused as read_file refuses it: for a
+// reader that checks a header before it reads the rest.
+std::vector<uint8_t> read_file_start(const std::string& path, std::uintmax_t max_bytes, const std::string& what,
+                                     std::size_t count);
+
 }  // namespace rw
