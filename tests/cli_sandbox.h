@@ -33,9 +33,11 @@ struct Run {
   std::string err;
 };
 
-inline Run run_rotowarp(const Sandbox& box, const std::string& args) {
+// `env`: variables set for this run alone, as the shell takes them ("NAME=value NAME2=value").
+inline Run run_rotowarp(const Sandbox& box, const std::string& args, const std::string& env = "") {
   const std::string err = box.path("stderr.txt");
-  const std::string cmd = std::string(ROTOWARP_BINARY) + " " + args + " 2> " + err + " > /dev/null";
+  const std::string cmd =
+      (env.empty() ? "" : "env " + env + " ") + std::string(ROTOWARP_BINARY) + " " + args + " 2> " + err + " > /dev/null";
   const int raw = std::system(cmd.c_str());
   std::ifstream in(err);
   std::stringstream ss;

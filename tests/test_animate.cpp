@@ -14,6 +14,7 @@
 #include "animate/curve_controls.h"
 #include "animate/frame_record.h"
 #include "animate/synthetic_drive.h"
+#include "animate_fixtures.h"
 #include "cli_sandbox.h"
 #include "drawing/drawing_io.h"
 #include "image/image_io.h"
@@ -24,27 +25,13 @@ using namespace rw;
 using test::Run;
 using test::Sandbox;
 using test::run_rotowarp;
+using test::animate_args;
+using test::frame_name;
+using test::kFace;
+using test::kFaceDrawing;
+using test::write_test_motion;
 
 namespace {
-
-const std::string kFace = ROTOWARP_ASSETS "/astronaut.png";
-const std::string kFaceDrawing = ROTOWARP_ASSETS "/astronaut.drawing.json";
-
-// The astronaut's drawing moved by the synthetic drive's known motion (a turn, the jaw, a blink,
-// the brows), frames 0..frames−1, as m.motion.json.
-void write_test_motion(const Sandbox& box, int frames, const std::string& name = "m.motion.json") {
-  SyntheticDrive drive;
-  drive.period = 8;
-  drive.jaw_px = 8;
-  drive.brow_px = 4;
-  write_motion(box.path(name), drive.motion(read_drawing(kFaceDrawing), frames, 24));
-}
-
-std::string frame_name(int k) {
-  char name[32];
-  std::snprintf(name, sizeof name, "%06d.png", k);
-  return name;
-}
 
 int max_difference(const Image& a, const Image& b) {
   REQUIRE(a.width == b.width);
@@ -52,11 +39,6 @@ int max_difference(const Image& a, const Image& b) {
   int worst = 0;
   for (size_t i = 0; i < a.rgba.size(); ++i) worst = std::max(worst, std::abs(int(a.rgba[i]) - int(b.rgba[i])));
   return worst;
-}
-
-std::string animate_args(const Sandbox& box, const std::string& out, const std::string& extra = "") {
-  return "animate --motion " + box.path("m.motion.json") + " --target " + kFace + " --target-drawing " + kFaceDrawing +
-         " -o " + box.path(out) + extra;
 }
 
 }  // namespace

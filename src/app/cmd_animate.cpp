@@ -1,4 +1,5 @@
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -6,6 +7,8 @@
 #include "app/commands.h"
 #include "app/progress_bar.h"
 #include "gpu/context.h"
+#include "gpu/vk_error.h"
+#include "io/output_path.h"
 #include "io/user_error.h"
 
 namespace rw::app {
@@ -86,7 +89,21 @@ void add_animate_command(CLI::App& app) {
     job.solve.pin_border = !free_border;
     gpu::Context ctx;
     ProgressBar bar("animating", "frames", quiet);
-    const AnimateReport r = run_animate_job(ctx, job, [&](int done, int total) { bar.update(done, total); });
+    int finished = 0;
+    AnimateReport r;
+    try {
+      r = run_animate_job(ctx, job, [&](int done, int total) {
+        finished = done;
+        bar.update(done, total);
+      });
+    } catch (const gpu::VkError& e) {
+      // A device lost or out of memory mid-render: the frames written before it are whole and
+      // recorded, so the user need not start again.
+      if (finished == 0 || lower_extension(job.output) == ".mp4") throw;
+      throw std::runtime_error(std::string("GPU error: ") + e.what() + "; the frames finished before it (" +
+                               std::to_string(finished) + ") are kept in " + job.output +
+                               ": --resume renders the rest");
+    }
     bar.finish();
     if (quiet) return;
     for (const std::string& name : r.dropped) std::fprintf(stderr, "rotowarp animate: left out the curve %s\n", name.c_str());

@@ -8,7 +8,8 @@
 
 namespace rw::gpu {
 
-Buffer::Buffer(const Context& ctx, VkDeviceSize bytes, BufferRole role) : device_(ctx.device()), size_(bytes) {
+Buffer::Buffer(const Context& ctx, VkDeviceSize bytes, BufferRole role)
+    : ctx_(&ctx), device_(ctx.device()), size_(bytes) {
   if (bytes == 0) bytes = 4;  // Vulkan forbids empty buffers; an empty list still binds
   VkBufferCreateInfo bci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
   bci.size = bytes;
@@ -38,16 +39,21 @@ Buffer::Buffer(const Context& ctx, VkDeviceSize bytes, BufferRole role) : device
   VkMemoryAllocateInfo mai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
   mai.allocationSize = req.size;
   mai.memoryTypeIndex = type;
-  VkResult r = vkAllocateMemory(device_, &mai, nullptr, &memory_);
+  VkResult r = ctx.allocate_memory(mai, &memory_);
   if (r != VK_SUCCESS) {
-    vkDestroyBuffer(device_, buffer_, nullptr);
-    buffer_ = VK_NULL_HANDLE;
+    memory_ = VK_NULL_HANDLE;
+    release();
     throw VkError(r, "vkAllocateMemory", __FILE__, __LINE__);
   }
-  VK_CHECK(vkBindBufferMemory(device_, buffer_, memory_, 0));
-  if (flags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT) {
-    VK_CHECK(vkMapMemory(device_, memory_, 0, VK_WHOLE_SIZE, 0, &mapped_));
-    coherent_ = (flags & VK_MEMORY_PROPERTY_HOST_COHERENT_BIT) != 0;
+  try {
+    VK_CHECK(vkBindBufferMemory(device_, buffer_, memory_, 0));
+    if (flags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT) {
+      VK_CHECK(vkMapMemory(device_, memory_, 0, VK_WHOLE_SIZE, 0, &mapped_));
+      coherent_ = (flags & VK_MEMORY_PROPERTY_HOST_COHERENT_BIT) != 0;
+    }
+  } catch (...) {
+    release();  // a constructor that throws runs no destructor
+    throw;
   }
 }
 
@@ -56,7 +62,7 @@ Buffer::~Buffer() { release(); }
 void Buffer::release() {
   if (!device_) return;
   if (buffer_) vkDestroyBuffer(device_, buffer_, nullptr);
-  if (memory_) vkFreeMemory(device_, memory_, nullptr);
+  if (memory_) ctx_->free_memory(memory_);
   buffer_ = VK_NULL_HANDLE;
   memory_ = VK_NULL_HANDLE;
   mapped_ = nullptr;
@@ -67,6 +73,7 @@ Buffer::Buffer(Buffer&& o) noexcept { *this = std::move(o); }
 Buffer& Buffer::operator=(Buffer&& o) noexcept {
   if (this != &o) {
     release();
+    ctx_ = std::exchange(o.ctx_, nullptr);
     device_ = std::exchange(o.device_, VK_NULL_HANDLE);
     buffer_ = std::exchange(o.buffer_, VK_NULL_HANDLE);
     memory_ = std::exchange(o.memory_, VK_NULL_HANDLE);

@@ -48,6 +48,7 @@ class Buffer {
 
  private:
   void release();
+  const Context* ctx_ = nullptr;  // allocates and frees the memory (its test hook counts it)
   VkDevice device_ = VK_NULL_HANDLE;
   VkBuffer buffer_ = VK_NULL_HANDLE;
   VkDeviceMemory memory_ = VK_NULL_HANDLE;

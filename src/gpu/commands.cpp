@@ -75,7 +75,8 @@ void Commands::submit_and_wait() {
   si.commandBufferCount = 1;
   si.pCommandBuffers = &cmd_;
   VK_CHECK(vkResetFences(ctx_.device(), 1, &fence_));
-  VK_CHECK(vkQueueSubmit(ctx_.queue(), 1, &si, fence_));
+  const VkResult r = ctx_.submit(si, fence_);
+  if (r != VK_SUCCESS) throw VkError(r, "vkQueueSubmit", __FILE__, __LINE__);
   VK_CHECK(vkWaitForFences(ctx_.device(), 1, &fence_, VK_TRUE, UINT64_MAX));
 }
 

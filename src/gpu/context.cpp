@@ -3,6 +3,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <mutex>
+#include <unordered_map>
 
 #include "gpu/vk_error.h"
 
@@ -23,6 +25,14 @@ struct Context::State {
   VkPhysicalDeviceMemoryProperties mem{};
   bool validation = false;
   std::atomic<int> messages{0};
+  // The test hooks (ContextOptions): the memory cap and what is live under it, by allocation;
+  // the submissions that run before the device reports itself lost.
+  uint64_t memory_cap = 0;
+  std::mutex memory_mutex;
+  uint64_t memory_live = 0;
+  std::unordered_map<VkDeviceMemory, uint64_t> memory_sizes;
+  int64_t lost_after = -1;
+  std::atomic<int64_t> submissions{0};
 
   ~State() {
     if (device) {
@@ -57,6 +67,16 @@ VKAPI_ATTR VkBool32 VKAPI_CALL on_validation_message(VkDebugUtilsMessageSeverity
 bool env_flag(const char* name) {
   const char* v = std::getenv(name);
   return v && *v && std::strcmp(v, "0") != 0;
+}
+
+// A test hook's whole number from the environment, or `fallback` when it is unset.
+int64_t env_count(const char* name, int64_t fallback) {
+  const char* v = std::getenv(name);
+  if (!v || !*v) return fallback;
+  char* end = nullptr;
+  const long long n = std::strtoll(v, &end, 10);
+  if (*end || n < 0) throw std::runtime_error(std::string(name) + "=" + v + ": expected a whole number, 0 or more");
+  return n;
 }
 
 bool has_layer(const char* name) {
@@ -94,6 +114,11 @@ int type_rank(VkPhysicalDeviceType t) {
 
 Context::Context(const ContextOptions& options) : s_(std::make_unique<State>()) {
   s_->validation = options.validation || env_flag("ROTOWARP_VALIDATION");
+  s_->memory_cap = options.test_device_memory_cap
+                       ? options.test_device_memory_cap
+                       : uint64_t(env_count("ROTOWARP_TEST_DEVICE_MEMORY_CAP", 0));
+  s_->lost_after = options.test_device_lost_after >= 0 ? options.test_device_lost_after
+                                                       : env_count("ROTOWARP_TEST_DEVICE_LOST_AFTER", -1);
   const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
   if (s_->validation && !has_layer(kValidationLayer))
     throw std::runtime_error(
@@ -286,6 +311,36 @@ uint32_t Context::find_memory_type(uint32_t type_bits, VkMemoryPropertyFlags req
   }
   if (best < 0) throw std::runtime_error("no Vulkan memory type with the required properties");
   return static_cast<uint32_t>(best);
+}
+
+VkResult Context::allocate_memory(const VkMemoryAllocateInfo& info, VkDeviceMemory* memory) const {
+  if (!s_->memory_cap) return vkAllocateMemory(s_->device, &info, nullptr, memory);
+  std::lock_guard<std::mutex> lock(s_->memory_mutex);
+  if (s_->memory_live + info.allocationSize > s_->memory_cap) return VK_ERROR_OUT_OF_DEVICE_MEMORY;
+  const VkResult r = vkAllocateMemory(s_->device, &info, nullptr, memory);
+  if (r == VK_SUCCESS) {
+    s_->memory_live += info.allocationSize;
+    s_->memory_sizes[*memory] = info.allocationSize;
+  }
+  return r;
+}
+
+void Context::free_memory(VkDeviceMemory memory) const {
+  if (!memory) return;
+  if (s_->memory_cap) {
+    std::lock_guard<std::mutex> lock(s_->memory_mutex);
+    const auto it = s_->memory_sizes.find(memory);
+    if (it != s_->memory_sizes.end()) {
+      s_->memory_live -= it->second;
+      s_->memory_sizes.erase(it);
+    }
+  }
+  vkFreeMemory(s_->device, memory, nullptr);
+}
+
+VkResult Context::submit(const VkSubmitInfo& info, VkFence fence) const {
+  if (s_->lost_after >= 0 && s_->submissions.fetch_add(1) >= s_->lost_after) return VK_ERROR_DEVICE_LOST;
+  return vkQueueSubmit(s_->queue, 1, &info, fence);
 }
 
 }  // namespace rw::gpu

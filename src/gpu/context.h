@@ -29,6 +29,17 @@ struct ContextOptions {
   // presents to it, and VK_KHR_swapchain is enabled on it. The Context owns the surface.
   std::vector<std::string> instance_extensions;
   std::function<VkSurfaceKHR(VkInstance)> make_surface;
+
+  // Test hooks, for the tests of what a failing device does (tests/test_gpu_failures.cpp); off
+  // (0, −1) they cost one comparison per allocation or submission. Also set by the environment,
+  // so that a test can put them on a whole `rotowarp` run:
+  //  - ROTOWARP_TEST_DEVICE_MEMORY_CAP=<bytes>: allocate_memory refuses, with
+  //    VK_ERROR_OUT_OF_DEVICE_MEMORY as vkAllocateMemory does on a full device, an allocation
+  //    that would take the device memory live at once (this Context's) over the cap.
+  //  - ROTOWARP_TEST_DEVICE_LOST_AFTER=<n>: the first n submissions run; every one after reports
+  //    VK_ERROR_DEVICE_LOST and runs nothing (a lost device stays lost).
+  uint64_t test_device_memory_cap = 0;
+  int64_t test_device_lost_after = -1;
 };
 
 class Context {
@@ -62,6 +73,13 @@ class Context {
   // `preferred` as possible; throws when none has `required`.
   uint32_t find_memory_type(uint32_t type_bits, VkMemoryPropertyFlags required,
                             VkMemoryPropertyFlags preferred = 0) const;
+
+  // vkAllocateMemory and vkFreeMemory, through which every Buffer and SampledImage allocates
+  // (for the memory cap test hook); allocate_memory returns the VkResult as Vulkan does.
+  VkResult allocate_memory(const VkMemoryAllocateInfo& info, VkDeviceMemory* memory) const;
+  void free_memory(VkDeviceMemory memory) const;
+  // vkQueueSubmit on the queue (for the device-lost test hook); the VkResult as Vulkan returns it.
+  VkResult submit(const VkSubmitInfo& info, VkFence fence) const;
 
  private:
   struct State;

@@ -11,7 +11,7 @@
 namespace rw::gpu {
 
 SampledImage::SampledImage(const Context& ctx, uint32_t width, uint32_t height)
-    : device_(ctx.device()), width_(width), height_(height) {
+    : ctx_(&ctx), device_(ctx.device()), width_(width), height_(height) {
   VkImageCreateInfo ici{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
   ici.imageType = VK_IMAGE_TYPE_2D;
   ici.format = VK_FORMAT_R8G8B8A8_UNORM;
@@ -24,32 +24,41 @@ SampledImage::SampledImage(const Context& ctx, uint32_t width, uint32_t height)
   ici.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
   ici.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
   VK_CHECK(vkCreateImage(device_, &ici, nullptr, &image_));
-  VkMemoryRequirements req;
-  vkGetImageMemoryRequirements(device_, image_, &req);
-  VkMemoryAllocateInfo mai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-  mai.allocationSize = req.size;
-  mai.memoryTypeIndex = ctx.find_memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-  VK_CHECK(vkAllocateMemory(device_, &mai, nullptr, &memory_));
-  VK_CHECK(vkBindImageMemory(device_, image_, memory_, 0));
+  try {
+    VkMemoryRequirements req;
+    vkGetImageMemoryRequirements(device_, image_, &req);
+    VkMemoryAllocateInfo mai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    mai.allocationSize = req.size;
+    mai.memoryTypeIndex = ctx.find_memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+    const VkResult r = ctx.allocate_memory(mai, &memory_);
+    if (r != VK_SUCCESS) {
+      memory_ = VK_NULL_HANDLE;
+      throw VkError(r, "vkAllocateMemory", __FILE__, __LINE__);
+    }
+    VK_CHECK(vkBindImageMemory(device_, image_, memory_, 0));
 
-  VkImageViewCreateInfo vci{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
-  vci.image = image_;
-  vci.viewType = VK_IMAGE_VIEW_TYPE_2D;
-  vci.format = ici.format;
-  vci.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-  VK_CHECK(vkCreateImageView(device_, &vci, nullptr, &view_));
+    VkImageViewCreateInfo vci{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+    vci.image = image_;
+    vci.viewType = VK_IMAGE_VIEW_TYPE_2D;
+    vci.format = ici.format;
+    vci.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    VK_CHECK(vkCreateImageView(device_, &vci, nullptr, &view_));
 
-  // Unnormalised coordinates address texels directly (x + 0.5 is the centre of column x),
-  // which Vulkan allows for linear filtering with clamp-to-edge, one mip level and lod 0.
-  VkSamplerCreateInfo sci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-  sci.magFilter = VK_FILTER_LINEAR;
-  sci.minFilter = VK_FILTER_LINEAR;
-  sci.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
-  sci.addressModeU = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-  sci.addressModeV = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-  sci.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-  sci.unnormalizedCoordinates = VK_TRUE;
-  VK_CHECK(vkCreateSampler(device_, &sci, nullptr, &sampler_));
+    // Unnormalised coordinates address texels directly (x + 0.5 is the centre of column x),
+    // which Vulkan allows for linear filtering with clamp-to-edge, one mip level and lod 0.
+    VkSamplerCreateInfo sci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    sci.magFilter = VK_FILTER_LINEAR;
+    sci.minFilter = VK_FILTER_LINEAR;
+    sci.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    sci.addressModeU = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+    sci.addressModeV = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+    sci.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+    sci.unnormalizedCoordinates = VK_TRUE;
+    VK_CHECK(vkCreateSampler(device_, &sci, nullptr, &sampler_));
+  } catch (...) {
+    release();  // a constructor that throws runs no destructor
+    throw;
+  }
 }
 
 void SampledImage::release() {
@@ -57,7 +66,7 @@ void SampledImage::release() {
   if (sampler_) vkDestroySampler(device_, sampler_, nullptr);
   if (view_) vkDestroyImageView(device_, view_, nullptr);
   if (image_) vkDestroyImage(device_, image_, nullptr);
-  if (memory_) vkFreeMemory(device_, memory_, nullptr);
+  if (memory_) ctx_->free_memory(memory_);
   sampler_ = VK_NULL_HANDLE;
   view_ = VK_NULL_HANDLE;
   image_ = VK_NULL_HANDLE;
@@ -69,6 +78,7 @@ SampledImage::SampledImage(SampledImage&& o) noexcept { *this = std::move(o); }
 SampledImage& SampledImage::operator=(SampledImage&& o) noexcept {
   if (this != &o) {
     release();
+    ctx_ = std::exchange(o.ctx_, nullptr);
     device_ = std::exchange(o.device_, VK_NULL_HANDLE);
     image_ = std::exchange(o.image_, VK_NULL_HANDLE);
     memory_ = std::exchange(o.memory_, VK_NULL_HANDLE);

@@ -33,6 +33,7 @@ class SampledImage {
 
  private:
   void release();
+  const Context* ctx_ = nullptr;  // allocates and frees the memory (its test hook counts it)
   VkDevice device_ = VK_NULL_HANDLE;
   VkImage image_ = VK_NULL_HANDLE;
   VkDeviceMemory memory_ = VK_NULL_HANDLE;

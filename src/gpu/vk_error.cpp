@@ -30,9 +30,23 @@ const char* result_name(VkResult r) {
   }
 }
 
+namespace {
+
+// What the results a user meets on a working setup mean, in words.
+std::string meaning(VkResult r) {
+  switch (r) {
+    case VK_ERROR_OUT_OF_DEVICE_MEMORY: return " (out of device memory)";
+    case VK_ERROR_OUT_OF_HOST_MEMORY: return " (out of host memory)";
+    case VK_ERROR_DEVICE_LOST: return " (the device was lost: a driver reset, a GPU hang or a GPU removed)";
+    default: return "";
+  }
+}
+
+}  // namespace
+
 VkError::VkError(VkResult result, const char* call, const char* file, int line)
-    : std::runtime_error(std::string(call) + " failed with " + result_name(result) + " at " + file + ":" +
-                         std::to_string(line)),
+    : std::runtime_error(std::string(call) + " failed with " + result_name(result) + meaning(result) + " at " + file +
+                         ":" + std::to_string(line)),
       result_(result) {}
 
 }  // namespace rw::gpu

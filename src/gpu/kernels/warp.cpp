@@ -7,6 +7,7 @@
 #include "gpu/buffer.h"
 #include "gpu/commands.h"
 #include "gpu/context.h"
+#include "gpu/vk_error.h"
 #include "io/user_error.h"
 #include "warp.spv.h"
 #include "warp_sampled.spv.h"
@@ -81,57 +82,85 @@ void WarpKernel::run_bands(const Image& in, const Field& field, int out_w, int o
   if (source_ == WarpSource::SampledImage && uint32_t(in.width) > max_side)
     throw UserError("warp: the image is " + std::to_string(in.width) + " px wide, over the device's " +
                     std::to_string(max_side) + " for a sampled image");
-  const uint64_t budget = max_buffer_bytes ? std::min<uint64_t>(max_buffer_bytes, limit) : limit;
+  uint64_t budget = max_buffer_bytes ? std::min<uint64_t>(max_buffer_bytes, limit) : limit;
+  if (memory_budget_) budget = std::min(budget, memory_budget_);
   const uint64_t in_row = uint64_t(in.width) * 4, out_row = uint64_t(out_w) * 4, grid_row = uint64_t(field.nx) * 8;
-  const auto fits = [&](const Band& b) {
-    return uint64_t(b.out_rows) * out_row <= budget && uint64_t(b.in_rows) * in_row <= budget &&
-           uint64_t(b.grid_rows) * grid_row <= budget &&
-           (source_ == WarpSource::StorageBuffer || uint32_t(b.in_rows) <= max_side);
-  };
+  const bool sampled = source_ == WarpSource::SampledImage;
 
-  // Cut the output into bands greedily: each as tall as the budget allows.
+  // Cuts the output into bands greedily, each as tall as `budget` allows; false when one row
+  // does not fit.
   std::vector<Band> bands;
-  for (int y0 = 0; y0 < out_h;) {
-    int rows = int(std::min<uint64_t>(out_h - y0, std::max<uint64_t>(1, budget / out_row)));
-    Band b = band_for(field, in.height, y0, y0 + rows);
-    while (!fits(b) && rows > 1) {
-      rows = (rows + 1) / 2;
-      b = band_for(field, in.height, y0, y0 + rows);
+  const auto cut = [&](uint64_t bytes) {
+    const auto fits = [&](const Band& b) {
+      return uint64_t(b.out_rows) * out_row <= bytes && uint64_t(b.in_rows) * in_row <= bytes &&
+             uint64_t(b.grid_rows) * grid_row <= bytes && (!sampled || uint32_t(b.in_rows) <= max_side);
+    };
+    bands.clear();
+    for (int y0 = 0; y0 < out_h;) {
+      int rows = int(std::min<uint64_t>(out_h - y0, std::max<uint64_t>(1, bytes / out_row)));
+      Band b = band_for(field, in.height, y0, y0 + rows);
+      while (!fits(b) && rows > 1) {
+        rows = (rows + 1) / 2;
+        b = band_for(field, in.height, y0, y0 + rows);
+      }
+      if (!fits(b)) return false;
+      bands.push_back(b);
+      y0 += rows;
     }
-    if (!fits(b))
-      throw UserError("warp: one output row reaches more source rows than fit in " + std::to_string(budget) +
-                      " bytes; the displacement field is too wild for tiling");
-    bands.push_back(b);
-    y0 += rows;
-  }
-  tiles_ = int(bands.size());
+    return true;
+  };
+  if (!cut(budget))
+    throw UserError("warp: one output row reaches more source rows than fit in " + std::to_string(budget) +
+                    " bytes; the displacement field is too wild for tiling");
   if (!out && bands.size() > 1)
     throw UserError("warp: a " + std::to_string(out_w) + "x" + std::to_string(out_h) +
                     " output does not fit one device buffer; it can only be warped to the host, in bands");
 
-  uint64_t in_bytes = 0, out_bytes = 0, grid_bytes = 0;
-  for (const Band& b : bands) {
-    in_bytes = std::max(in_bytes, uint64_t(b.in_rows) * in_row);
-    out_bytes = std::max(out_bytes, uint64_t(b.out_rows) * out_row);
-    grid_bytes = std::max(grid_bytes, uint64_t(b.grid_rows) * grid_row);
+  // The buffers for the largest band. Where the device has no memory left for them, the bands
+  // are cut smaller (each buffer at most half the largest that failed) down to one output row.
+  for (;;) {
+    uint64_t in_bytes = 0, out_bytes = 0, grid_bytes = 0;
+    int in_rows_max = 0;
+    for (const Band& b : bands) {
+      in_bytes = std::max(in_bytes, uint64_t(b.in_rows) * in_row);
+      out_bytes = std::max(out_bytes, uint64_t(b.out_rows) * out_row);
+      grid_bytes = std::max(grid_bytes, uint64_t(b.grid_rows) * grid_row);
+      in_rows_max = std::max(in_rows_max, b.in_rows);
+    }
+    try {
+      bool grew = grid_.size() < grid_bytes || dst_.size() < out_bytes;
+      if (sampled && (image_.width() != uint32_t(in.width) || image_.height() < uint32_t(in_rows_max))) {
+        set_ = DescriptorSet{};
+        image_ = SampledImage{};
+        image_ = SampledImage(ctx_, uint32_t(in.width), uint32_t(in_rows_max));
+        grew = true;
+      }
+      if (!sampled) {
+        grew = grew || src_.size() < in_bytes;
+        reserve(src_, in_bytes);
+      }
+      reserve(grid_, grid_bytes);
+      reserve(dst_, out_bytes);
+      if (grew || !set_.handle())
+        set_ = sampled ? pipeline_.bind({&image_, &grid_, &dst_}) : pipeline_.bind({&src_, &grid_, &dst_});
+      break;
+    } catch (const VkError& e) {
+      if (e.result() != VK_ERROR_OUT_OF_DEVICE_MEMORY) throw;
+      set_ = DescriptorSet{};
+      src_ = Buffer{};
+      grid_ = Buffer{};
+      dst_ = Buffer{};
+      image_ = SampledImage{};
+      const uint64_t need = in_bytes + grid_bytes + out_bytes;
+      const std::string what = "warp: out of device memory for the " + std::to_string(need / 1024) + " KiB of " +
+                               std::to_string(out_w) + "x" + std::to_string(out_h) + " output's buffers";
+      if (!out) throw UserError(what + " (on the device it is warped in one band)");
+      budget = std::max({in_bytes, grid_bytes, out_bytes}) / 2;
+      if (!cut(budget)) throw UserError(what + ", even in bands of one output row");
+      memory_budget_ = budget;
+    }
   }
-  int in_rows_max = 0;
-  for (const Band& b : bands) in_rows_max = std::max(in_rows_max, b.in_rows);
-  const bool sampled = source_ == WarpSource::SampledImage;
-  bool grew = grid_.size() < grid_bytes || dst_.size() < out_bytes;
-  if (sampled && (image_.width() != uint32_t(in.width) || image_.height() < uint32_t(in_rows_max))) {
-    set_ = DescriptorSet{};
-    image_ = SampledImage(ctx_, uint32_t(in.width), uint32_t(in_rows_max));
-    grew = true;
-  }
-  if (!sampled) {
-    grew = grew || src_.size() < in_bytes;
-    reserve(src_, in_bytes);
-  }
-  reserve(grid_, grid_bytes);
-  reserve(dst_, out_bytes);
-  if (grew || !set_.handle())
-    set_ = sampled ? pipeline_.bind({&image_, &grid_, &dst_}) : pipeline_.bind({&src_, &grid_, &dst_});
+  tiles_ = int(bands.size());
   Buffer &grid = grid_, &dst = dst_;
 
   if (out) out->rgba.resize(size_t(out_w) * out_h * 4);
@@ -167,6 +196,7 @@ void WarpKernel::run_bands(const Image& in, const Field& field, int out_w, int o
 void WarpKernel::reserve(Buffer& b, uint64_t bytes) {
   if (b.size() >= bytes) return;
   set_ = DescriptorSet{};
+  b = Buffer{};  // freed before the larger one is made, so that both are never live at once
   b = Buffer(ctx_, bytes);
 }
 

@@ -29,7 +29,10 @@ class WarpKernel {
   explicit WarpKernel(const Context& ctx, WarpSource source = WarpSource::StorageBuffer);
 
   // max_buffer_bytes = 0 uses the device's maxStorageBufferRange; tests pass less to force
-  // tiling. Throws UserError when one output row alone would need more than that.
+  // tiling. Throws UserError when one output row alone would need more than that. Where the
+  // device has no memory for a band's buffers (VK_ERROR_OUT_OF_DEVICE_MEMORY), the bands are cut
+  // smaller, for this run and the ones after; a UserError naming device memory when even bands
+  // of one row do not fit. The bytes written are the same however the output is cut.
   Image run(const Image& in, const Field& field, int out_w, int out_h, uint64_t max_buffer_bytes = 0);
   // The same into `out` (its width and height give the output size), reusing its pixels when it
   // is already that size: a fresh 4096² image costs ~180 ms of page faults on this machine,
@@ -38,7 +41,8 @@ class WarpKernel {
 
   // The same left on the device: the output's RGBA8 rows, tightly packed, in the returned buffer
   // (valid until the next run), for a caller that shows it without a round trip through host
-  // memory (the preview). Throws UserError for an output that needs more than one band.
+  // memory (the preview). Throws UserError for an output that needs more than one band, or
+  // whose one band's buffers the device has no memory for.
   const Buffer& run_on_device(const Image& in, const Field& field, int out_w, int out_h);
 
   int last_tile_count() const { return tiles_; }
@@ -56,6 +60,7 @@ class WarpKernel {
   SampledImage image_;
   DescriptorSet set_;
   int tiles_ = 0;
+  uint64_t memory_budget_ = 0;  // the largest buffer the device found memory for, once it ran out
 };
 
 }  // namespace rw::gpu
