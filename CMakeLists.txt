@@ -17,11 +17,9 @@ option(ROTOWARP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 if(ROTOWARP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
-  # stb_image passes a null destination to memcpy with a length of 0 when a PNG's first IDAT
-  # chunk is empty (legal, no byte copied): only that check is off, and only for stb (as in
-  # tests/fuzz/CMakeLists.txt).
+  # Two UBSan checks are off for stb alone, as in tests/fuzz (tests/sanitizer/README.md).
   set_source_files_properties(${CMAKE_SOURCE_DIR}/src/image/stb_impl.cpp PROPERTIES
-    COMPILE_OPTIONS -fno-sanitize=nonnull-attribute)
+    COMPILE_OPTIONS "-fno-sanitize=nonnull-attribute;-fno-sanitize=shift-exponent")
 endif()
 
 find_package(Vulkan REQUIRED)

@@ -32,12 +32,13 @@ add_library(rotowarp_readers STATIC
   ${ROTOWARP_ROOT}/src/image/flo.cpp
   ${ROTOWARP_ROOT}/src/io/atomic_file.cpp
   ${ROTOWARP_ROOT}/src/io/read_file.cpp)
-# stb_image passes a null destination to memcpy with a length of 0 when a PNG's first IDAT
-# chunk is empty (legal, and no byte is copied): undefined in the letter of C, harmless in
-# effect, and not worth refusing valid files over. Only that check is off, and only for stb; a
-# null pointer used with a real length still faults under ASan.
+# Two of UBSan's checks are off for stb alone (tests/sanitizer/README.md says why):
+# nonnull-attribute (memcpy(NULL, p, 0) on a PNG whose first IDAT chunk is empty, a legal file)
+# and shift-exponent (its JPEG bit reader shifts by 32 or more once a marker cuts a scan short,
+# a corrupt file; the garbage bits it gets are masked before any table is indexed). Both are
+# undefined in the letter of C and harmless in effect; every memory access stays under ASan.
 set_source_files_properties(${ROTOWARP_ROOT}/src/image/stb_impl.cpp PROPERTIES
-  COMPILE_OPTIONS -fno-sanitize=nonnull-attribute)
+  COMPILE_OPTIONS "-fno-sanitize=nonnull-attribute;-fno-sanitize=shift-exponent")
 target_include_directories(rotowarp_readers PUBLIC ${ROTOWARP_ROOT}/src)
 target_include_directories(rotowarp_readers SYSTEM PUBLIC ${STB_INCLUDE_DIR})
 target_link_libraries(rotowarp_readers PUBLIC glm::glm nlohmann_json::nlohmann_json)
