@@ -31,8 +31,10 @@ struct PreviewRun {
 };
 
 // Under xvfb-run, with its stdout kept.
-PreviewRun run_preview(const Sandbox& box, const std::string& args) {
-  const std::string cmd = "xvfb-run -a -s '-screen 0 1920x1080x24' " + std::string(ROTOWARP_BINARY) + " preview " + args +
+// `env`: variables for this run alone, as the shell takes them.
+PreviewRun run_preview(const Sandbox& box, const std::string& args, const std::string& env = "") {
+  const std::string cmd = "xvfb-run -a -s '-screen 0 1920x1080x24' " + (env.empty() ? "" : "env " + env + " ") +
+                          std::string(ROTOWARP_BINARY) + " preview " + args +
                           " > " + box.path("out.txt") + " 2> " + box.path("err.txt");
   const int raw = std::system(cmd.c_str());
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, box.bytes("out.txt"), box.bytes("err.txt")};
@@ -233,4 +235,22 @@ TEST_CASE("preview: an edited driver frame re-tracks the frames after it", "[gpu
     INFO("frame " << k);
     CHECK(glm::length(jaw(b.frames[size_t(k)]).points[3] - jaw(a.frames[size_t(k)]).points[3]) > 3);
   }
+}
+
+// A device lost while the preview plays (the Context's test hook) ends it with one line naming
+// the error and no screenshot.
+TEST_CASE("preview: a device lost while playing ends it with one line", "[gpu][cli][preview]") {
+  Sandbox box;
+  SyntheticDrive drive;
+  write_motion(box.path("m.motion.json"), drive.motion(read_drawing(kFaceDrawing), 8, 24));
+  box.write("play.txt", "play 8\n");
+  const PreviewRun r = run_preview(box, "--motion " + box.path("m.motion.json") + " --target " + kFace +
+                                            " --target-drawing " + kFaceDrawing + " --script " + box.path("play.txt") +
+                                            " --screenshot " + box.path("shot.png"),
+                                   "ROTOWARP_TEST_DEVICE_LOST_AFTER=25");
+  INFO(r.err);
+  CHECK(r.status == 1);
+  CHECK(r.err.find("VK_ERROR_DEVICE_LOST") != std::string::npos);
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  CHECK_FALSE(std::filesystem::exists(box.path("shot.png")));
 }

@@ -212,7 +212,8 @@ PreviewWindow::PreviewWindow(const GlfwWindow& window, const gpu::Context& ctx) 
   VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
   submit.commandBufferCount = 1;
   submit.pCommandBuffers = &cmd_;
-  VK_CHECK(vkQueueSubmit(ctx.queue(), 1, &submit, fence_));
+  if (const VkResult r = ctx.submit(submit, fence_); r != VK_SUCCESS)
+    throw gpu::VkError(r, "vkQueueSubmit", __FILE__, __LINE__);
   VK_CHECK(vkWaitForFences(dev, 1, &fence_, VK_TRUE, UINT64_MAX));
   ImGui_ImplVulkan_DestroyFontUploadObjects();
 }
@@ -440,7 +441,9 @@ void PreviewWindow::end_frame(Image* screenshot) {
   submit.pCommandBuffers = &cmd_;
   submit.signalSemaphoreCount = 1;
   submit.pSignalSemaphores = &rendered_;
-  VK_CHECK(vkQueueSubmit(ctx_->queue(), 1, &submit, fence_));
+  // Through the Context, for its device-lost test hook.
+  if (const VkResult sr = ctx_->submit(submit, fence_); sr != VK_SUCCESS)
+    throw gpu::VkError(sr, "vkQueueSubmit", __FILE__, __LINE__);
   VkPresentInfoKHR pi{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
   pi.waitSemaphoreCount = 1;
   pi.pWaitSemaphores = &rendered_;
