@@ -15,6 +15,7 @@
 #include "temp_dir.h"
 #include "image/image_io.h"
 #include "io/user_error.h"
+#include "png_crc.h"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -40,15 +41,6 @@ void append_u32be(std::vector<uint8_t>& out, uint32_t v) {
   for (int shift = 24; shift >= 0; shift -= 8) out.push_back(static_cast<uint8_t>(v >> shift));
 }
 
-uint32_t crc32(const uint8_t* data, std::size_t n) {
-  uint32_t crc = 0xFFFFFFFFu;
-  for (std::size_t i = 0; i < n; ++i) {
-    crc ^= data[i];
-    for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
-  }
-  return ~crc;
-}
-
 // A PNG signature and IHDR chunk declaring w x h RGBA8, with no pixel data after it: all the
 // loader may read before it decides whether to decode.
 std::vector<uint8_t> png_header(uint32_t w, uint32_t h) {
@@ -59,7 +51,7 @@ std::vector<uint8_t> png_header(uint32_t w, uint32_t h) {
   append_u32be(png, w);
   append_u32be(png, h);
   for (uint8_t b : {8, 6, 0, 0, 0}) png.push_back(b);  // depth, RGBA, deflate, filter, no interlace
-  append_u32be(png, crc32(png.data() + chunk, png.size() - chunk));
+  append_u32be(png, rw::test::png_crc32(png.data() + chunk, png.size() - chunk));
   return png;
 }
 

@@ -22,6 +22,7 @@
 #include "io/user_error.h"
 #include "snake_fixtures.h"
 #include "user_error_check.h"
+#include "png_crc.h"
 
 using namespace rw;
 using test::Run;
@@ -73,15 +74,6 @@ void make_inputs(const Sandbox& box) {
 
 std::string cut(const std::string& bytes, std::size_t n) { return bytes.substr(0, n); }
 
-uint32_t crc32(const uint8_t* data, std::size_t n) {
-  uint32_t crc = 0xFFFFFFFFu;
-  for (std::size_t i = 0; i < n; ++i) {
-    crc ^= data[i];
-    for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
-  }
-  return ~crc;
-}
-
 // A whole 1 x 1 PNG (its pixel data and IEND) whose IHDR, CRC included, declares w x h instead.
 std::string png_declaring(const Sandbox& box, uint32_t w, uint32_t h) {
   save_png(box.path("one.png"), Image::blank(1, 1));
@@ -91,7 +83,7 @@ std::string png_declaring(const Sandbox& box, uint32_t w, uint32_t h) {
     png[std::size_t(16 + i)] = char(w >> (24 - 8 * i));
     png[std::size_t(20 + i)] = char(h >> (24 - 8 * i));
   }
-  const uint32_t crc = crc32(reinterpret_cast<const uint8_t*>(png.data()) + 12, 17);
+  const uint32_t crc = rw::test::png_crc32(reinterpret_cast<const uint8_t*>(png.data()) + 12, 17);
   for (int i = 0; i < 4; ++i) png[std::size_t(29 + i)] = char(crc >> (24 - 8 * i));
   return png;
 }
