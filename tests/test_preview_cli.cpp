@@ -40,6 +40,17 @@ PreviewRun run_preview(const Sandbox& box, const std::string& args, const std::s
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, box.bytes("out.txt"), box.bytes("err.txt")};
 }
 
+// The preview with `args`, the script `lines` (written as NAME.txt) and its screenshot taken into
+// NAME.png; it must succeed.
+PreviewRun run_script(const Sandbox& box, const std::string& args, const std::string& name, const std::string& lines) {
+  box.write(name + ".txt", lines);
+  const PreviewRun r =
+      run_preview(box, args + " --script " + box.path(name + ".txt") + " --screenshot " + box.path(name + ".png"));
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  return r;
+}
+
 // "result pane at X Y size W H" and "screenshot of frame K" from --stats.
 void parse_stats(const std::string& out, int& x, int& y, int& w, int& h, int& frame) {
   std::istringstream in(out);
@@ -81,17 +92,9 @@ TEST_CASE("preview: a scripted drag and 10 frames, screenshot against rotowarp w
   write_motion(box.path("m.motion.json"), drive.motion(face, 12, 24));
   const std::string common = "--motion " + box.path("m.motion.json") + " --target " + kFace + " --target-drawing " +
                              kFaceDrawing + " --stats";
-  box.write("plain.txt", "play 10\n");
-  box.write("edit.txt", "drag target mouth_lower 3 224 161  # the lower lip's middle, 8.5 px down\nplay 10\n");
-
-  const PreviewRun plain = run_preview(box, common + " --script " + box.path("plain.txt") + " --screenshot " +
-                                                box.path("plain.png"));
-  INFO(plain.err);
-  REQUIRE(plain.status == 0);
-  const PreviewRun edited = run_preview(box, common + " --script " + box.path("edit.txt") + " --screenshot " +
-                                                 box.path("edit.png"));
-  INFO(edited.err);
-  REQUIRE(edited.status == 0);
+  run_script(box, common, "plain", "play 10\n");
+  const PreviewRun edited =
+      run_script(box, common, "edit", "drag target mouth_lower 3 224 161  # the lower lip's middle, 8.5 px down\nplay 10\n");
   int x, y, w, h, frame;
   parse_stats(edited.out, x, y, w, h, frame);
   INFO(edited.out);
@@ -146,16 +149,8 @@ TEST_CASE("preview: a dragged point moves the result in the next frame shown", "
   write_motion(box.path("m.motion.json"), drive.motion(read_drawing(kFaceDrawing), 8, 24));
   const std::string common = "--motion " + box.path("m.motion.json") + " --target " + kFace + " --target-drawing " +
                              kFaceDrawing + " --stats";
-  box.write("plain.txt", "frame 4\n");
-  box.write("drag.txt", "frame 4\ndrag target mouth_lower 3 224 161\n");
-  const PreviewRun plain = run_preview(box, common + " --script " + box.path("plain.txt") + " --screenshot " +
-                                                box.path("plain.png"));
-  INFO(plain.err);
-  REQUIRE(plain.status == 0);
-  const PreviewRun dragged = run_preview(box, common + " --script " + box.path("drag.txt") + " --screenshot " +
-                                                  box.path("drag.png"));
-  INFO(dragged.err);
-  REQUIRE(dragged.status == 0);
+  run_script(box, common, "plain", "frame 4\n");
+  const PreviewRun dragged = run_script(box, common, "drag", "frame 4\ndrag target mouth_lower 3 224 161\n");
   int x, y, w, h, frame;
   parse_stats(dragged.out, x, y, w, h, frame);
   CHECK(frame == 4);
