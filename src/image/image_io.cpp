@@ -162,8 +162,11 @@ std::size_t jpeg_scan_with_undefined_table(const std::vector<uint8_t>& b) {
 
 // Where a PNG that stb cannot decode was cut short, for a message that says so rather than stb's
 // "outofdata" or the letters of a chunk type cut in half: "" unless its chunks run past the end
-// of the file or stop before the IEND chunk that stb requires.
-std::string png_truncation(const std::vector<uint8_t>& b) {
+// of the file or stop before the IEND chunk that stb requires. With `past_end_only`, only a
+// chunk that runs past the end counts: that is checked before stb, which grows its buffer to a
+// chunk's declared length before reading it (fuzz_image: 139 bytes declaring a 2 GiB IDAT chunk
+// made it allocate 2 GiB).
+std::string png_truncation(const std::vector<uint8_t>& b, bool past_end_only = false) {
   std::size_t at = 8;
   for (; at + 12 <= b.size(); at += 12 + std::size_t(be32(&b[at]))) {
     const std::string type(reinterpret_cast<const char*>(&b[at + 4]), 4);
@@ -172,7 +175,8 @@ std::string png_truncation(const std::vector<uint8_t>& b) {
       return "inside the " + (named ? type + " " : "") + "chunk at byte " + std::to_string(at);
     if (type == "IEND") return "";
   }
-  return at < b.size() ? "inside the chunk at byte " + std::to_string(at) : "before the IEND chunk";
+  if (at < b.size()) return "inside the chunk at byte " + std::to_string(at);
+  return past_end_only ? "" : "before the IEND chunk";
 }
 
 // The same for a JPEG, walking its marker segments and the image data of each scan as
@@ -241,7 +245,13 @@ Image load_image(const std::string& path, const ImageLimits& limits) {
   }
 
   read_whole();
-  if (!png) {
+  const auto truncated = [&](const std::string& where) {
+    return file_error(path, std::string("cannot decode ") + kind + ": the file is truncated (its " +
+                                std::to_string(bytes.size()) + " bytes end " + where + ")");
+  };
+  if (png) {
+    if (const std::string cut = png_truncation(bytes, true); !cut.empty()) throw truncated(cut);
+  } else {
     if (const std::size_t at = jpeg_oversized_huffman_table(bytes); at != 0) {
       throw file_error(path, "corrupt JPEG: the Huffman table at byte " + std::to_string(at) +
                                  " defines more than 256 codes");
@@ -256,10 +266,8 @@ Image load_image(const std::string& path, const ImageLimits& limits) {
   stbi_uc* pixels = stbi_load_from_memory(bytes.data(), static_cast<int>(bytes.size()), &dw, &dh, &channels, 4);
   if (pixels == nullptr) {
     const std::string cut = png ? png_truncation(bytes) : jpeg_truncation(bytes);
-    throw file_error(path, std::string("cannot decode ") + kind + ": " +
-                               (cut.empty() ? stb_reason()
-                                            : "the file is truncated (its " + std::to_string(bytes.size()) +
-                                                  " bytes end " + cut + ")"));
+    if (!cut.empty()) throw truncated(cut);
+    throw file_error(path, std::string("cannot decode ") + kind + ": " + stb_reason());
   }
   Image image;
   image.width = dw;
