@@ -12,6 +12,7 @@ packages=(
   libavformat-dev libavcodec-dev libswscale-dev libavutil-dev
   libxxhash-dev
   libglfw3-dev libimgui-dev xvfb xauth
+  clang-14 libclang-rt-14-dev  # the fuzz targets (tests/fuzz): libFuzzer and its sanitizer runtimes
 )
 
 sudo=""

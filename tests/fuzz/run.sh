@@ -5,6 +5,8 @@
 # timeout (an input over 10 s) or running out of memory; the input is kept under
 # build-fuzz/findings/<target>/.
 #   usage: tests/fuzz/run.sh [SECONDS] [TARGET...]
+# With FUZZ_RUNS=N in the environment each target instead runs exactly N inputs from seed 1:
+# the same inputs on every machine, as CI wants (tools/run_tests.sh).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 seconds="${1:-15}"
@@ -26,8 +28,10 @@ for t in "${targets[@]}"; do
   cp -r "$root/tests/fuzz/corpus/$t" "$corpus"
   dict=()
   [ -f "$root/tests/fuzz/$t.dict" ] && dict=(-dict="$root/tests/fuzz/$t.dict")
-  echo "== fuzz_$t: ${seconds}s"
-  if ! "$build/fuzz_$t" "$corpus" "${dict[@]}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  budget=(-max_total_time="$seconds")
+  [ -n "${FUZZ_RUNS:-}" ] && budget=(-runs="$FUZZ_RUNS" -seed=1)
+  echo "== fuzz_$t: ${budget[*]}"
+  if ! "$build/fuzz_$t" "$corpus" "${dict[@]}" "${budget[@]}" -timeout=10 -rss_limit_mb=2048 \
       -print_final_stats=1 -artifact_prefix="$findings/" >"$scratch/$t.log" 2>&1; then
     status=1
     tail -n 60 "$scratch/$t.log"
