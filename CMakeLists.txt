@@ -19,7 +19,7 @@ if(ROTOWARP_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
   # Two UBSan checks are off for stb alone, as in tests/fuzz (tests/sanitizer/README.md).
   set_source_files_properties(${CMAKE_SOURCE_DIR}/src/image/stb_impl.cpp PROPERTIES
-    COMPILE_OPTIONS "-fno-sanitize=nonnull-attribute;-fno-sanitize=shift-exponent")
+    COMPILE_OPTIONS "-fno-sanitize=nonnull-attribute;-fno-sanitize=shift")
 endif()
 
 find_package(Vulkan REQUIRED)

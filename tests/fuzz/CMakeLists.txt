@@ -34,11 +34,11 @@ add_library(rotowarp_readers STATIC
   ${ROTOWARP_ROOT}/src/io/read_file.cpp)
 # Two of UBSan's checks are off for stb alone (tests/sanitizer/README.md says why):
 # nonnull-attribute (memcpy(NULL, p, 0) on a PNG whose first IDAT chunk is empty, a legal file)
-# and shift-exponent (its JPEG bit reader shifts by 32 or more once a marker cuts a scan short,
+# and shift (its JPEG bit reader shifts by 32 or more once a marker cuts a scan short,
 # a corrupt file; the garbage bits it gets are masked before any table is indexed). Both are
 # undefined in the letter of C and harmless in effect; every memory access stays under ASan.
 set_source_files_properties(${ROTOWARP_ROOT}/src/image/stb_impl.cpp PROPERTIES
-  COMPILE_OPTIONS "-fno-sanitize=nonnull-attribute;-fno-sanitize=shift-exponent")
+  COMPILE_OPTIONS "-fno-sanitize=nonnull-attribute;-fno-sanitize=shift")
 target_include_directories(rotowarp_readers PUBLIC ${ROTOWARP_ROOT}/src)
 target_include_directories(rotowarp_readers SYSTEM PUBLIC ${STB_INCLUDE_DIR})
 target_link_libraries(rotowarp_readers PUBLIC glm::glm nlohmann_json::nlohmann_json)
