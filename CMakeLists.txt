@@ -100,15 +100,12 @@ if(ROTOWARP_TESTS)
     ROTOWARP_ASSETS="${CMAKE_SOURCE_DIR}/assets"
     ROTOWARP_BINARY="$<TARGET_FILE:rotowarp>")
   add_dependencies(rotowarp_tests rotowarp)
-  set(TEST_ENVIRONMENT "ROTOWARP_VALIDATION=1")
   if(ROTOWARP_SANITIZE)
-    # Leaks inside third-party libraries are not ours to fix (tests/sanitizer/lsan.supp says
-    # which); every other report fails the test.
-    list(APPEND TEST_ENVIRONMENT
-      "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/sanitizer/lsan.supp:print_suppressions=0"
-      "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1"
-      "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0")
+    # The sanitizers' settings, built in (a list in ENVIRONMENT does not survive
+    # catch_discover_tests, and the CLI tests' commands need them too).
+    target_sources(rotowarp PRIVATE ${CMAKE_SOURCE_DIR}/tests/sanitizer/defaults.cpp)
+    target_sources(rotowarp_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/sanitizer/defaults.cpp)
   endif()
   catch_discover_tests(rotowarp_tests
-    PROPERTIES ENVIRONMENT "${TEST_ENVIRONMENT}")
+    PROPERTIES ENVIRONMENT "ROTOWARP_VALIDATION=1")
 endif()
