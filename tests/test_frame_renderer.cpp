@@ -68,7 +68,7 @@ TEST_CASE("frame renderer: prefetched interactive frames are the device's", "[gp
   FrameRenderer b = s.renderer(without);
   const int w = s.target.width, h = s.target.height;
   const auto to = [&](const FrameRenderer& r, int k) {
-    return r.on_output(r.target_curves(s.motion.frames[size_t(k)].curves));
+    return r.frame_target(s.motion.frames[size_t(k)].curves);
   };
   for (int k = 0; k < 4; ++k) {
     a.prefetch(to(a, k));
@@ -97,7 +97,7 @@ TEST_CASE("frame renderer: a B, G, R, A output is the same frame, red and blue e
   bgra.bgra = true;
   FrameRenderer a = s.renderer(RenderSettings{});
   FrameRenderer b = s.renderer(bgra);
-  const Drawing to = a.on_output(a.target_curves(s.motion.frames[3].curves));
+  const Drawing to = a.frame_target(s.motion.frames[3].curves);
   Image ia = downloaded(a.render_on_device(to), s.target.width, s.target.height);
   const Image ib = downloaded(b.render_on_device(to), s.target.width, s.target.height);
   CHECK(max_difference(ia, ib) > 0);

@@ -57,6 +57,8 @@ class FrameRenderer {
   std::vector<Curve> target_curves(const std::vector<Curve>& driver) const;
   // The same on the output canvas: what the frame is solved towards.
   Drawing on_output(const std::vector<Curve>& curves) const;
+  // Both: the drawing a driver frame's curves are solved towards.
+  Drawing frame_target(const std::vector<Curve>& driver) const { return on_output(target_curves(driver)); }
 
   // Solve and warp towards `to` (on the output canvas): into `out` (its size the output's), or
   // left on the device (gpu::WarpKernel::run_on_device). Interactive: on the coarser

@@ -9,7 +9,6 @@
 #include <GLFW/glfw3.h>
 #include <imgui.h>
 
-#include <chrono>
 #include <deque>
 #include <cstdio>
 #include <memory>
@@ -30,13 +29,12 @@
 #include "video/frame_source.h"
 #include "snap/edge_image.h"
 #include "snap/snap_job.h"
+#include "io/elapsed.h"
 #include "io/user_error.h"
 
 namespace rw::app {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 constexpr int kGap = 8, kTop = 28;  // below the menu bar
 // Below the panes: the drawing panel on the left, the timeline beside it at the bottom.
@@ -420,8 +418,15 @@ void add_preview_command(CLI::App& app) {
     // The frame rate counts the time from one presented frame to the next: events, script
     // actions and the work done ahead for the next frame included.
     auto frame_start = Clock::now();
-    const auto interactive_frame = [&](bool take, bool last_shot) {
-      return (s.playing || frames_left > 0 || dragging.has_value()) && !take && !last_shot;
+    // Whether the frame about to be shown is a screenshot's (a script's `screenshot` next, or
+    // --screenshot's after the last action), and whether it is solved interactively: asked
+    // both for the frame now and for the next one warped ahead, so the two agree.
+    const auto script_shot = [&] {
+      return next_action < actions.size() && actions[next_action].kind == UiActionKind::screenshot;
+    };
+    const auto final_shot = [&] { return !screenshot.empty() && frames_left <= 1 && next_action >= actions.size(); };
+    const auto interactive_frame = [&] {
+      return (s.playing || frames_left > 0 || dragging.has_value()) && !script_shot() && !final_shot();
     };
     for (;;) {
       window.poll();
@@ -477,9 +482,9 @@ void add_preview_command(CLI::App& app) {
       // A screenshot shows the frame as `animate` renders it; so does a frame at rest. While it
       // plays or a point is dragged, frames are solved on the coarser interactive grid,
       // warm-started (FrameRenderer).
-      const bool take = next_action < actions.size() && actions[next_action].kind == UiActionKind::screenshot;
-      const bool last_shot = !screenshot.empty() && frames_left <= 1 && next_action >= actions.size();
-      const bool moving = interactive_frame(take, last_shot);
+      const bool take = script_shot();
+      const bool last_shot = final_shot();
+      const bool moving = interactive_frame();
       if (!s.motion.frames.empty()) {
         s.frame = std::clamp(s.frame, 0, int(s.motion.frames.size()) - 1);
         const std::vector<Curve>& driver = s.motion.frames[size_t(s.frame)].curves;
@@ -496,12 +501,11 @@ void add_preview_command(CLI::App& app) {
           window.picture(window.upload(0, with_curves(driver_base, driver, Rgba8{80, 255, 120, 255}, nullptr)),
                          s.motion.width, s.motion.height, l.driver_x, l.y);
         }
-        host_ms_total += std::chrono::duration<double, std::milli>(Clock::now() - th).count();
+        host_ms_total += ms_since(th);
         if (s.renderer) {
           const Key key{s.generation, s.frame, s.target_drawing.revision(), moving};
           if (key != result_key) {
-            const Drawing to = s.renderer->on_output(s.renderer->target_curves(driver));
-            result = &s.renderer->render_on_device(to, moving);
+            result = &s.renderer->render_on_device(s.renderer->frame_target(driver), moving);
             result_key = key;
           }
           window.picture(*result, s.target.width, s.target.height, l.result_x, l.y);
@@ -616,14 +620,14 @@ void add_preview_command(CLI::App& app) {
       // solve takes the core it leaves idle). A drag is solved after the mouse moved instead.
       if (s.renderer && !s.motion.frames.empty() && (s.playing || frames_left > 1) && !dragging) {
         const int next = (s.frame + 1) % int(s.motion.frames.size());
-        s.renderer->prefetch(s.renderer->on_output(s.renderer->target_curves(s.motion.frames[size_t(next)].curves)));
+        s.renderer->prefetch(s.renderer->frame_target(s.motion.frames[size_t(next)].curves));
       }
       const auto tp = Clock::now();
       window.end_frame(take || last_shot ? &shot : nullptr);
-      present_ms_total += std::chrono::duration<double, std::milli>(Clock::now() - tp).count();
+      present_ms_total += ms_since(tp);
       if (take || last_shot) shot_frame = showing;
-      frame_ms_total += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-      const double ms = std::chrono::duration<double, std::milli>(Clock::now() - frame_start).count();
+      frame_ms_total += ms_since(t0);
+      const double ms = ms_since(frame_start);
       frame_start = Clock::now();
       ++shown_frames;
       if (s.playing || frames_left > 0) {
@@ -644,15 +648,10 @@ void add_preview_command(CLI::App& app) {
         // The next frame warped now, while the X server still takes in the one just presented
         // (under Xvfb about 8 ms after vkQueuePresentKHR returns): its first round trip in the
         // next begin_frame would wait for that anyway. Its field was solved ahead (prefetch).
-        const bool next_take = frames_left == 0 && next_action < actions.size() &&
-                               actions[next_action].kind == UiActionKind::screenshot;
-        const bool next_last = !screenshot.empty() && frames_left <= 1 && next_action >= actions.size();
-        if (s.renderer && !s.motion.frames.empty() && !dragging && (frames_left > 0 || s.playing) &&
-            interactive_frame(next_take, next_last)) {
+        if (s.renderer && !s.motion.frames.empty() && !dragging && interactive_frame()) {
           const Key key{s.generation, s.frame, s.target_drawing.revision(), true};
           if (key != result_key) {
-            result = &s.renderer->render_on_device(
-                s.renderer->on_output(s.renderer->target_curves(s.motion.frames[size_t(s.frame)].curves)), true);
+            result = &s.renderer->render_on_device(s.renderer->frame_target(s.motion.frames[size_t(s.frame)].curves), true);
             result_key = key;
           }
         }
