@@ -100,6 +100,10 @@ if(ROTOWARP_TESTS)
     ROTOWARP_ASSETS="${CMAKE_SOURCE_DIR}/assets"
     ROTOWARP_BINARY="$<TARGET_FILE:rotowarp>")
   add_dependencies(rotowarp_tests rotowarp)
+  # Kernels that only tests run (tests/shaders), as headers beside the project's own.
+  file(GLOB TEST_SHADER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/shaders/*.comp)
+  rotowarp_compile_shaders(rotowarp_test_shaders ${TEST_SHADER_SOURCES})
+  add_dependencies(rotowarp_tests rotowarp_test_shaders)
   if(ROTOWARP_SANITIZE)
     # The sanitizers' settings, built in (a list in ENVIRONMENT does not survive
     # catch_discover_tests, and the CLI tests' commands need them too).
