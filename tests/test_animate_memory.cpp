@@ -10,6 +10,7 @@
 #include "animate/synthetic_drive.h"
 #include "cli_sandbox.h"
 #include "drawing/drawing_io.h"
+#include "measured_memory.h"
 #include "image/image_io.h"
 
 using namespace rw;
@@ -24,12 +25,14 @@ void write_motion_of(const Sandbox& box, int frames, const std::string& name) {
   write_motion(box.path(name), drive.motion(read_drawing(ROTOWARP_ASSETS "/astronaut.drawing.json"), frames, 24));
 }
 
-// Runs rotowarp with `args`; its exit status and peak resident memory in MiB.
+// Runs rotowarp with `args`; its exit status and peak resident memory in MiB (under ASan without
+// its quarantine, measured_memory.h).
 std::pair<int, double> run_measured(const std::string& args) {
   const pid_t pid = fork();
   REQUIRE(pid >= 0);
   if (pid == 0) {
-    execl("/bin/sh", "sh", "-c", (std::string("exec ") + ROTOWARP_BINARY + " " + args + " 2>/dev/null").c_str(), nullptr);
+    const std::string line = test::measured_command_env() + "exec " + ROTOWARP_BINARY + " " + args + " 2>/dev/null";
+    execl("/bin/sh", "sh", "-c", line.c_str(), nullptr);
     _exit(127);
   }
   int status = 0;

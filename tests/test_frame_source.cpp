@@ -22,6 +22,7 @@ extern "C" {
 #include <libswscale/swscale.h>
 }
 
+#include "measured_memory.h"
 #include "square_clip.h"
 #include "temp_dir.h"
 #include "user_error_check.h"
@@ -169,15 +170,6 @@ std::vector<rw::Frame> read_all(rw::FrameSource& source) {
   rw::Frame frame;
   while (source.next(frame)) frames.push_back(frame);
   return frames;
-}
-
-long status_kib(const char* field) {
-  std::ifstream in("/proc/self/status");
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind(field, 0) == 0) return std::stol(line.substr(std::string(field).size()));
-  }
-  return -1;
 }
 
 void write_sequence(const TempDir& dir, const std::string& pattern_printf, int start, int count, int w = 64,
@@ -434,18 +426,22 @@ TEST_CASE("decoding a long video keeps memory flat", "[cpu][video]") {
   spec.frames = 300;
   write_clip(path, spec);
   // A frame is 75 KiB of RGBA: keeping one per frame would add 18 MiB between frame 50 and 300.
+  // Resident memory: its peak (VmHWM) and the memory held after each frame (measured_memory.h:
+  // under ASan the heap in use, and no peak).
   rw::FrameSource source = rw::FrameSource::open(path);
   rw::Frame frame;
-  long peak_at_50 = -1, rss_at_50 = -1;
+  long peak_at_50 = -1, held_at_50 = -1, held_most = -1;
   int count = 0;
   while (source.next(frame)) {
     if (++count == 50) {
-      peak_at_50 = status_kib("VmHWM:");
-      rss_at_50 = status_kib("VmRSS:");
+      peak_at_50 = rw::test::status_kib("VmHWM:");
+      held_at_50 = rw::test::held_kib();
     }
+    if (count >= 50) held_most = std::max(held_most, rw::test::held_kib());
   }
   REQUIRE(count == 300);
-  REQUIRE(peak_at_50 > 0);
-  CHECK(status_kib("VmHWM:") - peak_at_50 < 4096);
-  CHECK(status_kib("VmRSS:") - rss_at_50 < 4096);
+  REQUIRE(held_at_50 > 0);
+  INFO("held after frame 50: " << held_at_50 << " KiB, at most after a later one: " << held_most << " KiB");
+  CHECK(held_most - held_at_50 < 4096);
+  if (!rw::test::kAddressSanitizer) CHECK(rw::test::status_kib("VmHWM:") - peak_at_50 < 4096);
 }
