@@ -4,17 +4,22 @@ project(rotowarp LANGUAGES CXX VERSION 0.1.0)
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE Release)
-endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(ROTOWARP_TESTS "Build the test suite" ON)
 option(ROTOWARP_OPENCV "Use OpenCV in the benchmark (cv::remap baseline)" ON)
-# AddressSanitizer and UndefinedBehaviorSanitizer over everything built here (the test suite's
-# second run, tools/run_tests.sh). Every UBSan report aborts, so that a test fails on it.
+# AddressSanitizer and UndefinedBehaviorSanitizer over everything built here (the test suite as
+# CI runs it, tools/run_tests.sh). Every UBSan report aborts, so that a test fails on it.
 option(ROTOWARP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT ROTOWARP_SANITIZE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
 if(ROTOWARP_SANITIZE)
+  # Without a build type: -O1 (what AddressSanitizer suggests for usable speed) with line tables
+  # for the reports, and assertions on.
+  if(NOT CMAKE_BUILD_TYPE)
+    add_compile_options(-O1 -g1)
+  endif()
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
   # Two UBSan checks are off for stb alone, as in tests/fuzz (tests/sanitizer/README.md).
@@ -105,6 +110,9 @@ if(ROTOWARP_TESTS)
   rotowarp_compile_shaders(rotowarp_test_shaders ${TEST_SHADER_SOURCES})
   add_dependencies(rotowarp_tests rotowarp_test_shaders)
   if(ROTOWARP_SANITIZE)
+    # Catch's runner, the biggest file of the build (57 CPU-s at -O1 under the sanitizers),
+    # at -O0: it is not the project's code.
+    set_source_files_properties(${CMAKE_SOURCE_DIR}/tests/main.cpp PROPERTIES COMPILE_OPTIONS -O0)
     # The sanitizers' settings, built in (a list in ENVIRONMENT does not survive
     # catch_discover_tests, and the CLI tests' commands need them too).
     target_sources(rotowarp PRIVATE ${CMAKE_SOURCE_DIR}/tests/sanitizer/defaults.cpp)
