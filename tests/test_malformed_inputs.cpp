@@ -424,3 +424,27 @@ TEST_CASE("malformed inputs: a JPEG whose frame header lies past the first 64 Ki
   CHECK(b.height == 64);
   CHECK(b.rgba == a.rgba);
 }
+
+// The image limits are the user's to set, before or after the subcommand: lower for files from
+// anywhere, higher up to what the decoder can hold.
+TEST_CASE("malformed inputs: --max-image-side and --max-image-pixels set the image limits", "[cpu][cli][malformed]") {
+  Sandbox box;
+  make_inputs(box);  // disc.png is 96 x 64, 6144 pixels
+  const std::string snap = "snap --image " + box.path("disc.png") + " --drawing " + box.path("rough.drawing.json") +
+                           " -o " + box.path("out.drawing.json");
+  refused(box, "--max-image-side 95 " + snap, "disc.png", "image is 96x64, over the limit of 95 pixels a side",
+          {"out.drawing.json"});
+  refused(box, snap + " --max-image-pixels 6143", "disc.png",
+          "image is 96x64 (6144 pixels), over the limit of 6143 pixels", {"out.drawing.json"});
+  // At the limit is within it.
+  REQUIRE(run_rotowarp(box, "--max-image-side 96 --max-image-pixels 6144 " + snap).status == 0);
+  fs::remove(box.path("out.drawing.json"));
+  // Beyond the ceilings (image/image_io.h) the parser refuses, naming the range.
+  const Run side = run_rotowarp(box, "--max-image-side 32769 " + snap);
+  CHECK(side.status != 0);
+  CHECK(side.err.find("not in range 1 to 32768") != std::string::npos);
+  const Run pixels = run_rotowarp(box, "--max-image-pixels 536870912 " + snap);
+  CHECK(pixels.status != 0);
+  CHECK(pixels.err.find("not in range 1 to 536870911") != std::string::npos);
+  CHECK_FALSE(fs::exists(box.path("out.drawing.json")));
+}

@@ -134,7 +134,7 @@ void output_size(const AnimateJob& job, int w, int h, int& ow, int& oh) {
     ow = std::max(1, int(std::lround(w * job.scale)));
     oh = std::max(1, int(std::lround(h * job.scale)));
   }
-  const ImageLimits limits;
+  const ImageLimits& limits = ImageLimits::process_default();
   if (ow > limits.max_side || oh > limits.max_side || int64_t(ow) * oh > limits.max_pixels)
     throw UserError("the output of " + std::to_string(ow) + "x" + std::to_string(oh) + " is over the limit of " +
                     std::to_string(limits.max_side) + " px a side and " + std::to_string(limits.max_pixels) + " pixels");

@@ -9,6 +9,7 @@
 
 #include "app/commands.h"
 #include "gpu/vk_error.h"
+#include "image/image_io.h"
 #include "io/user_error.h"
 
 int main(int argc, char** argv) {
@@ -21,6 +22,17 @@ int main(int argc, char** argv) {
   CLI::App app{"rotowarp: animate a still image with the expressions of a driving video, controlled by line drawings"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "rotowarp 0.1.0");
+  // Before or after the subcommand (fallthrough, which the subcommands inherit).
+  app.fallthrough();
+  rw::ImageLimits& limits = rw::ImageLimits::process_default();
+  app.add_option("--max-image-side", limits.max_side,
+                 "refuse an image or video frame wider or taller than this, before decoding it")
+      ->capture_default_str()
+      ->check(CLI::Range(1, rw::max_image_side_ceiling));
+  app.add_option("--max-image-pixels", limits.max_pixels,
+                 "refuse an image or video frame of more pixels than this, before decoding it")
+      ->capture_default_str()
+      ->check(CLI::Range(int64_t(1), rw::max_image_pixels_ceiling));
   rw::app::add_info_command(app);
   rw::app::add_warp_command(app);
   rw::app::add_snap_command(app);

@@ -213,6 +213,11 @@ constexpr std::size_t image_header_bytes = 64 << 10;
 
 }  // namespace
 
+ImageLimits& ImageLimits::process_default() {
+  static ImageLimits limits;
+  return limits;
+}
+
 Image load_image(const std::string& path, const ImageLimits& limits) {
   std::vector<uint8_t> bytes = read_file_start(path, max_image_file_bytes, "an image", image_header_bytes);
   const auto read_whole = [&] {

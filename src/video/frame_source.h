@@ -25,7 +25,7 @@ struct FrameSourceOptions {
   // An image sequence carries no frame rate of its own; a video's own rate always wins.
   double sequence_fps = 25.0;
   // Checked against the size the file declares, before a frame is decoded or allocated.
-  ImageLimits limits;
+  ImageLimits limits = ImageLimits::process_default();
 };
 
 class FrameReader;  // one per kind of source, in video/frame_reader.h
