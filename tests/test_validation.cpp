@@ -7,6 +7,8 @@
 #include <catch2/catch.hpp>
 
 #include <cstdint>
+#include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "gpu/buffer.h"
@@ -33,12 +35,24 @@ int messages_after(bool with_barrier) {
   return ctx.validation_messages();
 }
 
-// Runs tests/shaders/reach_past_end.comp on 256 words, reading `reach` words further on.
-int messages_reading(uint32_t reach) {
+// Runs tests/shaders/reach_past_end.comp on 256 words, reading `reach` words further on, with
+// GPU-assisted validation asked for by the option or, as the suite's run asks, by the
+// environment.
+enum class Ask { Option, Environment };
+int messages_reading(uint32_t reach, Ask ask) {
   gpu::ContextOptions o;
   o.validation = true;
-  o.gpu_assisted_validation = true;
+  o.gpu_assisted_validation = ask == Ask::Option;
+  const char* before = std::getenv("ROTOWARP_VALIDATION_FEATURES");
+  const std::string saved = before ? before : "";
+  if (ask == Ask::Environment) setenv("ROTOWARP_VALIDATION_FEATURES", "gpu", 1);
   const gpu::Context ctx(o);
+  if (ask == Ask::Environment) {
+    if (before)
+      setenv("ROTOWARP_VALIDATION_FEATURES", saved.c_str(), 1);
+    else
+      unsetenv("ROTOWARP_VALIDATION_FEATURES");
+  }
   constexpr uint32_t kWords = 256;
   gpu::Buffer src(ctx, kWords * 4), dst(ctx, kWords * 4);
   std::vector<uint32_t> words(kWords);
@@ -67,7 +81,9 @@ TEST_CASE("validation: synchronization validation reports a missing barrier", "[
 }
 
 TEST_CASE("validation: GPU-assisted validation reports a kernel reading past its buffer", "[gpu][validation]") {
-  CHECK(messages_reading(0) == 0);
-  // Every invocation writes within dst: only the reads of src run past its end, by 16 words.
-  CHECK(messages_reading(16) > 0);
+  for (const Ask ask : {Ask::Option, Ask::Environment}) {
+    CHECK(messages_reading(0, ask) == 0);
+    // Every invocation writes within dst: only the reads of src run past its end, by 16 words.
+    CHECK(messages_reading(16, ask) > 0);
+  }
 }
