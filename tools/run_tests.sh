@@ -6,9 +6,9 @@
 #      the validation layers on;
 #   2. every libFuzzer target (tests/fuzz) on the same 4000 inputs from seed 1, so that CI sees
 #      the same run on every machine (a long run is `bash tests/fuzz/run.sh 600`).
-# One build, not a Release build besides: on two cores the two suites would take about 22
-# minutes, over CI's 15. The Release build is README.md's main job; its suite is
-# `ctest --test-dir build -j2` after that.
+# One build, not a Release build besides: on two cores the Release build and its suite took
+# another 6.5 minutes (CI of b0e5007), which would put CI over its 15. The Release build is
+# README.md's main job; its suite is `ctest --test-dir build -j2` after that.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 stage() { printf '\n== run_tests: %s (%s)\n' "$1" "$(date -u +%H:%M:%S)"; }
