@@ -441,10 +441,10 @@ TEST_CASE("malformed inputs: --max-image-side and --max-image-pixels set the ima
   fs::remove(box.path("out.drawing.json"));
   // Beyond the ceilings (image/image_io.h) the parser refuses, naming the range.
   const Run side = run_rotowarp(box, "--max-image-side 32769 " + snap);
-  CHECK(side.status != 0);
+  CHECK(side.status == 2);
   CHECK(side.err.find("not in range 1 to 32768") != std::string::npos);
   const Run pixels = run_rotowarp(box, "--max-image-pixels 536870912 " + snap);
-  CHECK(pixels.status != 0);
+  CHECK(pixels.status == 2);
   CHECK(pixels.err.find("not in range 1 to 536870911") != std::string::npos);
   CHECK_FALSE(fs::exists(box.path("out.drawing.json")));
 }

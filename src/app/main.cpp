@@ -48,7 +48,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version are "errors" of status 0; a bad command line is the user's to fix,
+    // status 2 like every other (CLI11's own codes, 105 for a value out of range and so on,
+    // would mean nothing to a script).
+    return app.exit(e) == 0 ? 0 : 2;
   } catch (const rw::UserError& e) {
     std::cerr << "rotowarp: " << e.what() << "\n";
     return 2;
