@@ -63,6 +63,9 @@ target_compile_options(rotowarp_core PRIVATE -Wall -Wextra -Wno-missing-field-in
 
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
 add_executable(rotowarp ${APP_SOURCES})
+# Every command's file includes CLI11 (app/commands.h), a header-only library: parsed once, the
+# build saves about 6 CPU-s a file under the sanitizers.
+target_precompile_headers(rotowarp PRIVATE <CLI/CLI.hpp>)
 target_link_libraries(rotowarp PRIVATE rotowarp_core CLI11::CLI11)
 # The benchmarks' default inputs.
 target_compile_definitions(rotowarp PRIVATE ROTOWARP_ASSETS_DIR="${CMAKE_SOURCE_DIR}/assets")
@@ -96,6 +99,10 @@ if(ROTOWARP_TESTS)
   include(Catch)
   file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
   add_executable(rotowarp_tests ${TEST_SOURCES})
+  # Catch's header parsed once (about 3 CPU-s a test file under the sanitizers). Not for its
+  # runner, which includes it under CATCH_CONFIG_RUNNER.
+  target_precompile_headers(rotowarp_tests PRIVATE <catch2/catch.hpp>)
+  set_source_files_properties(${CMAKE_SOURCE_DIR}/tests/main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
   # FFmpeg directly too: the video tests encode their input clips with it. OpenCV is the outside
   # truth some tests compare with (cv::matchTemplate); required here so that they never skip.
   find_package(OpenCV REQUIRED COMPONENTS core imgproc)

@@ -251,8 +251,8 @@ TEST_CASE("drawing writer limits points per drawing without writing", "[cpu]") {
   const std::string path = dir.file("many.drawing.json");
   rw::Drawing d;
   d.width = d.height = 100;
-  for (int i = 0; i < 11; ++i)
-    d.curves.push_back({"c" + std::to_string(i), false, false, std::vector<glm::dvec2>(100000)});
+  for (int i = 0; i < 11; ++i)  // append: gcc 12 at -O3 warns falsely on "c" + std::string
+    d.curves.push_back({std::string("c").append(std::to_string(i)), false, false, std::vector<glm::dvec2>(100000)});
   REQUIRE_THROWS_WITH(rw::write_drawing(path, d), StartsWith(path + ": ") && Contains("over the limit of 1000000"));
   CHECK(dir.entries() == 0);
 }

@@ -238,7 +238,8 @@ TEST_CASE("pair_curves refuses more points than the solver can take", "[cpu]") {
   REQUIRE_THROWS_WITH(rw::pair_curves(a, b, "a.json", "b.json", 0.0005),
                       StartsWith(R"(a.json: curve "long" is 1000 px long)") && Contains("at most 1000000 points"));
   std::vector<rw::Curve> many;
-  for (int i = 0; i < 3; ++i) many.push_back({"c" + std::to_string(i), false, false, {{0, 0}, {1000, 0}}});
+  // append: gcc 12 at -O3 warns falsely on "c" + std::string.
+  for (int i = 0; i < 3; ++i) many.push_back({std::string("c").append(std::to_string(i)), false, false, {{0, 0}, {1000, 0}}});
   const rw::Drawing m = drawing(many);
   REQUIRE_THROWS_WITH(rw::pair_curves(m, m, "a.json", "b.json", 0.0025),
                       StartsWith(R"(a.json: curve "c2" brings the paired curves to 1200003 points)"));
