@@ -10,18 +10,13 @@
 #include "gpu/kernels/edge.h"
 #include "gpu_context.h"
 #include "io/user_error.h"
+#include "random_image.h"
 #include "snap/edge_image.h"
 
 using namespace rw;
+using test::random_image;
 
 namespace {
-
-Image random_image(int w, int h, uint32_t seed) {
-  std::mt19937 rng(seed);
-  Image im = Image::blank(w, h);
-  for (auto& v : im.rgba) v = uint8_t(rng() & 0xff);
-  return im;
-}
 
 // Soft blobs and a ramp in each channel: gradients of every direction and size, few saturated.
 Image smooth_image(int w, int h) {

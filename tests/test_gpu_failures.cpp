@@ -23,8 +23,10 @@
 #include "gpu_context.h"
 #include "image/image_io.h"
 #include "io/user_error.h"
+#include "random_image.h"
 
 using namespace rw;
+using test::random_image;
 using test::Run;
 using test::Sandbox;
 using test::run_rotowarp;
@@ -46,13 +48,6 @@ VkResult vk_result_of(F&& f) {
     return e.result();
   }
   return VK_SUCCESS;
-}
-
-Image random_image(int w, int h, uint32_t seed) {
-  std::mt19937 rng(seed);
-  Image im = Image::blank(w, h);
-  for (auto& v : im.rgba) v = uint8_t(rng() & 0xff);
-  return im;
 }
 
 // Displacements of up to 15 px, on a grid of 3 px.

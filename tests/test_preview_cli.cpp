@@ -40,6 +40,13 @@ PreviewRun run_preview(const Sandbox& box, const std::string& args, const std::s
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, box.bytes("out.txt"), box.bytes("err.txt")};
 }
 
+// Writes `drive`'s motion of the face over `frames` frames (m.motion.json); the preview's
+// arguments that play it on the face.
+std::string face_motion_args(const Sandbox& box, const SyntheticDrive& drive, int frames) {
+  write_motion(box.path("m.motion.json"), drive.motion(read_drawing(kFaceDrawing), frames, 24));
+  return "--motion " + box.path("m.motion.json") + " --target " + kFace + " --target-drawing " + kFaceDrawing;
+}
+
 // The preview with `args`, the script `lines` (written as NAME.txt) and its screenshot taken into
 // NAME.png; it must succeed.
 PreviewRun run_script(const Sandbox& box, const std::string& args, const std::string& name, const std::string& lines) {
@@ -89,9 +96,7 @@ TEST_CASE("preview: a scripted drag and 10 frames, screenshot against rotowarp w
   drive.period = 12;
   drive.jaw_px = 6;
   const Drawing face = read_drawing(kFaceDrawing);
-  write_motion(box.path("m.motion.json"), drive.motion(face, 12, 24));
-  const std::string common = "--motion " + box.path("m.motion.json") + " --target " + kFace + " --target-drawing " +
-                             kFaceDrawing + " --stats";
+  const std::string common = face_motion_args(box, drive, 12) + " --stats";
   run_script(box, common, "plain", "play 10\n");
   const PreviewRun edited =
       run_script(box, common, "edit", "drag target mouth_lower 3 224 161  # the lower lip's middle, 8.5 px down\nplay 10\n");
@@ -146,9 +151,7 @@ TEST_CASE("preview: a scripted drag and 10 frames, screenshot against rotowarp w
 TEST_CASE("preview: a dragged point moves the result in the next frame shown", "[gpu][cli][preview]") {
   Sandbox box;
   SyntheticDrive drive;
-  write_motion(box.path("m.motion.json"), drive.motion(read_drawing(kFaceDrawing), 8, 24));
-  const std::string common = "--motion " + box.path("m.motion.json") + " --target " + kFace + " --target-drawing " +
-                             kFaceDrawing + " --stats";
+  const std::string common = face_motion_args(box, drive, 8) + " --stats";
   run_script(box, common, "plain", "frame 4\n");
   const PreviewRun dragged = run_script(box, common, "drag", "frame 4\ndrag target mouth_lower 3 224 161\n");
   int x, y, w, h, frame;
@@ -178,10 +181,8 @@ TEST_CASE("preview: opens empty, and refuses a bad script with one line", "[gpu]
 TEST_CASE("preview: resized while it plays, validation clean", "[gpu][cli][preview]") {
   Sandbox box;
   SyntheticDrive drive;
-  write_motion(box.path("m.motion.json"), drive.motion(read_drawing(kFaceDrawing), 6, 24));
   box.write("resize.txt", "play 2\nresize 1100 640\nplay 3\nresize 1500 700\nplay 3\n");
-  const PreviewRun r = run_preview(box, "--motion " + box.path("m.motion.json") + " --target " + kFace +
-                                            " --target-drawing " + kFaceDrawing + " --script " + box.path("resize.txt") +
+  const PreviewRun r = run_preview(box, face_motion_args(box, drive, 6) + " --script " + box.path("resize.txt") +
                                             " --screenshot " + box.path("shot.png"));
   INFO(r.err);
   REQUIRE(r.status == 0);
@@ -237,10 +238,8 @@ TEST_CASE("preview: an edited driver frame re-tracks the frames after it", "[gpu
 TEST_CASE("preview: a device lost while playing ends it with one line", "[gpu][cli][preview]") {
   Sandbox box;
   SyntheticDrive drive;
-  write_motion(box.path("m.motion.json"), drive.motion(read_drawing(kFaceDrawing), 8, 24));
   box.write("play.txt", "play 8\n");
-  const PreviewRun r = run_preview(box, "--motion " + box.path("m.motion.json") + " --target " + kFace +
-                                            " --target-drawing " + kFaceDrawing + " --script " + box.path("play.txt") +
+  const PreviewRun r = run_preview(box, face_motion_args(box, drive, 8) + " --script " + box.path("play.txt") +
                                             " --screenshot " + box.path("shot.png"),
                                    "ROTOWARP_TEST_DEVICE_LOST_AFTER=25");
   INFO(r.err);

@@ -5,21 +5,13 @@
 
 #include "gpu/kernels/warp.h"
 #include "gpu_context.h"
+#include "random_image.h"
 #include "warp/warp_ref.h"
 
 using namespace rw;
+using test::random_image;
 
 namespace {
-
-Image random_image(int w, int h, uint32_t seed) {
-  std::mt19937 rng(seed);
-  Image im;
-  im.width = w;
-  im.height = h;
-  im.rgba.resize(size_t(w) * h * 4);
-  for (auto& v : im.rgba) v = uint8_t(rng() & 0xff);
-  return im;
-}
 
 // A smooth field with displacements up to `amp` px, on a grid of the given step.
 Field smooth_field(int w, int h, double step, float amp, uint32_t seed) {
