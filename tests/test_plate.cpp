@@ -119,6 +119,38 @@ TEST_CASE("plate: CPU multigrid converges to the direct solve", "[cpu][plate]") 
   CHECK(miss < 0.05);
 }
 
+// The host's coarsest solve by the Cholesky factor (CoarseSolve::factor, what solve_on_host
+// builds) is the inverse's, and so is the whole multigrid solve made with it; where the level
+// is singular (no spring) the factor is not made and the pseudo-inverse serves instead.
+TEST_CASE("plate: the coarsest level solved by its Cholesky factor is solved by its inverse", "[cpu][plate]") {
+  const int w = 61, h = 45;
+  const auto cs = test::scattered_constraints(w, h, 60, 8.0, 7);
+  const PlateGrid g = choose_plate_grid(w, h, 1000, 0.25, 300);
+  const PlateSystem inv = build_plate_system(g, cs, {}, PlateOptions{}, CoarseSolve::inverse);
+  const PlateSystem fac = build_plate_system(g, cs, {}, PlateOptions{}, CoarseSolve::factor);
+  REQUIRE(inv.coarse_factor.empty());
+  REQUIRE(fac.coarse_inverse.empty());
+  const size_t n = fac.levels.back().nodes();
+  REQUIRE(fac.coarse_factor.size() == n * n);
+  std::vector<glm::vec2> f(n), u_inv, u_fac;
+  for (size_t k = 0; k < n; ++k) f[k] = glm::vec2(std::sin(0.37 * double(k)), std::cos(0.21 * double(k)));
+  plate_coarse_solve_ref(inv, f, u_inv);
+  plate_coarse_solve_ref(fac, f, u_fac);
+  double scale = 0;
+  for (const glm::vec2& v : u_inv) scale = std::max<double>({scale, std::abs(v.x), std::abs(v.y)});
+  REQUIRE(scale > 0);
+  CHECK(max_diff(u_fac, u_inv) <= 1e-4 * scale);
+
+  std::vector<glm::vec2> a, b;
+  solve_plate_ref(inv, a, MultigridOptions{});
+  solve_plate_ref(fac, b, MultigridOptions{});
+  CHECK(max_diff(a, b) <= 1e-4);
+
+  const PlateSystem none = build_plate_system(g, {}, {}, PlateOptions{}, CoarseSolve::factor);
+  CHECK(none.coarse_factor.empty());
+  CHECK(none.coarse_inverse.size() == n * n);
+}
+
 TEST_CASE("plate: GPU multigrid matches the CPU multigrid and the direct solve", "[gpu][plate]") {
   gpu::PlateSolver solver(test::gpu_context());
   struct Case {

@@ -34,9 +34,9 @@ void plate_restrict_ref(const PlateLevel& fine, const std::vector<glm::vec2>& r,
 void plate_prolong_ref(const PlateLevel& coarse, const std::vector<glm::vec2>& e, const PlateLevel& fine,
                        std::vector<glm::vec2>& u_f, bool add);
 
-// u = A⁻¹ f on the coarsest level.
-void plate_coarse_solve_ref(const std::vector<float>& inverse, const std::vector<glm::vec2>& f,
-                            std::vector<glm::vec2>& u);
+// u = A⁻¹ f on the coarsest level: by its inverse, or by its Cholesky factor where the system
+// holds that instead (CoarseSolve in plate_system.h).
+void plate_coarse_solve_ref(const PlateSystem& sys, const std::vector<glm::vec2>& f, std::vector<glm::vec2>& u);
 
 struct ChebyshevStep {
   float a, b;

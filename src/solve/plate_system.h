@@ -10,6 +10,7 @@
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -24,12 +25,12 @@ struct PlateOptions {
   // ε of the thesis' membrane term (τ < 1), off by default: the thin plate alone. Degenerate
   // constraint sets are handled by the coarsest solve's pseudo-inverse instead.
   double membrane = 0.0;
-  // The coarsest level, solved directly by a dense inverse made on the host for every system,
-  // has at most this many nodes. Measured at 1024², grid 129: with at most 81 nodes (8×8 for a
+  // The coarsest level, solved directly (a dense inverse or Cholesky factor made on the host for
+  // every system, CoarseSolve below), has at most this many nodes. Measured at 1024², grid 129: with at most 81 nodes (8×8 for a
   // square canvas) the solve took 90 ms and missed the exact spline by 0.058 px inside the
   // hull; with 300 (14×14), 57 ms and 0.032 px: the W-cycle's many visits to tiny levels cost
   // dispatches, and solving a bigger level exactly serves the stiff Galerkin springs better.
-  // The inverse costs O(nodes³) on the host (~2 ms at 200 nodes).
+  // Either costs O(nodes³) on the host.
   int coarsest_nodes = 300;
 };
 
@@ -86,11 +87,20 @@ struct PlateLevel {
   int row_size() const { return 1 + (2 * spring_radius + 1) * (2 * spring_radius + 1); }
 };
 
+// How the coarsest level is solved: by a dense inverse (a matrix product, what the device
+// kernels take) or, on the host, by the Cholesky factor A = LLᵀ (two triangular solves a
+// visit). The inverse costs three times the factor to make (at 256 nodes, ~6 of a host solve's
+// ~20 ms), and a host solve visits the coarsest level only a few times.
+enum class CoarseSolve { inverse, factor };
+
 struct PlateSystem {
   PlateGrid grid;
   PlateOptions options;
   std::vector<PlateLevel> levels;      // levels[0] is the finest
+  // One of the two, as CoarseSolve asked; the inverse always where the level is singular (no
+  // spring: the pseudo-inverse).
   std::vector<float> coarse_inverse;   // A⁻¹ of the coarsest level, row-major, nodes² floats
+  std::vector<double> coarse_factor;   // L of A = LLᵀ, row-major, nodes² (zero above the diagonal)
 };
 
 // The finest grid for a width × height canvas: at most max_nodes nodes along the image's long
@@ -99,17 +109,50 @@ struct PlateSystem {
 PlateGrid choose_plate_grid(int width, int height, int max_nodes, double margin_fraction, int coarsest_nodes);
 
 PlateSystem build_plate_system(const PlateGrid& grid, const std::vector<PlateConstraint>& constraints,
-                               const std::vector<Polyline>& tears, const PlateOptions& options);
+                               const std::vector<Polyline>& tears, const PlateOptions& options,
+                               CoarseSolve coarse = CoarseSolve::inverse);
 
 // The 1-D cubic prolongation weight of coarse node I at fine node f (fine size 2(nc-1)+1):
 // the 4-point cubic (-1, 9, 9, -1)/16 between nodes, one-sided quadratic next to the borders.
 // Cubic rather than linear because a fourth-order operator needs transfers of higher order
 // than linear to converge well (measured: 0.73 per V-cycle with bilinear, 0.33 with cubic).
-float prolong_weight(int f, int I, int nc);
+// Inline, with transfer_weight's uncut case: the transfers and the coarse springs call them
+// for every tap, and as calls into another file they were a fifth of a host solve's time.
+inline float prolong_weight(int f, int I, int nc) {
+  if (f % 2 == 0) return f / 2 == I ? 1.0f : 0.0f;
+  const int a = f / 2;  // f lies between coarse a and a + 1
+  if (nc == 2) return (I == a || I == a + 1) ? 0.5f : 0.0f;
+  if (a == 0) {  // quadratic through 0, 1, 2 at 1/2
+    if (I == 0) return 0.375f;
+    if (I == 1) return 0.75f;
+    if (I == 2) return -0.125f;
+    return 0.0f;
+  }
+  if (a + 1 == nc - 1) {  // quadratic through nc-3, nc-2, nc-1 at nc-1.5
+    if (I == a - 1) return -0.125f;
+    if (I == a) return 0.75f;
+    if (I == a + 1) return 0.375f;
+    return 0.0f;
+  }
+  if (I == a - 1 || I == a + 2) return -0.0625f;
+  if (I == a || I == a + 1) return 0.5625f;
+  return 0.0f;
+}
+
+// prolong_weight(f, f/2 - 1 + a, nc) for a = 0..3 at every fine index f of a side of nc coarse
+// nodes (2(nc-1)+1 fine): the transfers' weights tabulated once per pass over a level.
+std::vector<std::array<float, 4>> prolong_table(int nc);
+
+// transfer_weight for a node that drops taps (taps `t` other than kAllTaps).
+float cut_transfer_weight(uint32_t t, int cnx, int cny, int fi, int fj, int I, int J);
 
 // The 2-D transfer weight between node (fi, fj) of `fine` and node (I, J) of the next coarser
 // level (cnx × cny): the product of the 1-D weights over the taps the node may use, renormalised
 // to sum to one so that constants still interpolate exactly.
-float transfer_weight(const PlateLevel& fine, int cnx, int cny, int fi, int fj, int I, int J);
+inline float transfer_weight(const PlateLevel& fine, int cnx, int cny, int fi, int fj, int I, int J) {
+  const uint32_t t = fine.taps[size_t(fj) * fine.nx + fi];
+  if (t == kAllTaps) return prolong_weight(fi, I, cnx) * prolong_weight(fj, J, cny);
+  return cut_transfer_weight(t, cnx, cny, fi, fj, I, J);
+}
 
 }  // namespace rw

@@ -58,8 +58,9 @@ PlateGrid problem_grid(int width, int height, const ThinPlateOptions& options) {
 }
 
 PlateProblem plate_problem(const PlateGrid& grid, const std::vector<PlateConstraint>& constraints,
-                           const std::vector<Polyline>& tears, const ThinPlateOptions& options, const Field* warm) {
-  PlateProblem p{grid, build_plate_system(grid, constraints, tears, options.plate), options.multigrid, {}};
+                           const std::vector<Polyline>& tears, const ThinPlateOptions& options, const Field* warm,
+                           CoarseSolve coarse) {
+  PlateProblem p{grid, build_plate_system(grid, constraints, tears, options.plate, coarse), options.multigrid, {}};
   if (warm && warm->nx == grid.nx && warm->ny == grid.ny && warm->step == grid.step && warm->origin_x == grid.origin_x &&
       warm->origin_y == grid.origin_y) {
     p.u = warm->d;
@@ -88,7 +89,7 @@ Field solve_on_host(int width, int height, const std::vector<PlateConstraint>& c
   const PlateGrid grid = problem_grid(width, height, options);
   Field field(grid.nx, grid.ny, grid.origin_x, grid.origin_y, grid.step);
   if (constraints.empty()) return field;
-  PlateProblem p = plate_problem(grid, constraints, tears, options, warm);
+  PlateProblem p = plate_problem(grid, constraints, tears, options, warm, CoarseSolve::factor);
   solve_plate_ref(p.sys, p.u, p.mg);
   field.d = std::move(p.u);
   return field;
@@ -131,7 +132,7 @@ Field ThinPlateSolver::solve(int width, int height, const std::vector<PlateConst
   Field field(grid_.nx, grid_.ny, grid_.origin_x, grid_.origin_y, grid_.step);
   stats_ = SolveStats{};
   if (constraints.empty()) return field;  // nothing asks for motion: the identity
-  PlateProblem p = plate_problem(grid_, constraints, tears, options, warm);
+  PlateProblem p = plate_problem(grid_, constraints, tears, options, warm, CoarseSolve::inverse);
   stats_ = solver_->solve(p.sys, p.u, p.mg);
   field.d = std::move(p.u);
   return field;
