@@ -82,6 +82,9 @@ if(ROTOWARP_PREVIEW)
   target_compile_definitions(rotowarp PRIVATE ROTOWARP_HAVE_PREVIEW=1)
   target_include_directories(rotowarp SYSTEM PRIVATE /usr/include/imgui/backends)
   target_link_libraries(rotowarp PRIVATE PkgConfig::IMGUI PkgConfig::GLFW)
+  # The X11 request length the preview holds every library to (src/app/preview/x11_request_length.cpp):
+  # exported, so that the libraries' calls come to it before libxcb.
+  target_link_options(rotowarp PRIVATE "LINKER:--export-dynamic-symbol=xcb_get_maximum_request_length")
 endif()
 
 if(ROTOWARP_OPENCV)

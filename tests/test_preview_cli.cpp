@@ -106,6 +106,18 @@ TEST_CASE("preview: a scripted drag and 10 frames, screenshot against rotowarp w
   REQUIRE(w == 512);
   REQUIRE(frame == 9);
   CHECK(edited.out.find(" fps") != std::string::npos);
+  // lavapipe's swapchain asked for the X11 request length and got the core protocol's, so its
+  // frames went to Xvfb as PutImages of 256 KiB (x11_request_length.cpp): the executable's
+  // definition was reached, not libxcb's.
+  unsigned held = 0;
+  unsigned long long server = 0, queries = 0;
+  std::istringstream lines(edited.out);
+  for (std::string line; std::getline(lines, line);)
+    std::sscanf(line.c_str(), "X11 requests held to %u bytes (the server takes %llu): asked %llu times", &held, &server,
+                &queries);
+  CHECK(held == 262140);
+  CHECK(server > held);  // Xvfb offers BIG-REQUESTS, which the hold is for
+  CHECK(queries >= 10);  // at least once a presented frame
   // The window, left to its default, is fitted to the panes: 8 px right of the result pane, and
   // below the panes the panels' 216 px.
   const Image plain_shot = load_image(box.path("plain.png"));

@@ -18,6 +18,7 @@
 #include "animate/frame_renderer.h"
 #include "app/commands.h"
 #include "app/preview/preview_window.h"
+#include "app/preview/x11_request_length.h"
 #include "drawing/drawing_io.h"
 #include "edit/drawing_editor.h"
 #include "edit/ui_script.h"
@@ -123,7 +124,8 @@ Layout layout_of(const PreviewState& s) {
 }
 
 // The window that holds the panes 1:1 and the panels below them, and no more: on lavapipe every
-// presented pixel goes to the X server through a socket, about 14 ms a megapixel under Xvfb.
+// presented pixel goes to the X server through a socket (in PutImages of 256 KiB,
+// x11_request_length.cpp), about 1.5 ms of Xvfb's CPU a megapixel, and is composed first.
 std::pair<int, int> fitted_window(const PreviewState& s) {
   if (s.motion.width <= 0 && s.target.width <= 0) return {1280, 720};
   const Layout l = layout_of(s);
@@ -615,9 +617,10 @@ void add_preview_command(CLI::App& app) {
         ImGui::Text("%s", s.status.c_str());
       ImGui::End();
 
-      // While a motion plays, the next frame is solved on the host as this one is presented
-      // (FrameRenderer::prefetch; on a CPU device presenting waits on the X server, and the
-      // solve takes the core it leaves idle). A drag is solved after the mouse moved instead.
+      // While a motion plays, the next frame is solved on the host as this one is composed and
+      // presented (FrameRenderer::prefetch; on a CPU device the solve takes the core that
+      // lavapipe and the X server leave idle: measured, 50–63 fps with it, 31–45 without). A
+      // drag is solved after the mouse moved instead.
       if (s.renderer && !s.motion.frames.empty() && (s.playing || frames_left > 1) && !dragging) {
         const int next = (s.frame + 1) % int(s.motion.frames.size());
         s.renderer->prefetch(s.renderer->frame_target(s.motion.frames[size_t(next)].curves));
@@ -645,9 +648,9 @@ void add_preview_command(CLI::App& app) {
         }
         if (!s.motion.frames.empty()) s.frame = (s.frame + 1) % int(s.motion.frames.size());
         if (frames_left > 0) --frames_left;
-        // The next frame warped now, while the X server still takes in the one just presented
-        // (under Xvfb about 8 ms after vkQueuePresentKHR returns): its first round trip in the
-        // next begin_frame would wait for that anyway. Its field was solved ahead (prefetch).
+        // The next frame warped now, while the X server still takes in the one just presented:
+        // the first round trip of the next frame would wait for that anyway. Its field was
+        // solved ahead (prefetch).
         if (s.renderer && !s.motion.frames.empty() && !dragging && interactive_frame()) {
           const Key key{s.generation, s.frame, s.target_drawing.revision(), true};
           if (key != result_key) {
@@ -675,6 +678,10 @@ void add_preview_command(CLI::App& app) {
       if (s.renderer && s.renderer->prefetched_frames() > 0)
         std::printf("%d frames solved ahead on the host while the one before was presented\n",
                     s.renderer->prefetched_frames());
+      if (const X11RequestLength x = x11_request_length(); x.queries > 0)
+        std::printf("X11 requests held to %u bytes (the server takes %llu): asked %llu times\n",
+                    unsigned(kX11RequestWords * 4), (unsigned long long)x.server_words * 4,
+                    (unsigned long long)x.queries);
       std::printf("result pane at %d %d size %d %d\n", l.result_x, l.y, s.target.width, s.target.height);
       if (shot_frame >= 0) std::printf("screenshot of frame %d\n", shot_frame);
     }
