@@ -124,9 +124,28 @@ TEST_CASE("warp command: bad input is refused with one line and no output", "[gp
 
 TEST_CASE("commands: --help works for each", "[cpu][cli]") {
   Sandbox box;
-  for (const char* sub : {"", "info", "warp", "snap", "track", "bench", "bench snap", "bench track"}) {
+  for (const char* sub :
+       {"", "info", "warp", "snap", "track", "bench", "bench snap", "bench track", "bench retarget", "bench preview"}) {
     INFO(sub);
     const Run r = run_rotowarp(box, std::string(sub) + " --help");
     CHECK(r.status == 0);
   }
+}
+
+// The benchmark of the preview's interactive solve runs through, both solvers and both ways of
+// making the coarsest level ready (its timings are for reading, not for checking here).
+TEST_CASE("commands: bench preview solves a short drive", "[gpu][cli]") {
+  Sandbox box;
+  // Its stdout kept (run_rotowarp drops it).
+  const std::string cmd = std::string(ROTOWARP_BINARY) + " bench preview --frames 2 --rounds 1 > " + box.path("out.txt") +
+                          " 2> " + box.path("err.txt");
+  const int raw = std::system(cmd.c_str());
+  const std::string out = box.bytes("out.txt"), err = box.bytes("err.txt");
+  INFO(out + err);
+  REQUIRE(WIFEXITED(raw));
+  REQUIRE(WEXITSTATUS(raw) == 0);
+  CHECK(err.find("vulkan validation") == std::string::npos);
+  for (const char* line : {"on the host (the prefetch, one thread):", "on the device (", "factored (the host's)",
+                           "inverted (the device's)"})
+    CHECK(out.find(line) != std::string::npos);
 }
