@@ -70,9 +70,10 @@ Field solve_drawings(ThinPlateSolver& solver, const Drawing& from, const Drawing
                      const Field* warm = nullptr, size_t* constraints = nullptr);
 
 // The same fields solved on the host by the CPU reference multigrid (solve_plate_ref, held to the
-// device's kernels): for a thread of its own while the device is busy, as when the preview
-// solves its next frame on a CPU device while the last one is presented. Neither touches a
-// ThinPlateSolver or the device.
+// device's kernels), the coarsest level by its Cholesky factor (CoarseSolve::factor, where the
+// device takes the inverse): for a thread of its own while the device is busy, as when the
+// preview solves its next frame on a CPU device while the last one is presented. Neither touches
+// a ThinPlateSolver or the device.
 Field solve_on_host(int width, int height, const std::vector<PlateConstraint>& constraints,
                     const std::vector<Polyline>& tears, const ThinPlateOptions& options, const Field* warm = nullptr);
 Field solve_drawings_on_host(const Drawing& from, const Drawing& to, const std::string& from_path,
