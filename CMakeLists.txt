@@ -63,9 +63,13 @@ target_compile_options(rotowarp_core PRIVATE -Wall -Wextra -Wno-missing-field-in
 
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)
 add_executable(rotowarp ${APP_SOURCES})
-# Every command's file includes CLI11 (app/commands.h), a header-only library: parsed once, the
-# build saves about 6 CPU-s a file under the sanitizers.
+# Every command's file includes CLI11 (app/commands.h), a header-only library, and compiles the
+# same CLI11 functions again. The executable's sources are built as two unity batches (one a core)
+# over a precompiled CLI11: under the sanitizers the target took 35 s wall instead of 2 min 46 s
+# (a file at a time, with the precompiled header: 14-28 s each, and 9-11 s for the files that do
+# not use CLI11 at all, for loading it). Their functions at namespace scope have distinct names.
 target_precompile_headers(rotowarp PRIVATE <CLI/CLI.hpp>)
+set_target_properties(rotowarp PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 10)
 target_link_libraries(rotowarp PRIVATE rotowarp_core CLI11::CLI11)
 # The benchmarks' default inputs.
 target_compile_definitions(rotowarp PRIVATE ROTOWARP_ASSETS_DIR="${CMAKE_SOURCE_DIR}/assets")
