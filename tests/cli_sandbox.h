@@ -31,13 +31,14 @@ struct Sandbox {
 struct Run {
   int status;
   std::string err;
+  std::string out;  // what it printed to stdout
 };
 
 // `env`: variables set for this run alone, as the shell takes them ("NAME=value NAME2=value").
 inline Run run_rotowarp(const Sandbox& box, const std::string& args, const std::string& env = "") {
   const std::string err = box.path("stderr.txt");
-  const std::string cmd =
-      (env.empty() ? "" : "env " + env + " ") + std::string(ROTOWARP_BINARY) + " " + args + " 2> " + err + " > /dev/null";
+  const std::string cmd = (env.empty() ? "" : "env " + env + " ") + std::string(ROTOWARP_BINARY) + " " + args + " 2> " +
+                          err + " > " + box.path("stdout.txt");
   const int raw = std::system(cmd.c_str());
   std::ifstream in(err);
   std::stringstream ss;
@@ -48,7 +49,7 @@ inline Run run_rotowarp(const Sandbox& box, const std::string& args, const std::
   const std::string text = ss.str();
   INFO(text);
   CHECK(text.find("vulkan validation") == std::string::npos);
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, text};
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, text, box.bytes("stdout.txt")};
 }
 
 // One line, naming `file` and saying `what`, exit status 2, and none of `outputs` written.

@@ -122,7 +122,8 @@ void write_sparse(const Sandbox& box, const std::string& name, const std::string
 
 std::vector<std::string> entries(const Sandbox& box) {
   std::vector<std::string> names = box.dir.names();
-  names.erase(std::remove(names.begin(), names.end(), "stderr.txt"), names.end());
+  // Less the harness' own capture of the command's output (run_rotowarp).
+  for (const char* own : {"stderr.txt", "stdout.txt"}) names.erase(std::remove(names.begin(), names.end(), own), names.end());
   std::sort(names.begin(), names.end());
   return names;
 }

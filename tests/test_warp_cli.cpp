@@ -136,16 +136,10 @@ TEST_CASE("commands: --help works for each", "[cpu][cli]") {
 // making the coarsest level ready (its timings are for reading, not for checking here).
 TEST_CASE("commands: bench preview solves a short drive", "[gpu][cli]") {
   Sandbox box;
-  // Its stdout kept (run_rotowarp drops it).
-  const std::string cmd = std::string(ROTOWARP_BINARY) + " bench preview --frames 2 --rounds 1 > " + box.path("out.txt") +
-                          " 2> " + box.path("err.txt");
-  const int raw = std::system(cmd.c_str());
-  const std::string out = box.bytes("out.txt"), err = box.bytes("err.txt");
-  INFO(out + err);
-  REQUIRE(WIFEXITED(raw));
-  REQUIRE(WEXITSTATUS(raw) == 0);
-  CHECK(err.find("vulkan validation") == std::string::npos);
+  const Run r = run_rotowarp(box, "bench preview --frames 2 --rounds 1");
+  INFO(r.out + r.err);
+  REQUIRE(r.status == 0);
   for (const char* line : {"on the host (the prefetch, one thread):", "on the device (", "factored (the host's)",
                            "inverted (the device's)"})
-    CHECK(out.find(line) != std::string::npos);
+    CHECK(r.out.find(line) != std::string::npos);
 }

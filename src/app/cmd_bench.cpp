@@ -239,9 +239,7 @@ void add_bench_command(CLI::App& app) {
   add_bench_retarget_command(*cmd);
   add_bench_preview_command(*cmd);
   cmd->callback([cmd] {
-    if (cmd->got_subcommand("snap") || cmd->got_subcommand("track") || cmd->got_subcommand("retarget") ||
-        cmd->got_subcommand("preview"))
-      return;
+    if (!cmd->get_subcommands().empty()) return;  // bench snap, track, retarget or preview ran instead
     gpu::Context ctx;
     std::printf("device: %s (%s)\n", ctx.device_name().c_str(), ctx.driver_info().c_str());
     std::printf("work unit (WU): one smoothing step over the finest grid; residuals count 1, transfers 0.5\n");

@@ -11,7 +11,6 @@
 #include "app/bench_timing.h"
 #include "app/commands.h"
 #include "drawing/drawing_io.h"
-#include "drawing/resample.h"
 #include "gpu/context.h"
 #include "image/image_io.h"
 #include "solve/plate_system.h"
@@ -62,10 +61,10 @@ void add_bench_preview_command(CLI::App& bench) {
     const Drawing& from = renderer.from();
     const int w = face.width, h = face.height;
 
-    ThinPlateOptions options;
-    options.grid = solve.grid;
-    options.plate.beta = solve.beta;
-    const PlateGrid grid = choose_plate_grid(w, h, solve.grid, options.margin, options.plate.coarsest_nodes);
+    // Each frame's problem as the solvers are handed it.
+    std::vector<DrawingProblem> problems;
+    for (const Drawing& d : to) problems.push_back(drawing_problem(from, d, "drive", "drive", w, h, solve));
+    const PlateGrid grid = solve_grid(w, h, problems.front().options);
     std::printf("the preview's interactive solve on the astronaut (%dx%d), %d frames of the synthetic drive, "
                 "grid %dx%d in %d levels (coarsest %dx%d), medians of %d solves\n",
                 w, h, frames, grid.nx, grid.ny, grid.levels, ((grid.nx - 1) >> (grid.levels - 1)) + 1,
@@ -82,15 +81,11 @@ void add_bench_preview_command(CLI::App& bench) {
     std::printf("  on the device (%s): %8.2f ms\n", ctx.device_name().c_str(), device_ms);
 
     // The system alone, its coarsest level made ready both ways.
-    std::vector<std::vector<PlateConstraint>> constraints;
-    for (const Drawing& d : to) {
-      constraints.push_back(constraints_from_pairs(pair_curves(from, d, "drive", "drive", solve.spacing)));
-      pin_border(constraints.back(), w, h);
-    }
     for (const CoarseSolve c : {CoarseSolve::factor, CoarseSolve::inverse}) {
       size_t k = 0;
       const double ms = median_ms(frames * rounds, [&] {
-        build_plate_system(grid, constraints[k++ % constraints.size()], {}, options.plate, c);
+        const DrawingProblem& p = problems[k++ % problems.size()];
+        build_plate_system(grid, p.constraints, p.tears, p.options.plate, c);
       });
       std::printf("  its system built, the coarsest level %s: %8.2f ms\n",
                   c == CoarseSolve::factor ? "factored (the host's)" : "inverted (the device's)", ms);

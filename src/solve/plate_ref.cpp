@@ -70,23 +70,16 @@ void plate_smooth_ref(const PlateLevel& L, double membrane, const std::vector<gl
 void plate_restrict_ref(const PlateLevel& fine, const std::vector<glm::vec2>& r, const PlateLevel& coarse,
                         std::vector<glm::vec2>& f_c) {
   const int fnx = fine.nx, fny = fine.ny, cnx = coarse.nx, cny = coarse.ny;
-  const auto wx = prolong_table(cnx), wy = prolong_table(cny);
+  const TransferWeights weights(fine, cnx, cny);
   f_c.assign(size_t(cnx) * cny, glm::vec2(0));
   for (int J = 0; J < cny; ++J)
     for (int I = 0; I < cnx; ++I) {
       glm::dvec2 s(0);
-      for (int fj = std::max(0, 2 * J - 3); fj <= std::min(fny - 1, 2 * J + 3); ++fj) {
-        const int b = J - fj / 2 + 1;  // which of fj's taps J is
-        if (b < 0 || b > 3) continue;
+      for (int fj = std::max(0, 2 * J - 3); fj <= std::min(fny - 1, 2 * J + 3); ++fj)
         for (int fi = std::max(0, 2 * I - 3); fi <= std::min(fnx - 1, 2 * I + 3); ++fi) {
-          const int a = I - fi / 2 + 1;
-          if (a < 0 || a > 3) continue;
-          const uint32_t t = fine.taps[size_t(fj) * fnx + fi];
-          const float w = t == kAllTaps ? wx[size_t(fi)][size_t(a)] * wy[size_t(fj)][size_t(b)]
-                                        : cut_transfer_weight(t, cnx, cny, fi, fj, I, J);
+          const float w = weights(fi, fj, I, J);
           if (w != 0.0f) s += double(w) * glm::dvec2(r[size_t(fj) * fnx + fi]);
         }
-      }
       f_c[size_t(J) * cnx + I] = glm::vec2(s);
     }
 }
@@ -94,16 +87,14 @@ void plate_restrict_ref(const PlateLevel& fine, const std::vector<glm::vec2>& r,
 void plate_prolong_ref(const PlateLevel& coarse, const std::vector<glm::vec2>& e, const PlateLevel& fine,
                        std::vector<glm::vec2>& u_f, bool add) {
   const int fnx = fine.nx, fny = fine.ny, cnx = coarse.nx, cny = coarse.ny;
-  const auto wx = prolong_table(cnx), wy = prolong_table(cny);
+  const TransferWeights weights(fine, cnx, cny);
   u_f.resize(size_t(fnx) * fny);
   for (int fj = 0; fj < fny; ++fj)
     for (int fi = 0; fi < fnx; ++fi) {
       glm::dvec2 s(0);
-      const uint32_t t = fine.taps[size_t(fj) * fnx + fi];
       for (int J = std::max(0, fj / 2 - 1); J <= std::min(cny - 1, fj / 2 + 2); ++J)
         for (int I = std::max(0, fi / 2 - 1); I <= std::min(cnx - 1, fi / 2 + 2); ++I) {
-          const float w = t == kAllTaps ? wx[size_t(fi)][size_t(I - fi / 2 + 1)] * wy[size_t(fj)][size_t(J - fj / 2 + 1)]
-                                        : cut_transfer_weight(t, cnx, cny, fi, fj, I, J);
+          const float w = weights(fi, fj, I, J);
           if (w != 0.0f) s += double(w) * glm::dvec2(e[size_t(J) * cnx + I]);
         }
       glm::vec2& out = u_f[size_t(fj) * fnx + fi];

@@ -26,7 +26,7 @@ void plate_residual_ref(const PlateLevel& L, double membrane, const std::vector<
 void plate_smooth_ref(const PlateLevel& L, double membrane, const std::vector<glm::vec2>& f, float a, float b,
                       const std::vector<glm::vec2>& u_in, std::vector<glm::vec2>& d, std::vector<glm::vec2>& u_out);
 
-// f_c = Pᵀ r_f (cubic, cut at tears: transfer_weight in plate_system.h).
+// f_c = Pᵀ r_f (cubic, cut at tears: TransferWeights in plate_system.h).
 void plate_restrict_ref(const PlateLevel& fine, const std::vector<glm::vec2>& r, const PlateLevel& coarse,
                         std::vector<glm::vec2>& f_c);
 

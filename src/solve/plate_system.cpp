@@ -15,6 +15,29 @@ int PlateGrid::i1() const { return std::clamp(int(std::floor((width - 1 - origin
 int PlateGrid::j0() const { return std::clamp(int(std::ceil(-origin_y / step - 1e-9)), 0, ny - 1); }
 int PlateGrid::j1() const { return std::clamp(int(std::floor((height - 1 - origin_y) / step + 1e-9)), j0(), ny - 1); }
 
+float prolong_weight(int f, int I, int nc) {
+  if (f % 2 == 0) return f / 2 == I ? 1.0f : 0.0f;
+  const int a = f / 2;  // f lies between coarse a and a + 1
+  if (nc == 2) return (I == a || I == a + 1) ? 0.5f : 0.0f;
+  if (a == 0) {  // quadratic through 0, 1, 2 at 1/2
+    if (I == 0) return 0.375f;
+    if (I == 1) return 0.75f;
+    if (I == 2) return -0.125f;
+    return 0.0f;
+  }
+  if (a + 1 == nc - 1) {  // quadratic through nc-3, nc-2, nc-1 at nc-1.5
+    if (I == a - 1) return -0.125f;
+    if (I == a) return 0.75f;
+    if (I == a + 1) return 0.375f;
+    return 0.0f;
+  }
+  if (I == a - 1 || I == a + 2) return -0.0625f;
+  if (I == a || I == a + 1) return 0.5625f;
+  return 0.0f;
+}
+
+namespace {
+
 std::vector<std::array<float, 4>> prolong_table(int nc) {
   std::vector<std::array<float, 4>> t(size_t(2 * (nc - 1) + 1));
   for (int f = 0; f < int(t.size()); ++f)
@@ -22,15 +45,19 @@ std::vector<std::array<float, 4>> prolong_table(int nc) {
   return t;
 }
 
-float cut_transfer_weight(uint32_t t, int cnx, int cny, int fi, int fj, int I, int J) {
-  const int bx = fi / 2 - 1, by = fj / 2 - 1, tx = I - bx, ty = J - by;
-  if (tx < 0 || tx > 3 || ty < 0 || ty > 3 || !((t >> (4 * ty + tx)) & 1u)) return 0.0f;
+}  // namespace
+
+TransferWeights::TransferWeights(const PlateLevel& fine, int cnx, int cny)
+    : fine_(&fine), wx_(prolong_table(cnx)), wy_(prolong_table(cny)) {}
+
+float TransferWeights::cut(uint32_t t, int fi, int fj, int tx, int ty) const {
+  if (!((t >> (4 * ty + tx)) & 1u)) return 0.0f;
+  const std::array<float, 4>&wx = wx_[size_t(fi)], &wy = wy_[size_t(fj)];
   float norm = 0;
   for (int b = 0; b < 4; ++b)
     for (int a = 0; a < 4; ++a)
-      if ((t >> (4 * b + a)) & 1u)
-        norm += prolong_weight(fi, bx + a, cnx) * prolong_weight(fj, by + b, cny);
-  return prolong_weight(fi, I, cnx) * prolong_weight(fj, J, cny) / norm;
+      if ((t >> (4 * b + a)) & 1u) norm += wx[size_t(a)] * wy[size_t(b)];
+  return wx[size_t(tx)] * wy[size_t(ty)] / norm;
 }
 
 PlateGrid choose_plate_grid(int width, int height, int max_nodes, double margin_fraction, int coarsest_nodes) {
@@ -188,9 +215,8 @@ std::vector<uint32_t> build_taps(int nx, int ny, int cnx, int cny, const std::ve
 
 // Pᵀ of a spring's patch: its weights carried to the next coarser level by the same transfer
 // the cycle uses, so that the coarse springs are the Galerkin springs.
-// wx, wy: prolong_table of C's sides.
-SpringPatch restrict_patch(const SpringPatch& p, const PlateLevel& F, const PlateLevel& C,
-                           const std::vector<std::array<float, 4>>& wx, const std::vector<std::array<float, 4>>& wy) {
+// `weights`: from the patch's level to C.
+SpringPatch restrict_patch(const SpringPatch& p, const PlateLevel& C, const TransferWeights& weights) {
   const int I0 = std::max(0, (p.i0 - 3) / 2 - 1), I1 = std::min(C.nx - 1, (p.i0 + p.w + 2) / 2 + 1);
   const int J0 = std::max(0, (p.j0 - 3) / 2 - 1), J1 = std::min(C.ny - 1, (p.j0 + p.h + 2) / 2 + 1);
   const int w = I1 - I0 + 1, h = J1 - J0 + 1;
@@ -200,13 +226,9 @@ SpringPatch restrict_patch(const SpringPatch& p, const PlateLevel& F, const Plat
       const double v = p.at(a, b);
       if (v == 0) continue;
       const int fi = p.i0 + a, fj = p.j0 + b;
-      const uint32_t t = F.taps[size_t(fj) * F.nx + fi];
       for (int J = std::max(J0, fj / 2 - 1); J <= std::min(J1, fj / 2 + 2); ++J)
-        for (int I = std::max(I0, fi / 2 - 1); I <= std::min(I1, fi / 2 + 2); ++I) {
-          const float tw = t == kAllTaps ? wx[size_t(fi)][size_t(I - fi / 2 + 1)] * wy[size_t(fj)][size_t(J - fj / 2 + 1)]
-                                         : cut_transfer_weight(t, C.nx, C.ny, fi, fj, I, J);
-          c[size_t(J - J0) * w + (I - I0)] += double(tw) * v;
-        }
+        for (int I = std::max(I0, fi / 2 - 1); I <= std::min(I1, fi / 2 + 2); ++I)
+          c[size_t(J - J0) * w + (I - I0)] += double(weights(fi, fj, I, J)) * v;
     }
   // Trim rows and columns that came out zero.
   int a0 = 0, a1 = w - 1, b0 = 0, b1 = h - 1;
@@ -378,9 +400,9 @@ PlateSystem build_plate_system(const PlateGrid& grid, const std::vector<PlateCon
   for (int l = 1; l < grid.levels; ++l) {
     const PlateLevel& F = sys.levels[l - 1];
     PlateLevel& C = sys.levels[l];
-    const auto wx = prolong_table(C.nx), wy = prolong_table(C.ny);
+    const TransferWeights weights(F, C.nx, C.ny);
     C.springs.reserve(F.springs.size());
-    for (const SpringPatch& p : F.springs) C.springs.push_back(restrict_patch(p, F, C, wx, wy));
+    for (const SpringPatch& p : F.springs) C.springs.push_back(restrict_patch(p, C, weights));
   }
   for (int l = 0; l + 1 < grid.levels; ++l) {
     const PlateLevel& F = sys.levels[l];

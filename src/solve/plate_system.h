@@ -25,12 +25,12 @@ struct PlateOptions {
   // ε of the thesis' membrane term (τ < 1), off by default: the thin plate alone. Degenerate
   // constraint sets are handled by the coarsest solve's pseudo-inverse instead.
   double membrane = 0.0;
-  // The coarsest level, solved directly (a dense inverse or Cholesky factor made on the host for
-  // every system, CoarseSolve below), has at most this many nodes. Measured at 1024², grid 129: with at most 81 nodes (8×8 for a
-  // square canvas) the solve took 90 ms and missed the exact spline by 0.058 px inside the
-  // hull; with 300 (14×14), 57 ms and 0.032 px: the W-cycle's many visits to tiny levels cost
-  // dispatches, and solving a bigger level exactly serves the stiff Galerkin springs better.
-  // Either costs O(nodes³) on the host.
+  // The coarsest level, solved directly (a dense inverse or Cholesky factor made on the host
+  // for every system, CoarseSolve below), has at most this many nodes. Measured at 1024², grid
+  // 129: with at most 81 nodes (8×8 for a square canvas) the solve took 90 ms and missed the
+  // exact spline by 0.058 px inside the hull; with 300 (14×14), 57 ms and 0.032 px: the
+  // W-cycle's many visits to tiny levels cost dispatches, and solving a bigger level exactly
+  // serves the stiff Galerkin springs better. Either costs O(nodes³) on the host.
   int coarsest_nodes = 300;
 };
 
@@ -89,8 +89,9 @@ struct PlateLevel {
 
 // How the coarsest level is solved: by a dense inverse (a matrix product, what the device
 // kernels take) or, on the host, by the Cholesky factor A = LLᵀ (two triangular solves a
-// visit). The inverse costs three times the factor to make (at 256 nodes, ~6 of a host solve's
-// ~20 ms), and a host solve visits the coarsest level only a few times.
+// visit), which a host solve visits only a few times. The inverse costs more to make: the
+// preview's system took 5.9–7.1 ms to build with it, 2.5–2.9 ms with the factor (256 coarsest
+// nodes; `rotowarp bench preview`).
 enum class CoarseSolve { inverse, factor };
 
 struct PlateSystem {
@@ -116,43 +117,28 @@ PlateSystem build_plate_system(const PlateGrid& grid, const std::vector<PlateCon
 // the 4-point cubic (-1, 9, 9, -1)/16 between nodes, one-sided quadratic next to the borders.
 // Cubic rather than linear because a fourth-order operator needs transfers of higher order
 // than linear to converge well (measured: 0.73 per V-cycle with bilinear, 0.33 with cubic).
-// Inline, with transfer_weight's uncut case: the transfers and the coarse springs call them
-// for every tap, and as calls into another file they were a fifth of a host solve's time.
-inline float prolong_weight(int f, int I, int nc) {
-  if (f % 2 == 0) return f / 2 == I ? 1.0f : 0.0f;
-  const int a = f / 2;  // f lies between coarse a and a + 1
-  if (nc == 2) return (I == a || I == a + 1) ? 0.5f : 0.0f;
-  if (a == 0) {  // quadratic through 0, 1, 2 at 1/2
-    if (I == 0) return 0.375f;
-    if (I == 1) return 0.75f;
-    if (I == 2) return -0.125f;
-    return 0.0f;
+float prolong_weight(int f, int I, int nc);
+
+// The transfer weights between `fine` and the next coarser level (cnx × cny), as the cycle's
+// restriction and prolongation and the Galerkin springs use them (plate_ops.glsl's
+// transfer_weight on the device): between node (fi, fj) and coarse node (I, J), the product of
+// the 1-D weights over the taps the node may use, renormalised to sum to one so that constants
+// still interpolate exactly; 0 outside its 4×4 taps. The 1-D weights are tabulated once: called
+// for every tap, prolong_weight itself was a fifth of a host solve's time.
+class TransferWeights {
+ public:
+  TransferWeights(const PlateLevel& fine, int cnx, int cny);
+  float operator()(int fi, int fj, int I, int J) const {
+    const int tx = I - fi / 2 + 1, ty = J - fj / 2 + 1;  // which of the node's taps (I, J) is
+    if (tx < 0 || tx > 3 || ty < 0 || ty > 3) return 0.0f;
+    const uint32_t t = fine_->taps[size_t(fj) * fine_->nx + fi];
+    return t == kAllTaps ? wx_[size_t(fi)][size_t(tx)] * wy_[size_t(fj)][size_t(ty)] : cut(t, fi, fj, tx, ty);
   }
-  if (a + 1 == nc - 1) {  // quadratic through nc-3, nc-2, nc-1 at nc-1.5
-    if (I == a - 1) return -0.125f;
-    if (I == a) return 0.75f;
-    if (I == a + 1) return 0.375f;
-    return 0.0f;
-  }
-  if (I == a - 1 || I == a + 2) return -0.0625f;
-  if (I == a || I == a + 1) return 0.5625f;
-  return 0.0f;
-}
 
-// prolong_weight(f, f/2 - 1 + a, nc) for a = 0..3 at every fine index f of a side of nc coarse
-// nodes (2(nc-1)+1 fine): the transfers' weights tabulated once per pass over a level.
-std::vector<std::array<float, 4>> prolong_table(int nc);
-
-// transfer_weight for a node that drops taps (taps `t` other than kAllTaps).
-float cut_transfer_weight(uint32_t t, int cnx, int cny, int fi, int fj, int I, int J);
-
-// The 2-D transfer weight between node (fi, fj) of `fine` and node (I, J) of the next coarser
-// level (cnx × cny): the product of the 1-D weights over the taps the node may use, renormalised
-// to sum to one so that constants still interpolate exactly.
-inline float transfer_weight(const PlateLevel& fine, int cnx, int cny, int fi, int fj, int I, int J) {
-  const uint32_t t = fine.taps[size_t(fj) * fine.nx + fi];
-  if (t == kAllTaps) return prolong_weight(fi, I, cnx) * prolong_weight(fj, J, cny);
-  return cut_transfer_weight(t, cnx, cny, fi, fj, I, J);
-}
+ private:
+  float cut(uint32_t t, int fi, int fj, int tx, int ty) const;  // a node that drops taps
+  const PlateLevel* fine_;
+  std::vector<std::array<float, 4>> wx_, wy_;  // prolong_weight(f, f/2 - 1 + a, n) at [f][a]
+};
 
 }  // namespace rw

@@ -24,15 +24,6 @@ void DrawingSolve::check() const {
   if (!(spacing > 0) || !std::isfinite(spacing)) throw UserError("--spacing must be a positive number");
 }
 
-namespace {
-
-// What solve_drawings and solve_drawings_on_host hand their solver: constraints, tears, options.
-struct DrawingProblem {
-  std::vector<PlateConstraint> constraints;
-  std::vector<Polyline> tears;
-  ThinPlateOptions options;
-};
-
 DrawingProblem drawing_problem(const Drawing& from, const Drawing& to, const std::string& from_path,
                                const std::string& to_path, int width, int height, const DrawingSolve& settings) {
   const std::vector<CurvePair> pairs = pair_curves(from, to, from_path, to_path, settings.spacing);
@@ -43,6 +34,13 @@ DrawingProblem drawing_problem(const Drawing& from, const Drawing& to, const std
   return p;
 }
 
+PlateGrid solve_grid(int width, int height, const ThinPlateOptions& options) {
+  const int nodes = options.grid > 0 ? options.grid : default_solve_grid(width, height);
+  return choose_plate_grid(width, height, nodes, options.margin, options.plate.coarsest_nodes);
+}
+
+namespace {
+
 // The grid, the system and the multigrid settings of one solve, and its initial guess: `warm`
 // where it lies on the same grid (then it replaces full multigrid), else empty.
 struct PlateProblem {
@@ -51,11 +49,6 @@ struct PlateProblem {
   MultigridOptions mg;
   std::vector<glm::vec2> u;
 };
-
-PlateGrid problem_grid(int width, int height, const ThinPlateOptions& options) {
-  const int nodes = options.grid > 0 ? options.grid : default_solve_grid(width, height);
-  return choose_plate_grid(width, height, nodes, options.margin, options.plate.coarsest_nodes);
-}
 
 PlateProblem plate_problem(const PlateGrid& grid, const std::vector<PlateConstraint>& constraints,
                            const std::vector<Polyline>& tears, const ThinPlateOptions& options, const Field* warm,
@@ -86,7 +79,7 @@ Field solve_drawings(ThinPlateSolver& solver, const Drawing& from, const Drawing
 
 Field solve_on_host(int width, int height, const std::vector<PlateConstraint>& constraints,
                     const std::vector<Polyline>& tears, const ThinPlateOptions& options, const Field* warm) {
-  const PlateGrid grid = problem_grid(width, height, options);
+  const PlateGrid grid = solve_grid(width, height, options);
   Field field(grid.nx, grid.ny, grid.origin_x, grid.origin_y, grid.step);
   if (constraints.empty()) return field;
   PlateProblem p = plate_problem(grid, constraints, tears, options, warm, CoarseSolve::factor);
@@ -128,7 +121,7 @@ ThinPlateSolver::~ThinPlateSolver() = default;
 
 Field ThinPlateSolver::solve(int width, int height, const std::vector<PlateConstraint>& constraints,
                              const std::vector<Polyline>& tears, const ThinPlateOptions& options, const Field* warm) {
-  grid_ = problem_grid(width, height, options);
+  grid_ = solve_grid(width, height, options);
   Field field(grid_.nx, grid_.ny, grid_.origin_x, grid_.origin_y, grid_.step);
   stats_ = SolveStats{};
   if (constraints.empty()) return field;  // nothing asks for motion: the identity

@@ -59,6 +59,21 @@ struct DrawingSolve {
   void check() const;
 };
 
+// What solve_drawings and solve_drawings_on_host hand their solver: the constraints, the tears
+// and the options of two drawings' solve (the curves paired by name and resampled, pair_curves,
+// whose errors name the paths; the border pinned if asked).
+struct DrawingProblem {
+  std::vector<PlateConstraint> constraints;
+  std::vector<Polyline> tears;
+  ThinPlateOptions options;
+};
+DrawingProblem drawing_problem(const Drawing& from, const Drawing& to, const std::string& from_path,
+                               const std::string& to_path, int width, int height, const DrawingSolve& settings);
+
+// The grid a width × height canvas is solved on under `options` (its grid cap, margin and
+// coarsest level), by ThinPlateSolver::solve and solve_on_host alike.
+PlateGrid solve_grid(int width, int height, const ThinPlateOptions& options);
+
 class ThinPlateSolver;
 
 // The backward field over a width × height canvas that carries the curves of `from` onto those
