@@ -98,7 +98,9 @@ TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int
   t0 = Clock::now();
   TrackOptions opt = job.options;
   const Drawing first = first_frame_drawing(rough, frame.image, job.snap_first, opt);
-  Tracker tracker(first, frame.image, opt, job.on_device ? device : nullptr);
+  const std::unique_ptr<CurveTracker> tracker_owner =
+      make_tracker(first, frame.image, opt, job.on_device ? device : nullptr);
+  CurveTracker& tracker = *tracker_owner;
   Motion motion;
   motion.width = rep.width;
   motion.height = rep.height;

@@ -187,3 +187,13 @@ const TrackedFrame& Tracker::step(const Image& next_image) {
 }
 
 }  // namespace rw
+
+namespace rw {
+
+std::unique_ptr<CurveTracker> make_tracker(const Drawing& frame0, const Image& first, const TrackOptions& options,
+                                           const gpu::Context* device) {
+  if (options.method == TrackMethod::Region) return std::make_unique<RegionTracker>(frame0, first, options.region);
+  return std::make_unique<Tracker>(frame0, first, options, device);
+}
+
+}  // namespace rw

@@ -24,6 +24,8 @@
 #include "snap/edge_image.h"
 #include "snap/snake.h"
 #include "track/block_match.h"
+#include "track/curve_tracker.h"
+#include "track/region_tracker.h"
 #include "image/gray_frame.h"
 #include "track/horn_schunck.h"
 
@@ -36,7 +38,14 @@ class EdgeKernel;
 class HornSchunckKernel;
 }  // namespace gpu
 
+// The region tracker (the default) or the thesis' scheme (`track --method thesis`), kept for
+// comparison.
+enum class TrackMethod { Region, Thesis };
+
 struct TrackOptions {
+  TrackMethod method = TrackMethod::Region;
+  RegionTrackOptions region;
+  // The rest is the thesis' scheme's.
   BlockMatchOptions match;
   HornSchunckOptions flow;
   SnakeOptions snake;           // fixed_ends is forced on: the anchors are held
@@ -60,37 +69,21 @@ struct TrackOptions {
   bool flow_on_device = false;
 };
 
-// What the tracker knows of one point in one frame.
-enum class PointSource { Frame0, BlockMatch, Flow };
-
-struct TrackedFrame {
-  int index = 0;
-  std::vector<Curve> curves;                         // the drawing's curves, moved
-  std::vector<std::vector<double>> confidence;       // per point: block-match peak, or −1 (flow)
-  std::vector<std::vector<PointSource>> source;
-};
-
-// Where a step's time went, summed over the steps so far (for `rotowarp bench track`).
-struct TrackTimings {
-  double gray_ms = 0, flow_ms = 0, match_ms = 0, snake_ms = 0;
-  int steps = 0;
-};
-
-class Tracker {
+class Tracker : public CurveTracker {
  public:
   // `frame0` is the drawing of the first frame, already on its edges (snapped). With a device,
   // block matching runs on it (gpu/kernels/block_match.h, the same matches as on the CPU), and
   // so does the refinement's edge image (gpu/kernels/edge.h).
   Tracker(const Drawing& frame0, const Image& first, const TrackOptions& options, const gpu::Context* device = nullptr);
-  ~Tracker();
+  ~Tracker() override;
 
   // The drawing on the next frame, from the previous one. Frames must keep the first's size.
-  const TrackedFrame& step(const Image& next);
-  const TrackedFrame& current() const { return frame_; }
+  const TrackedFrame& step(const Image& next) override;
+  const TrackedFrame& current() const override { return frame_; }
 
   // The anchor indices of a curve (see the header comment).
   static std::vector<int> anchors(const Curve& c);
-  const TrackTimings& timings() const { return timings_; }
+  const TrackTimings& timings() const override { return timings_; }
 
  private:
   TrackOptions options_;
@@ -104,5 +97,10 @@ class Tracker {
   std::unique_ptr<gpu::HornSchunckKernel> flow_kernel_;
   EdgeImage edges_;  // kept: the device fills it in place frame after frame
 };
+
+// The tracker options.method asks for. The region tracker runs on the CPU (its dense work is
+// sparse windows: see region_tracker.h); the thesis' matches on `device` where one is given.
+std::unique_ptr<CurveTracker> make_tracker(const Drawing& frame0, const Image& first, const TrackOptions& options,
+                                           const gpu::Context* device = nullptr);
 
 }  // namespace rw

@@ -1,0 +1,50 @@
+#pragma once
+// What every tracker of a drawing's curves gives frame after frame, and the interface both
+// trackers have: the thesis' scheme (tracker.h) and the region tracker (region_tracker.h).
+#include <vector>
+
+#include "drawing/drawing.h"
+#include "image/image.h"
+
+namespace rw {
+
+// What the tracker knows of one point in one frame. The thesis' scheme: Frame0, BlockMatch,
+// Flow. The region tracker (region_tracker.h): Frame0 (a keyframe), Keyframe (found again
+// against its keyframe's appearance), FrameToFrame (followed from the frame before, not
+// confirmed against the keyframe), CurveModel (no measurement held: it follows its curve's and
+// the region's motion).
+enum class PointSource { Frame0, BlockMatch, Flow, Keyframe, FrameToFrame, CurveModel };
+
+struct TrackedFrame {
+  int index = 0;
+  std::vector<Curve> curves;                         // the drawing's curves, moved
+  // Per point: the thesis' block-match peak, or −1 (flow); the region tracker's, in [0, 1] (0: no
+  // measurement held).
+  std::vector<std::vector<double>> confidence;
+  std::vector<std::vector<PointSource>> source;
+  // The region tracker lost the region (a shot cut, the face gone): the curves are held where
+  // they were last seen.
+  bool lost = false;
+};
+
+// Where a step's time went, summed over the steps so far (for `rotowarp bench track`).
+struct TrackTimings {
+  double gray_ms = 0, flow_ms = 0, match_ms = 0, snake_ms = 0;
+  // The region tracker's stages: the gray frame's pyramid; the prepass (features and points
+  // followed from the frame before, the region's motion fitted); the refinement against the
+  // keyframe; the curves' shape.
+  double pyramid_ms = 0, prepass_ms = 0, refine_ms = 0, shape_ms = 0;
+  int steps = 0;
+};
+
+// A tracker of a drawing's curves, frame after frame.
+class CurveTracker {
+ public:
+  virtual ~CurveTracker() = default;
+  // The drawing on the next frame. Frames must keep the first's size.
+  virtual const TrackedFrame& step(const Image& next) = 0;
+  virtual const TrackedFrame& current() const = 0;
+  virtual const TrackTimings& timings() const = 0;
+};
+
+}  // namespace rw

@@ -1,0 +1,123 @@
+#include "track/patch_align.h"
+
+#include <cmath>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "track/gray_pyramid.h"
+
+namespace rw {
+
+namespace {
+
+// Mean and standard deviation of v.
+void moments(const std::vector<double>& v, double& mean, double& sd) {
+  double s = 0, q = 0;
+  for (double x : v) s += x;
+  mean = s / double(v.size());
+  for (double x : v) q += (x - mean) * (x - mean);
+  sd = std::sqrt(q / double(v.size()));
+}
+
+bool in_frame(const GrayFrame& f, glm::dvec2 p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && p.x >= -0.5 && p.y >= -0.5 && p.x <= f.width - 0.5 &&
+         p.y <= f.height - 0.5;
+}
+
+}  // namespace
+
+double patch_zncc(const GrayFrame& ref, glm::dvec2 ref_point, const GrayFrame& frame, glm::dvec2 c,
+                  const glm::dmat2& linear, int radius) {
+  std::vector<double> t, w;
+  for (int j = -radius; j <= radius; ++j)
+    for (int i = -radius; i <= radius; ++i) {
+      const glm::dvec2 d(i, j);
+      t.push_back(sample(ref, ref_point + d));
+      w.push_back(sample(frame, c + linear * d));
+    }
+  double tm, ts, wm, ws;
+  moments(t, tm, ts);
+  moments(w, wm, ws);
+  if (ts < 1e-6 || ws < 1e-6) return 0;
+  double s = 0;
+  for (size_t k = 0; k < t.size(); ++k) s += (t[k] - tm) * (w[k] - wm);
+  return s / (double(t.size()) * ts * ws);
+}
+
+PatchFit align_patch(const GrayFrame& ref, glm::dvec2 ref_point, const GrayFrame& frame, glm::dvec2 guess,
+                     const glm::dmat2& linear_guess, const PatchAlignOptions& o) {
+  PatchFit fit;
+  fit.position = guess;
+  fit.linear = linear_guess;
+  const int r = o.radius, n = (2 * r + 1) * (2 * r + 1);
+  std::vector<double> t(static_cast<size_t>(n)), w(static_cast<size_t>(n)), gx(static_cast<size_t>(n)), gy(static_cast<size_t>(n)), weight(static_cast<size_t>(n));
+  std::vector<glm::dvec2> offsets(static_cast<size_t>(n));
+  // A Gaussian over the window (σ = radius / 1.5): its middle, where the point is, counts most.
+  const double s2 = 2 * (r / 1.5) * (r / 1.5);
+  for (int j = -r, k = 0; j <= r; ++j)
+    for (int i = -r; i <= r; ++i, ++k) {
+      offsets[size_t(k)] = glm::dvec2(i, j);
+      t[size_t(k)] = sample(ref, ref_point + offsets[size_t(k)]);
+      weight[size_t(k)] = std::exp(-(i * i + j * j) / s2);
+    }
+  double tm, ts;
+  moments(t, tm, ts);
+  if (ts < o.min_std || !in_frame(frame, guess)) return fit;
+  for (double& v : t) v = (v - tm) / ts;
+  for (int it = 0; it < o.iterations; ++it) {
+    for (int k = 0; k < n; ++k) {
+      const glm::dvec2 q = fit.position + fit.linear * offsets[size_t(k)];
+      w[size_t(k)] = sample(frame, q);
+      gx[size_t(k)] = 0.5 * (sample(frame, q + glm::dvec2(1, 0)) - sample(frame, q - glm::dvec2(1, 0)));
+      gy[size_t(k)] = 0.5 * (sample(frame, q + glm::dvec2(0, 1)) - sample(frame, q - glm::dvec2(0, 1)));
+    }
+    double wm, ws;
+    moments(w, wm, ws);
+    if (ws < 1e-3) return fit;
+    // Residual of the normalised windows and its Jacobian in (c, A), the window's own mean taken
+    // out of each column (the normalisation's first-order effect).
+    Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+    std::vector<Eigen::Matrix<double, 6, 1>> J(static_cast<size_t>(n));
+    Eigen::Matrix<double, 6, 1> mean = Eigen::Matrix<double, 6, 1>::Zero();
+    for (int k = 0; k < n; ++k) {
+      const glm::dvec2 d = offsets[size_t(k)];
+      const double ax = gx[size_t(k)] / ws, ay = gy[size_t(k)] / ws;
+      J[size_t(k)] << ax, ay, ax * d.x, ax * d.y, ay * d.x, ay * d.y;
+      mean += J[size_t(k)];
+    }
+    mean /= double(n);
+    for (int k = 0; k < n; ++k) {
+      const Eigen::Matrix<double, 6, 1> j = J[size_t(k)] - mean;
+      const double e = t[size_t(k)] - (w[size_t(k)] - wm) / ws;
+      H += weight[size_t(k)] * j * j.transpose();
+      g += weight[size_t(k)] * e * j;
+    }
+    // The ridge holds A to its guess, in units of the data term's mean curvature in A.
+    const double lambda = o.stiffness * ((H(2, 2) + H(3, 3) + H(4, 4) + H(5, 5)) / 4.0 + 1e-9);
+    const glm::dmat2 dA = fit.linear - linear_guess;  // glm is column-major: dA[col][row]
+    const double da[4] = {dA[0][0], dA[1][0], dA[0][1], dA[1][1]};  // a11, a12, a21, a22
+    for (int q = 0; q < 4; ++q) {
+      H(2 + q, 2 + q) += lambda;
+      g(2 + q) -= lambda * da[q];
+    }
+    const Eigen::Matrix<double, 6, 1> step = H.ldlt().solve(g);
+    if (!step.allFinite()) return fit;
+    glm::dvec2 dc(step(0), step(1));
+    const double len = std::sqrt(dc.x * dc.x + dc.y * dc.y);
+    const double cut = len > o.max_step ? o.max_step / len : 1.0;
+    fit.position += dc * cut;
+    fit.linear[0][0] += cut * step(2);
+    fit.linear[1][0] += cut * step(3);
+    fit.linear[0][1] += cut * step(4);
+    fit.linear[1][1] += cut * step(5);
+    if (!in_frame(frame, fit.position)) return fit;
+    if (len * cut < o.epsilon) break;
+  }
+  fit.zncc = patch_zncc(ref, ref_point, frame, fit.position, fit.linear, r);
+  fit.aligned = true;
+  return fit;
+}
+
+}  // namespace rw

@@ -1,0 +1,244 @@
+#include "track/region_tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <cstdio>
+#include <cstdlib>
+
+#include <glm/geometric.hpp>
+
+#include "image/gray_frame.h"
+#include "io/elapsed.h"
+
+namespace rw {
+
+namespace {
+
+struct Box {
+  double x0, y0, x1, y1;
+};
+
+Box box_of(const std::vector<Curve>& curves) {
+  Box b{1e300, 1e300, -1e300, -1e300};
+  for (const Curve& c : curves)
+    for (const glm::dvec2& p : c.points) {
+      b.x0 = std::min(b.x0, p.x);
+      b.y0 = std::min(b.y0, p.y);
+      b.x1 = std::max(b.x1, p.x);
+      b.y1 = std::max(b.y1, p.y);
+    }
+  return b;
+}
+
+std::vector<glm::dvec2> moved(const Affine2& m, const std::vector<glm::dvec2>& points) {
+  std::vector<glm::dvec2> out(points.size());
+  for (size_t i = 0; i < points.size(); ++i) out[i] = m(points[i]);
+  return out;
+}
+
+}  // namespace
+
+double RegionTracker::region_zncc(const GrayPyramid& prev, const GrayPyramid& next, const Affine2& step) const {
+  // On the third level (a quarter of the size): the region's picture as a whole, not its detail.
+  const size_t level = std::min<size_t>(2, std::min(prev.levels.size(), next.levels.size()) - 1);
+  const double scale = 1.0 / double(1 << level);
+  const Box b = box_of(frame_.curves);
+  const double m = options_.region_margin * std::max(b.x1 - b.x0, b.y1 - b.y0);
+  std::vector<double> a, c;
+  for (double y = b.y0 - m; y <= b.y1 + m; y += 1.0 / scale)
+    for (double x = b.x0 - m; x <= b.x1 + m; x += 1.0 / scale) {
+      a.push_back(sample(prev.levels[level], glm::dvec2(x, y) * scale));
+      c.push_back(sample(next.levels[level], step(glm::dvec2(x, y)) * scale));
+    }
+  double ma = 0, mc = 0;
+  for (size_t i = 0; i < a.size(); ++i) ma += a[i], mc += c[i];
+  ma /= double(std::max<size_t>(1, a.size()));
+  mc /= double(std::max<size_t>(1, c.size()));
+  double sac = 0, saa = 0, scc = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    sac += (a[i] - ma) * (c[i] - mc);
+    saa += (a[i] - ma) * (a[i] - ma);
+    scc += (c[i] - mc) * (c[i] - mc);
+  }
+  return saa > 0 && scc > 0 ? sac / std::sqrt(saa * scc) : 0.0;
+}
+
+RegionTracker::RegionTracker(const Drawing& keyframe, const Image& first, const RegionTrackOptions& options)
+    : options_(options), key_(to_gray(first)), key_curves_(keyframe.curves) {
+  if (keyframe.width != first.width || keyframe.height != first.height)
+    throw std::invalid_argument("RegionTracker: the drawing and the first frame differ in size");
+  prev_ = make_pyramid(key_, options_.pyramid_levels);
+  frame_.curves = keyframe.curves;
+  for (const Curve& c : frame_.curves) {
+    frame_.confidence.emplace_back(c.points.size(), 1.0);
+    frame_.source.emplace_back(c.points.size(), PointSource::Frame0);
+  }
+  const Box b = box_of(key_curves_);
+  if (b.x1 >= b.x0) {
+    const double m = options_.region_margin * std::max(b.x1 - b.x0, b.y1 - b.y0);
+    feature_key_ = good_features(key_, int(std::floor(b.x0 - m)), int(std::floor(b.y0 - m)), int(std::ceil(b.x1 + m)),
+                                 int(std::ceil(b.y1 + m)), options_.features);
+  }
+  feature_now_ = feature_key_;
+  inliers_ = int(feature_key_.size());
+}
+
+bool RegionTracker::track_features(const GrayPyramid& next, Affine2& step_motion) {
+  const size_t n = feature_key_.size();
+  if (n < 3) {  // too few corners for a motion of the region: the curves' own measurements carry it
+    step_motion = Affine2{};
+    return false;
+  }
+  const std::vector<FlowPoint> fwd = lucas_kanade(prev_, next, feature_now_, moved(last_step_, feature_now_), options_.flow);
+  const std::vector<double> fb = forward_backward_error(prev_, next, feature_now_, fwd, options_.flow);
+  std::vector<glm::dvec2> from, to;
+  std::vector<size_t> which;
+  for (size_t i = 0; i < n; ++i)
+    if (fb[i] < options_.max_forward_backward) {
+      from.push_back(feature_now_[i]);
+      to.push_back(fwd[i].position);
+      which.push_back(i);
+    }
+  const RansacFit step = ransac_similarity(from, to, options_.ransac_threshold);
+  step_motion = double(step.inliers) >= options_.min_inlier_fraction * double(n) ? step.motion : last_step_;
+  if (region_zncc(prev_, next, step_motion) < options_.min_region_zncc) return true;
+  std::vector<bool> followed(n, false);
+  for (size_t k = 0; k < which.size(); ++k) followed[which[k]] = step.inlier[k];
+
+  const Affine2 predicted = region_.then(step_motion);
+  std::vector<glm::dvec2> key, now;
+  std::vector<size_t> index;
+  for (size_t i = 0; i < n; ++i) {
+    const glm::dvec2 guess = followed[i] ? fwd[i].position : step_motion(feature_now_[i]);
+    const PatchFit fit = align_patch(key_, feature_key_[i], next.levels[0], guess, predicted.linear, options_.patch);
+    if (fit.aligned && fit.zncc >= options_.keyframe_zncc && glm::length(fit.position - guess) <= options_.max_disagreement) {
+      key.push_back(feature_key_[i]);
+      now.push_back(fit.position);
+      index.push_back(i);
+    } else if (followed[i]) {
+      key.push_back(feature_key_[i]);
+      now.push_back(fwd[i].position);
+      index.push_back(i);
+    }
+  }
+  const RansacFit region = ransac_similarity(key, now, options_.ransac_threshold);
+  region_ = region.motion;
+  inliers_ = step.inliers;
+  if (std::getenv("RW_DEBUG"))
+    std::fprintf(stderr, "frame %d: zncc %.3f %zu features, %zu fb ok, step inliers %d, key/now %zu, region inliers %d, scale %.3f shift %.1f %.1f\n",
+                 frame_.index, region_zncc(prev_, next, step_motion), n, from.size(), step.inliers, key.size(), region.inliers, region_.scale(), region_.shift.x, region_.shift.y);
+  // Every corner where the region puts it unless it was measured and agrees: a lost corner is
+  // found again from there on the next frame.
+  feature_now_ = moved(region_, feature_key_);
+  for (size_t k = 0; k < key.size(); ++k)
+    if (region.inlier[k]) feature_now_[index[k]] = now[k];
+  return false;
+}
+
+void RegionTracker::track_points(const GrayPyramid& next, const Affine2& step_motion) {
+  std::vector<glm::dvec2> prev_points, guesses;
+  for (const Curve& c : frame_.curves)
+    for (const glm::dvec2& p : c.points) {
+      prev_points.push_back(p);
+      guesses.push_back(step_motion(p));
+    }
+  auto t0 = Clock::now();
+  const std::vector<FlowPoint> fwd = lucas_kanade(prev_, next, prev_points, guesses, options_.flow);
+  const std::vector<double> fb = forward_backward_error(prev_, next, prev_points, fwd, options_.flow);
+  timings_.prepass_ms += ms_since(t0);
+  t0 = Clock::now();
+  std::vector<std::vector<glm::dvec2>> measured(frame_.curves.size());
+  std::vector<std::vector<double>> weights(frame_.curves.size());
+  size_t k = 0;
+  for (size_t c = 0; c < frame_.curves.size(); ++c) {
+    const Curve& key = key_curves_[c];
+    for (size_t i = 0; i < key.points.size(); ++i, ++k) {
+      const bool followed = fb[k] < options_.max_forward_backward;
+      const glm::dvec2 guess = followed ? fwd[k].position : region_(key.points[i]);
+      const PatchFit fit = align_patch(key_, key.points[i], next.levels[0], guess, region_.linear, options_.patch);
+      const bool confirmed = fit.aligned && fit.zncc >= options_.keyframe_zncc &&
+                             glm::length(fit.position - guess) <= options_.max_disagreement;
+      if (confirmed) {
+        measured[c].push_back(fit.position);
+        weights[c].push_back(1.0);
+        frame_.source[c][i] = PointSource::Keyframe;
+        frame_.confidence[c][i] = fit.zncc;
+      } else if (followed) {
+        measured[c].push_back(fwd[k].position);
+        weights[c].push_back(options_.followed_weight);
+        frame_.source[c][i] = PointSource::FrameToFrame;
+        frame_.confidence[c][i] = options_.followed_weight * std::max(0.0, 1.0 - fb[k] / options_.max_forward_backward);
+      } else {
+        measured[c].push_back(guess);
+        weights[c].push_back(0.0);
+        frame_.source[c][i] = PointSource::CurveModel;
+        frame_.confidence[c][i] = 0.0;
+      }
+    }
+  }
+  timings_.refine_ms += ms_since(t0);
+  t0 = Clock::now();
+  for (size_t c = 0; c < frame_.curves.size(); ++c) {
+    const Curve& key = key_curves_[c];
+    frame_.curves[c].points =
+        fit_curve_shape(key.points, measured[c], weights[c], key.closed, region_, options_.shape).points;
+  }
+  timings_.shape_ms += ms_since(t0);
+}
+
+bool RegionTracker::find_again(const GrayFrame& next) {
+  std::vector<glm::dvec2> key, now;
+  for (const glm::dvec2& p : feature_key_) {
+    const PatchFit fit = align_patch(key_, p, next, region_(p), region_.linear, options_.patch);
+    if (fit.aligned && fit.zncc >= options_.keyframe_zncc) {
+      key.push_back(p);
+      now.push_back(fit.position);
+    }
+  }
+  if (double(key.size()) < options_.resume_fraction * double(feature_key_.size())) return false;
+  const RansacFit region = ransac_similarity(key, now, options_.ransac_threshold);
+  region_ = region.motion;
+  feature_now_ = moved(region_, feature_key_);
+  return true;
+}
+
+const TrackedFrame& RegionTracker::step(const Image& next_image) {
+  if (next_image.width != key_.width || next_image.height != key_.height)
+    throw std::invalid_argument("RegionTracker: a frame of another size");
+  auto t0 = Clock::now();
+  const GrayPyramid next = make_pyramid(to_gray(next_image), options_.pyramid_levels);
+  timings_.pyramid_ms += ms_since(t0);
+  ++frame_.index;
+  ++timings_.steps;
+  t0 = Clock::now();
+  if (frame_.lost) {
+    // Looked for where it was last seen, against the keyframe; the frame before is the last
+    // frame it was seen in (prev_ is kept), so the points are followed from there.
+    if (!find_again(next.levels[0])) {
+      timings_.prepass_ms += ms_since(t0);
+      return frame_;
+    }
+    frame_.lost = false;
+    last_step_ = Affine2{};
+    timings_.prepass_ms += ms_since(t0);
+    track_points(next, Affine2{});
+    prev_ = next;
+    return frame_;
+  }
+  Affine2 step_motion;
+  const bool lost = track_features(next, step_motion);
+  timings_.prepass_ms += ms_since(t0);
+  if (lost) {
+    frame_.lost = true;
+    for (auto& c : frame_.confidence) std::fill(c.begin(), c.end(), 0.0);
+    for (auto& s : frame_.source) std::fill(s.begin(), s.end(), PointSource::CurveModel);
+    return frame_;
+  }
+  track_points(next, step_motion);
+  last_step_ = step_motion;
+  prev_ = next;
+  return frame_;
+}
+
+}  // namespace rw

@@ -1,0 +1,96 @@
+#pragma once
+// The region tracker, `rotowarp track`'s default: a motion model for the whole tracked region,
+// curves that keep their shape, and failure checks, after Agarwala et al. ("Keyframe-based
+// tracking for rotoscoping and animation", SIGGRAPH 2004) and Blender's tracker ("prepass, then
+// refine"). The thesis' scheme (tracker.h: anchors ±4 px, Horn–Schunck for the rest) crumpled on
+// real footage that turns, scales and talks (issue 16).
+//
+// Frame k−1 → k:
+// 1. Prepass. Corners of the region around the drawing (lucas_kanade.h: Shi–Tomasi, found on
+//    the keyframe) and every curve point are followed from frame k−1 by pyramidal Lucas–Kanade,
+//    each kept only where its forward–backward error is small; a similarity fitted to the
+//    corners by RANSAC is the region's motion from frame k−1 (and the guess for the next frame).
+// 2. Refine. Each corner and point is found again against its keyframe's appearance
+//    (patch_align.h: an affine window, brightness-normalised), starting where the prepass put it
+//    with the region's rotation and scale: measured against the keyframe, no error is carried
+//    from frame to frame. Where that match is weak (the mouth opened, an eye closed: the
+//    keyframe's window is not there to find) the prepass' position stands, followed but not
+//    confirmed; where both fail, the point has no measurement. The region's motion from the
+//    keyframe is the RANSAC similarity of the corners' keyframe positions to their positions now.
+// 3. Shape (curve_shape.h). Each curve is its keyframe shape moved by its own affine map plus a
+//    smooth residual through its measured points, weighted by how each was measured; no curve
+//    gains a self-crossing or a gap outside 0.4–2.5× its keyframe length.
+// 4. Loss. Where too few corners follow the region (a shot cut, the face gone), the frame is
+//    marked lost and the curves are held; on each later frame the corners are looked for again
+//    against the keyframe where they were last seen, and tracking resumes once most are found.
+//
+// Everything is sparse (a few hundred small windows a frame), so it runs on the CPU.
+#include <vector>
+
+#include "track/curve_shape.h"
+#include "track/curve_tracker.h"
+#include "track/gray_pyramid.h"
+#include "track/lucas_kanade.h"
+#include "track/patch_align.h"
+#include "track/robust_fit.h"
+
+namespace rw {
+
+struct RegionTrackOptions {
+  LucasKanadeOptions flow;
+  int pyramid_levels = 4;  // with the 15 px window, motions up to ~50 px a frame
+  PatchAlignOptions patch;
+  FeatureOptions features;
+  CurveShapeOptions shape;
+  double region_margin = 0.5;         // the corners' region: the drawing's box grown by this much of its size a side
+  double max_forward_backward = 1.0;  // px
+  double ransac_threshold = 2.0;      // px
+  // A keyframe match with a ZNCC at least this is the point's position (if it is within
+  // max_disagreement px of the prepass'); under it, the point is followed but not confirmed.
+  double keyframe_zncc = 0.75;
+  double max_disagreement = 3.0;  // px
+  // The weight of a point followed but not confirmed, against a confirmed one's 1.
+  double followed_weight = 0.5;
+  // The region's motion from the frame before is the corners' where at least this fraction of
+  // them agree on it, else the frame before's motion again.
+  double min_inlier_fraction = 0.3;
+  // Lost: the region's picture in the frame before, moved by that motion, correlates with this
+  // frame's (ZNCC at a quarter of the size) less than this. A shot cut or the face gone.
+  double min_region_zncc = 0.5;
+  // Found again: at least this fraction of the corners matched against the keyframe.
+  double resume_fraction = 0.5;
+};
+
+class RegionTracker : public CurveTracker {
+ public:
+  // `keyframe` is the drawing of `first`, the frame tracking starts from (it may run backwards).
+  RegionTracker(const Drawing& keyframe, const Image& first, const RegionTrackOptions& options);
+
+  const TrackedFrame& step(const Image& next) override;
+  const TrackedFrame& current() const override { return frame_; }
+  const TrackTimings& timings() const override { return timings_; }
+
+  // The region's motion from the keyframe to the current frame.
+  const Affine2& region_motion() const { return region_; }
+  // How many corners the region has, and how many followed it into the current frame.
+  int features() const { return int(feature_key_.size()); }
+  int inliers() const { return inliers_; }
+
+ private:
+  bool track_features(const GrayPyramid& next, Affine2& step_motion);
+  void track_points(const GrayPyramid& next, const Affine2& step_motion);
+  bool find_again(const GrayFrame& next);
+  double region_zncc(const GrayPyramid& prev, const GrayPyramid& next, const Affine2& step) const;
+
+  RegionTrackOptions options_;
+  GrayFrame key_;
+  GrayPyramid prev_;
+  std::vector<Curve> key_curves_;
+  std::vector<glm::dvec2> feature_key_, feature_now_;
+  Affine2 region_, last_step_;
+  int inliers_ = 0;
+  TrackedFrame frame_;
+  TrackTimings timings_;
+};
+
+}  // namespace rw

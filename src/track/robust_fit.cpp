@@ -1,0 +1,118 @@
+#include "track/robust_fit.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace rw {
+
+Affine2 Affine2::inverse() const {
+  const glm::dmat2 inv = glm::inverse(linear);
+  return {inv, -(inv * shift)};
+}
+
+double Affine2::scale() const { return std::sqrt(std::abs(glm::determinant(linear))); }
+
+Affine2 fit_similarity(const std::vector<glm::dvec2>& src, const std::vector<glm::dvec2>& dst,
+                       const std::vector<double>& weights) {
+  double sw = 0;
+  glm::dvec2 ms(0.0), md(0.0);
+  for (size_t i = 0; i < src.size(); ++i) {
+    const double w = weights.empty() ? 1.0 : weights[i];
+    sw += w;
+    ms += w * src[i];
+    md += w * dst[i];
+  }
+  Affine2 out;
+  if (sw <= 0) return out;
+  ms /= sw;
+  md /= sw;
+  double a = 0, b = 0, q = 0;
+  for (size_t i = 0; i < src.size(); ++i) {
+    const double w = weights.empty() ? 1.0 : weights[i];
+    const glm::dvec2 p = src[i] - ms, r = dst[i] - md;
+    a += w * (p.x * r.x + p.y * r.y);
+    b += w * (p.x * r.y - p.y * r.x);
+    q += w * (p.x * p.x + p.y * p.y);
+  }
+  if (q > 1e-12 && (a != 0 || b != 0)) {
+    a /= q;
+    b /= q;
+    out.linear = glm::dmat2(a, b, -b, a);  // columns: (a, b), (−b, a)
+  }
+  out.shift = md - out.linear * ms;
+  return out;
+}
+
+RansacFit ransac_similarity(const std::vector<glm::dvec2>& src, const std::vector<glm::dvec2>& dst, double threshold,
+                            int iterations, std::uint32_t seed) {
+  RansacFit best;
+  const size_t n = src.size();
+  best.inlier.assign(n, false);
+  if (n == 0) return best;
+  const double t2 = threshold * threshold;
+  auto score = [&](const Affine2& m, std::vector<bool>& in) {
+    double cost = 0;
+    int count = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const glm::dvec2 d = m(src[i]) - dst[i];
+      const double e = d.x * d.x + d.y * d.y;
+      in[i] = e < t2;
+      count += in[i];
+      cost += std::min(e, t2);
+    }
+    return std::pair(cost, count);
+  };
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<size_t> pick(0, n - 1);
+  double best_cost = score(fit_similarity(src, dst), best.inlier).first;
+  best.motion = fit_similarity(src, dst);
+  std::vector<bool> in(n);
+  for (int it = 0; it < iterations && n >= 2; ++it) {
+    const size_t i = pick(rng), j = pick(rng);
+    if (i == j) continue;
+    const Affine2 m = fit_similarity({src[i], src[j]}, {dst[i], dst[j]});
+    const double cost = score(m, in).first;
+    if (cost < best_cost) {
+      best_cost = cost;
+      best.motion = m;
+    }
+  }
+  // Refitted on its inliers, twice (the second on the refit's own inliers).
+  for (int round = 0; round < 2; ++round) {
+    score(best.motion, best.inlier);
+    std::vector<double> w(n);
+    for (size_t i = 0; i < n; ++i) w[i] = best.inlier[i] ? 1.0 : 0.0;
+    if (std::count(best.inlier.begin(), best.inlier.end(), true) >= 2) best.motion = fit_similarity(src, dst, w);
+  }
+  best.inliers = score(best.motion, best.inlier).second;
+  return best;
+}
+
+Affine2 fit_affine_towards(const std::vector<glm::dvec2>& src, const std::vector<glm::dvec2>& dst,
+                           const std::vector<double>& weights, const glm::dmat2& prior, double ridge) {
+  double sw = 0;
+  glm::dvec2 ms(0.0), md(0.0);
+  for (size_t i = 0; i < src.size(); ++i) {
+    sw += weights[i];
+    ms += weights[i] * src[i];
+    md += weights[i] * dst[i];
+  }
+  Affine2 out;
+  out.linear = prior;
+  if (sw <= 0) return out;
+  ms /= sw;
+  md /= sw;
+  // linear = (Σ w r pᵀ + ridge·prior)(Σ w p pᵀ + ridge·I)⁻¹ with p, r centred.
+  glm::dmat2 rp = ridge * prior, pp(ridge);
+  for (size_t i = 0; i < src.size(); ++i) {
+    const glm::dvec2 p = src[i] - ms, r = dst[i] - md;
+    rp += weights[i] * glm::outerProduct(r, p);
+    pp += weights[i] * glm::outerProduct(p, p);
+  }
+  if (std::abs(glm::determinant(pp)) > 1e-12) out.linear = rp * glm::inverse(pp);
+  out.shift = md - out.linear * ms;
+  return out;
+}
+
+}  // namespace rw
