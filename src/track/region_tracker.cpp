@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <limits>
 #include <cstdio>
 #include <cstdlib>
 
@@ -37,7 +38,52 @@ std::vector<glm::dvec2> moved(const Affine2& m, const std::vector<glm::dvec2>& p
   return out;
 }
 
+double cross(glm::dvec2 a, glm::dvec2 b) { return a.x * b.y - a.y * b.x; }
+
+// Where the ray from p along d first meets a segment of the drawing (other than those ending at
+// the point itself), in units of |d|; infinite where it meets none.
+double ray_hit(const std::vector<Curve>& curves, size_t cc, size_t ii, glm::dvec2 p, glm::dvec2 d) {
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t c = 0; c < curves.size(); ++c) {
+    const auto& q = curves[c].points;
+    const size_t n = q.size(), segs = curves[c].closed ? n : (n ? n - 1 : 0);
+    for (size_t s = 0; s < segs; ++s) {
+      const size_t s1 = (s + 1) % n;
+      if (c == cc && (s == ii || s1 == ii)) continue;
+      const glm::dvec2 e = q[s1] - q[s];
+      const double den = cross(d, e);
+      if (std::abs(den) < 1e-12) continue;
+      const double t = cross(q[s] - p, e) / den, u = cross(q[s] - p, d) / den;
+      if (t > 0 && u >= 0 && u <= 1) best = std::min(best, t);
+    }
+  }
+  return best;
+}
+
 }  // namespace
+
+std::vector<std::vector<glm::dvec2>> window_offsets(const std::vector<Curve>& curves, int radius) {
+  std::vector<std::vector<glm::dvec2>> out;
+  for (size_t c = 0; c < curves.size(); ++c) {
+    const auto& p = curves[c].points;
+    const size_t n = p.size();
+    out.emplace_back(n, glm::dvec2(0.0));
+    for (size_t i = 0; i < n && n >= 2; ++i) {
+      const glm::dvec2 a = p[i > 0 ? i - 1 : (curves[c].closed ? n - 1 : 0)];
+      const glm::dvec2 b = p[i + 1 < n ? i + 1 : (curves[c].closed ? 0 : n - 1)];
+      const glm::dvec2 t = b - a;
+      const double len = glm::length(t);
+      if (len < 1e-9) continue;
+      const glm::dvec2 normal(-t.y / len, t.x / len);
+      const double reach = 2.0 * radius;
+      const double plus = ray_hit(curves, c, i, p[i], normal), minus = ray_hit(curves, c, i, p[i], -normal);
+      // Another curve close on one side only: the window moves to the other, off the gap.
+      if (plus <= reach && minus > plus * 2) out[c][i] = -normal * (0.6 * radius);
+      else if (minus <= reach && plus > minus * 2) out[c][i] = normal * (0.6 * radius);
+    }
+  }
+  return out;
+}
 
 double RegionTracker::region_zncc(const GrayPyramid& prev, const GrayPyramid& next, const Affine2& step) const {
   // On the third level (a quarter of the size): the region's picture as a whole, not its detail.
@@ -82,6 +128,7 @@ RegionTracker::RegionTracker(const Drawing& keyframe, const Image& first, const 
   }
   feature_now_ = feature_key_;
   inliers_ = int(feature_key_.size());
+  offsets_ = window_offsets(key_curves_, options_.patch.radius);
 }
 
 bool RegionTracker::track_features(const GrayPyramid& next, Affine2& step_motion) {
@@ -137,40 +184,53 @@ bool RegionTracker::track_features(const GrayPyramid& next, Affine2& step_motion
 }
 
 void RegionTracker::track_points(const GrayPyramid& next, const Affine2& step_motion) {
-  std::vector<glm::dvec2> prev_points, guesses;
-  for (const Curve& c : frame_.curves)
-    for (const glm::dvec2& p : c.points) {
-      prev_points.push_back(p);
-      guesses.push_back(step_motion(p));
+  // Each point's window is followed at its centre (the point, or beside it: window_offsets) and
+  // the point put back at the centre's offset, turned and scaled with the region.
+  std::vector<glm::dvec2> prev_centres, guesses;
+  for (size_t c = 0; c < frame_.curves.size(); ++c)
+    for (size_t i = 0; i < frame_.curves[c].points.size(); ++i) {
+      const glm::dvec2 centre = frame_.curves[c].points[i] + region_.linear * offsets_[c][i];
+      prev_centres.push_back(centre);
+      guesses.push_back(step_motion(centre));
     }
   auto t0 = Clock::now();
-  const std::vector<FlowPoint> fwd = lucas_kanade(prev_, next, prev_points, guesses, options_.flow);
-  const std::vector<double> fb = forward_backward_error(prev_, next, prev_points, fwd, options_.flow);
+  const std::vector<FlowPoint> fwd = lucas_kanade(prev_, next, prev_centres, guesses, options_.flow);
+  const std::vector<double> fb = forward_backward_error(prev_, next, prev_centres, fwd, options_.flow);
   timings_.prepass_ms += ms_since(t0);
   t0 = Clock::now();
+  const Affine2 region_now = region_;
   std::vector<std::vector<glm::dvec2>> measured(frame_.curves.size());
   std::vector<std::vector<double>> weights(frame_.curves.size());
   size_t k = 0;
   for (size_t c = 0; c < frame_.curves.size(); ++c) {
     const Curve& key = key_curves_[c];
     for (size_t i = 0; i < key.points.size(); ++i, ++k) {
+      const glm::dvec2 o = offsets_[c][i], key_centre = key.points[i] + o;
+      const glm::dvec2 back = region_now.linear * o;  // from the centre to the point, now
       const bool followed = fb[k] < options_.max_forward_backward;
-      const glm::dvec2 guess = followed ? fwd[k].position : region_(key.points[i]);
-      const PatchFit fit = align_patch(key_, key.points[i], next.levels[0], guess, region_.linear, options_.patch);
-      const bool confirmed = fit.aligned && fit.zncc >= options_.keyframe_zncc &&
-                             glm::length(fit.position - guess) <= options_.max_disagreement;
+      auto confirm = [&](glm::dvec2 guess, PatchFit& fit) {
+        fit = align_patch(key_, key_centre, next.levels[0], guess, region_now.linear, options_.patch);
+        return fit.aligned && fit.zncc >= options_.keyframe_zncc &&
+               glm::length(fit.position - guess) <= options_.max_disagreement;
+      };
+      // Against the keyframe from where the prepass followed it; failing that, from where the
+      // region puts it, so that a point that drifted while its window was not to be found (a
+      // blink, a fast turn) is found again once it is.
+      PatchFit fit;
+      bool confirmed = followed && confirm(fwd[k].position, fit);
+      if (!confirmed) confirmed = confirm(region_now(key_centre), fit);
       if (confirmed) {
-        measured[c].push_back(fit.position);
+        measured[c].push_back(fit.position - fit.linear * o);
         weights[c].push_back(1.0);
         frame_.source[c][i] = PointSource::Keyframe;
         frame_.confidence[c][i] = fit.zncc;
       } else if (followed) {
-        measured[c].push_back(fwd[k].position);
+        measured[c].push_back(fwd[k].position - back);
         weights[c].push_back(options_.followed_weight);
         frame_.source[c][i] = PointSource::FrameToFrame;
         frame_.confidence[c][i] = options_.followed_weight * std::max(0.0, 1.0 - fb[k] / options_.max_forward_backward);
       } else {
-        measured[c].push_back(guess);
+        measured[c].push_back(region_now(key.points[i]));
         weights[c].push_back(0.0);
         frame_.source[c][i] = PointSource::CurveModel;
         frame_.confidence[c][i] = 0.0;
@@ -182,7 +242,7 @@ void RegionTracker::track_points(const GrayPyramid& next, const Affine2& step_mo
   for (size_t c = 0; c < frame_.curves.size(); ++c) {
     const Curve& key = key_curves_[c];
     frame_.curves[c].points =
-        fit_curve_shape(key.points, measured[c], weights[c], key.closed, region_, options_.shape).points;
+        fit_curve_shape(key.points, measured[c], weights[c], key.closed, region_now, options_.shape).points;
   }
   timings_.shape_ms += ms_since(t0);
 }

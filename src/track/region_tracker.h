@@ -61,6 +61,13 @@ struct RegionTrackOptions {
   double resume_fraction = 0.5;
 };
 
+// Where each point's window is centred, from the point, in the keyframe: beside the point,
+// 0.6·radius along its normal, where another curve (or the other side of its own) lies within
+// two radii on one side and not on the other: the window then holds what the point is on (the
+// upper lip, the lid) rather than the gap between the two, which opens and closes (a mouth, an
+// eye) and which a centred window would follow to either side. 0 for every other point.
+std::vector<std::vector<glm::dvec2>> window_offsets(const std::vector<Curve>& curves, int radius);
+
 class RegionTracker : public CurveTracker {
  public:
   // `keyframe` is the drawing of `first`, the frame tracking starts from (it may run backwards).
@@ -87,6 +94,7 @@ class RegionTracker : public CurveTracker {
   GrayPyramid prev_;
   std::vector<Curve> key_curves_;
   std::vector<glm::dvec2> feature_key_, feature_now_;
+  std::vector<std::vector<glm::dvec2>> offsets_;  // window_offsets of the keyframe's curves
   Affine2 region_, last_step_;
   int inliers_ = 0;
   TrackedFrame frame_;
