@@ -103,14 +103,25 @@ CurveShape fit_curve_shape(const std::vector<glm::dvec2>& key, const std::vector
   }
   const Eigen::MatrixXd x = A.ldlt().solve(rhs);
   const int crossings0 = self_crossings(key, closed);
+  auto acceptable = [&](const std::vector<glm::dvec2>& p) {
+    return n < 2 || (self_crossings(p, closed) <= crossings0 && gaps_within(key, p, closed, o.min_gap, o.max_gap));
+  };
   for (double s : {1.0, 0.5, 0.25, 0.0}) {
     out.points.assign(size_t(n), glm::dvec2(0.0));
     for (int i = 0; i < n; ++i) out.points[size_t(i)] = base[size_t(i)] + s * glm::dvec2(x(i, 0), x(i, 1));
     out.residual_scale = s;
-    if (n < 2) break;
-    if (self_crossings(out.points, closed) <= crossings0 && gaps_within(key, out.points, closed, o.min_gap, o.max_gap))
-      break;
+    if (acceptable(out.points)) return out;
   }
+  // The curve's own map breaks it too (squeezed past the gaps' range): the region's rotation and
+  // scale with the curve's own shift, which keeps every gap's ratio at the region's scale.
+  glm::dvec2 centre(0.0), now(0.0);
+  for (int i = 0; i < n; ++i) {
+    centre += key[size_t(i)];
+    now += out.points[size_t(i)];
+  }
+  out.motion.linear = region.linear;
+  out.motion.shift = now / double(n) - region.linear * (centre / double(n));
+  for (int i = 0; i < n; ++i) out.points[size_t(i)] = out.motion(key[size_t(i)]);
   return out;
 }
 

@@ -33,16 +33,18 @@ GrayPyramid make_pyramid(const GrayFrame& frame, int levels) {
   p.levels.push_back(frame);
   while (int(p.levels.size()) < levels && p.levels.back().width >= 16 && p.levels.back().height >= 16)
     p.levels.push_back(half(p.levels.back()));
+  for (const GrayFrame& f : p.levels) {
+    GrayFrame dx{f.width, f.height, std::vector<float>(f.v.size())}, dy = dx;
+    for (int y = 0; y < f.height; ++y)
+      for (int x = 0; x < f.width; ++x) {
+        const size_t k = size_t(y) * size_t(f.width) + size_t(x);
+        dx.v[k] = 0.5f * (f.clamped(x + 1, y) - f.clamped(x - 1, y));
+        dy.v[k] = 0.5f * (f.clamped(x, y + 1) - f.clamped(x, y - 1));
+      }
+    p.dx.push_back(std::move(dx));
+    p.dy.push_back(std::move(dy));
+  }
   return p;
-}
-
-float sample(const GrayFrame& f, glm::dvec2 p) {
-  const double x = std::clamp(p.x, 0.0, double(f.width - 1)), y = std::clamp(p.y, 0.0, double(f.height - 1));
-  const int x0 = std::min(int(x), f.width - 2 < 0 ? 0 : f.width - 2), y0 = std::min(int(y), f.height - 2 < 0 ? 0 : f.height - 2);
-  const int x1 = std::min(x0 + 1, f.width - 1), y1 = std::min(y0 + 1, f.height - 1);
-  const float ax = float(x - x0), ay = float(y - y0);
-  const float a = f.at(x0, y0), b = f.at(x1, y0), c = f.at(x0, y1), d = f.at(x1, y1);
-  return (a + (b - a) * ax) + ((c + (d - c) * ax) - (a + (b - a) * ax)) * ay;
 }
 
 }  // namespace rw

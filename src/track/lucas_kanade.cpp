@@ -10,33 +10,29 @@ namespace {
 
 // One point at one level: `v` is where b's window is relative to p (in the level's pixels),
 // refined in place. False where the window is too flat.
-bool track_level(const GrayFrame& a, const GrayFrame& b, glm::dvec2 p, glm::dvec2& v, const LucasKanadeOptions& o,
-                 double& residual) {
+bool track_level(const GrayFrame& a, const GrayFrame& adx, const GrayFrame& ady, const GrayFrame& b, glm::dvec2 p,
+                 glm::dvec2& v, const LucasKanadeOptions& o, double& residual) {
   const int r = o.window / 2, n = o.window * o.window;
-  std::vector<float> t(static_cast<size_t>(n)), ix(static_cast<size_t>(n)), iy(static_cast<size_t>(n)), w(static_cast<size_t>(n));
+  std::vector<float> t(static_cast<size_t>(n)), ix(static_cast<size_t>(n)), iy(static_cast<size_t>(n)),
+      w(static_cast<size_t>(n));
+  sample_window(a, p, r, t.data());
+  sample_window(adx, p, r, ix.data());
+  sample_window(ady, p, r, iy.data());
   double gxx = 0, gxy = 0, gyy = 0, tm = 0;
-  for (int j = -r, k = 0; j <= r; ++j)
-    for (int i = -r; i <= r; ++i, ++k) {
-      const glm::dvec2 q = p + glm::dvec2(i, j);
-      t[size_t(k)] = sample(a, q);
-      ix[size_t(k)] = 0.5f * (sample(a, q + glm::dvec2(1, 0)) - sample(a, q - glm::dvec2(1, 0)));
-      iy[size_t(k)] = 0.5f * (sample(a, q + glm::dvec2(0, 1)) - sample(a, q - glm::dvec2(0, 1)));
-      gxx += double(ix[size_t(k)]) * ix[size_t(k)];
-      gxy += double(ix[size_t(k)]) * iy[size_t(k)];
-      gyy += double(iy[size_t(k)]) * iy[size_t(k)];
-      tm += t[size_t(k)];
-    }
+  for (int k = 0; k < n; ++k) {
+    gxx += double(ix[size_t(k)]) * ix[size_t(k)];
+    gxy += double(ix[size_t(k)]) * iy[size_t(k)];
+    gyy += double(iy[size_t(k)]) * iy[size_t(k)];
+    tm += t[size_t(k)];
+  }
   tm /= n;
   const double det = gxx * gyy - gxy * gxy;
   const double min_eig = 0.5 * (gxx + gyy - std::sqrt((gxx - gyy) * (gxx - gyy) + 4 * gxy * gxy));
   if (min_eig / n < o.min_eigen || det <= 0) return false;
   for (int it = 0; it < o.iterations; ++it) {
+    sample_window(b, p + v, r, w.data());
     double bm = 0;
-    for (int j = -r, k = 0; j <= r; ++j)
-      for (int i = -r; i <= r; ++i, ++k) {
-        w[size_t(k)] = sample(b, p + v + glm::dvec2(i, j));
-        bm += w[size_t(k)];
-      }
+    for (int k = 0; k < n; ++k) bm += w[size_t(k)];
     bm /= n;
     double bx = 0, by = 0, res = 0;
     for (int k = 0; k < n; ++k) {
@@ -70,7 +66,8 @@ std::vector<FlowPoint> lucas_kanade(const GrayPyramid& a, const GrayPyramid& b, 
     double residual = 0;
     for (int level = top; level >= 0 && ok; --level) {
       const double scale = 1.0 / double(1 << level);
-      ok = track_level(a.levels[size_t(level)], b.levels[size_t(level)], p * scale, v, o, residual);
+      const size_t l = size_t(level);
+      ok = track_level(a.levels[l], a.dx[l], a.dy[l], b.levels[l], p * scale, v, o, residual);
       if (level > 0) v *= 2.0;
     }
     out[i].position = p + v;

@@ -45,8 +45,9 @@ double patch_zncc(const GrayFrame& ref, glm::dvec2 ref_point, const GrayFrame& f
   return s / (double(t.size()) * ts * ws);
 }
 
-PatchFit align_patch(const GrayFrame& ref, glm::dvec2 ref_point, const GrayFrame& frame, glm::dvec2 guess,
+PatchFit align_patch(const GrayFrame& ref, glm::dvec2 ref_point, const GrayPyramid& pyramid, glm::dvec2 guess,
                      const glm::dmat2& linear_guess, const PatchAlignOptions& o) {
+  const GrayFrame &frame = pyramid.levels[0], &fdx = pyramid.dx[0], &fdy = pyramid.dy[0];
   PatchFit fit;
   fit.position = guess;
   fit.linear = linear_guess;
@@ -65,35 +66,40 @@ PatchFit align_patch(const GrayFrame& ref, glm::dvec2 ref_point, const GrayFrame
   moments(t, tm, ts);
   if (ts < o.min_std || !in_frame(frame, guess)) return fit;
   for (double& v : t) v = (v - tm) / ts;
+  std::vector<float> wv(static_cast<size_t>(n)), wx(static_cast<size_t>(n)), wy(static_cast<size_t>(n));
   for (int it = 0; it < o.iterations; ++it) {
+    double wm = 0, wq = 0;
     for (int k = 0; k < n; ++k) {
       const glm::dvec2 q = fit.position + fit.linear * offsets[size_t(k)];
-      w[size_t(k)] = sample(frame, q);
-      gx[size_t(k)] = 0.5 * (sample(frame, q + glm::dvec2(1, 0)) - sample(frame, q - glm::dvec2(1, 0)));
-      gy[size_t(k)] = 0.5 * (sample(frame, q + glm::dvec2(0, 1)) - sample(frame, q - glm::dvec2(0, 1)));
+      sample3(frame, fdx, fdy, q, wv[size_t(k)], wx[size_t(k)], wy[size_t(k)]);
+      wm += wv[size_t(k)];
     }
-    double wm, ws;
-    moments(w, wm, ws);
+    wm /= n;
+    for (int k = 0; k < n; ++k) wq += (wv[size_t(k)] - wm) * (wv[size_t(k)] - wm);
+    const double ws = std::sqrt(wq / n);
     if (ws < 1e-3) return fit;
-    // Residual of the normalised windows and its Jacobian in (c, A), the window's own mean taken
-    // out of each column (the normalisation's first-order effect).
+    // Residual of the normalised windows and its Jacobian j in (c, A), with the window's own
+    // mean taken out of each column (the normalisation's first-order effect):
+    // Σ w (j − m)(j − m)ᵀ = Σ w j jᵀ − m sᵀ − s mᵀ + (Σ w) m mᵀ, s = Σ w j, m the plain mean of j.
     Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
-    Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
-    std::vector<Eigen::Matrix<double, 6, 1>> J(static_cast<size_t>(n));
-    Eigen::Matrix<double, 6, 1> mean = Eigen::Matrix<double, 6, 1>::Zero();
+    Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero(), mean = g, sj = g;
+    double sw = 0, se = 0;
     for (int k = 0; k < n; ++k) {
       const glm::dvec2 d = offsets[size_t(k)];
-      const double ax = gx[size_t(k)] / ws, ay = gy[size_t(k)] / ws;
-      J[size_t(k)] << ax, ay, ax * d.x, ax * d.y, ay * d.x, ay * d.y;
-      mean += J[size_t(k)];
+      const double ax = wx[size_t(k)] / ws, ay = wy[size_t(k)] / ws, w = weight[size_t(k)];
+      Eigen::Matrix<double, 6, 1> j;
+      j << ax, ay, ax * d.x, ax * d.y, ay * d.x, ay * d.y;
+      const double e = t[size_t(k)] - (wv[size_t(k)] - wm) / ws;
+      mean += j;
+      H.noalias() += (w * j) * j.transpose();
+      sj += w * j;
+      g += (w * e) * j;
+      sw += w;
+      se += w * e;
     }
     mean /= double(n);
-    for (int k = 0; k < n; ++k) {
-      const Eigen::Matrix<double, 6, 1> j = J[size_t(k)] - mean;
-      const double e = t[size_t(k)] - (w[size_t(k)] - wm) / ws;
-      H += weight[size_t(k)] * j * j.transpose();
-      g += weight[size_t(k)] * e * j;
-    }
+    H += -mean * sj.transpose() - sj * mean.transpose() + sw * mean * mean.transpose();
+    g -= se * mean;
     // The ridge holds A to its guess, in units of the data term's mean curvature in A.
     const double lambda = o.stiffness * ((H(2, 2) + H(3, 3) + H(4, 4) + H(5, 5)) / 4.0 + 1e-9);
     const glm::dmat2 dA = fit.linear - linear_guess;  // glm is column-major: dA[col][row]

@@ -14,6 +14,7 @@
 #include <glm/vec2.hpp>
 
 #include "image/gray_frame.h"
+#include "track/gray_pyramid.h"
 
 namespace rw {
 
@@ -33,7 +34,8 @@ struct PatchFit {
   bool aligned = false;       // false: flat reference, or the window left the frame
 };
 
-PatchFit align_patch(const GrayFrame& ref, glm::dvec2 ref_point, const GrayFrame& frame, glm::dvec2 guess,
+// `frame` is matched at its finest level (with its derivatives).
+PatchFit align_patch(const GrayFrame& ref, glm::dvec2 ref_point, const GrayPyramid& frame, glm::dvec2 guess,
                      const glm::dmat2& linear_guess, const PatchAlignOptions& options);
 
 // The ZNCC of the reference window at ref_point with the frame's window warped by (c, A).

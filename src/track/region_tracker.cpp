@@ -158,7 +158,7 @@ bool RegionTracker::track_features(const GrayPyramid& next, Affine2& step_motion
   std::vector<size_t> index;
   for (size_t i = 0; i < n; ++i) {
     const glm::dvec2 guess = followed[i] ? fwd[i].position : step_motion(feature_now_[i]);
-    const PatchFit fit = align_patch(key_, feature_key_[i], next.levels[0], guess, predicted.linear, options_.patch);
+    const PatchFit fit = align_patch(key_, feature_key_[i], next, guess, predicted.linear, options_.patch);
     if (fit.aligned && fit.zncc >= options_.keyframe_zncc && glm::length(fit.position - guess) <= options_.max_disagreement) {
       key.push_back(feature_key_[i]);
       now.push_back(fit.position);
@@ -209,7 +209,7 @@ void RegionTracker::track_points(const GrayPyramid& next, const Affine2& step_mo
       const glm::dvec2 back = region_now.linear * o;  // from the centre to the point, now
       const bool followed = fb[k] < options_.max_forward_backward;
       auto confirm = [&](glm::dvec2 guess, PatchFit& fit) {
-        fit = align_patch(key_, key_centre, next.levels[0], guess, region_now.linear, options_.patch);
+        fit = align_patch(key_, key_centre, next, guess, region_now.linear, options_.patch);
         return fit.aligned && fit.zncc >= options_.keyframe_zncc &&
                glm::length(fit.position - guess) <= options_.max_disagreement;
       };
@@ -247,7 +247,7 @@ void RegionTracker::track_points(const GrayPyramid& next, const Affine2& step_mo
   timings_.shape_ms += ms_since(t0);
 }
 
-bool RegionTracker::find_again(const GrayFrame& next) {
+bool RegionTracker::find_again(const GrayPyramid& next) {
   std::vector<glm::dvec2> key, now;
   for (const glm::dvec2& p : feature_key_) {
     const PatchFit fit = align_patch(key_, p, next, region_(p), region_.linear, options_.patch);
@@ -275,7 +275,7 @@ const TrackedFrame& RegionTracker::step(const Image& next_image) {
   if (frame_.lost) {
     // Looked for where it was last seen, against the keyframe; the frame before is the last
     // frame it was seen in (prev_ is kept), so the points are followed from there.
-    if (!find_again(next.levels[0])) {
+    if (!find_again(next)) {
       timings_.prepass_ms += ms_since(t0);
       return frame_;
     }

@@ -86,7 +86,7 @@ class RegionTracker : public CurveTracker {
  private:
   bool track_features(const GrayPyramid& next, Affine2& step_motion);
   void track_points(const GrayPyramid& next, const Affine2& step_motion);
-  bool find_again(const GrayFrame& next);
+  bool find_again(const GrayPyramid& next);
   double region_zncc(const GrayPyramid& prev, const GrayPyramid& next, const Affine2& step) const;
 
   RegionTrackOptions options_;
