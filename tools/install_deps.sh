@@ -9,6 +9,7 @@ packages=(
   glslang-tools spirv-tools
   libglm-dev libstb-dev nlohmann-json3-dev libcli11-dev catch2 libeigen3-dev
   libopencv-dev
+  opencv-doc  # examples/data/Megamind.avi: the real footage the tracking tests run on (tests/data)
   libavformat-dev libavcodec-dev libswscale-dev libavutil-dev
   libxxhash-dev
   libglfw3-dev libimgui-dev xvfb xauth

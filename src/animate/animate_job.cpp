@@ -78,7 +78,7 @@ class VideoDriver : public Driver {
     t0 = Clock::now();
     TrackOptions opt = job.track;
     frame0 = first_frame_drawing(rough, frame_.image, job.snap_first, opt);
-    tracker_.emplace(frame0, frame_.image, opt, &ctx);
+    tracker_ = make_tracker(frame0, frame_.image, opt, &ctx);
     track_ms += ms_since(t0);
     frame0_path = job.source_drawing;
     fps = source_->fps();
@@ -104,7 +104,7 @@ class VideoDriver : public Driver {
 
  private:
   std::optional<FrameSource> source_;
-  std::optional<Tracker> tracker_;
+  std::unique_ptr<CurveTracker> tracker_;
   Frame frame_;
   bool started_ = false;
 };

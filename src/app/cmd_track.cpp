@@ -1,9 +1,11 @@
 #include <cstdio>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "app/commands.h"
 #include "app/progress_bar.h"
+#include "io/user_error.h"
 #include "track/track_job.h"
 
 namespace rw::app {
@@ -28,16 +30,81 @@ void add_track_command(CLI::App& app) {
   cmd->add_flag("--no-snap", no_snap, "Take the drawing as already on the first frame's edges");
   cmd->add_flag("--refine", refine, "Also run the snake on every frame (the thesis'; measured less accurate, see README)");
   cmd->add_option("--min-confidence", job.options.min_confidence,
-                  "Block matches weaker than this fall back to the flow")->capture_default_str();
+                  "Say which frames and curves have a mean confidence under this (region); block matches weaker than "
+                  "this fall back to the flow (thesis)")
+      ->capture_default_str();
+  static std::vector<std::string> keyframes;
+  cmd->add_option("--keyframe", keyframes,
+                  "N=FILE.drawing.json: your drawing of frame N (repeatable); the motion passes through it exactly and "
+                  "the correction reaches the frames on both sides up to the next keyframes")
+      ->type_name("N=FILE");
+  cmd->add_flag("--stop-at-loss", job.stop_at_loss,
+                "End the motion at the first frame where the tracked region is lost (a shot cut, the face gone)");
   cmd->add_flag("--cpu", cpu, "Block-match on the CPU instead of the Vulkan device (the same matches)");
   cmd->add_flag("-q,--quiet", quiet, "Print nothing on success");
   cmd->callback([] {
+    job.keyframes.clear();
+    for (const std::string& k : keyframes) {
+      const size_t eq = k.find('=');
+      int index = -1;
+      try {
+        size_t used = 0;
+        if (eq != std::string::npos) index = std::stoi(k.substr(0, eq), &used);
+        if (used != eq) index = -1;
+      } catch (const std::exception&) {
+        index = -1;
+      }
+      if (index < 0 || eq + 1 >= k.size())
+        throw UserError("--keyframe " + k + ": expected N=FILE.drawing.json, N a frame index");
+      job.keyframes.push_back(Keyframe{index, k.substr(eq + 1)});
+    }
     job.snap_first = !no_snap;
     job.options.refine = refine;
     job.on_device = !cpu;
     ProgressBar bar("tracking", "frames", quiet);
     const TrackReport r = run_track_job(job, [&](int done, int expected) { bar.update(done, expected); });
     bar.finish();
+    if (!quiet) {
+      for (const LowConfidence& low : r.low_confidence) {
+        std::string curves;
+        for (const std::string& c : low.curves) curves += (curves.empty() ? "" : ", ") + c;
+        if (low.first == low.last)
+          std::fprintf(stderr, "rotowarp track: confidence under %.2f at frame %d (%s)\n", job.options.min_confidence,
+                       low.first, curves.c_str());
+        else
+          std::fprintf(stderr, "rotowarp track: confidence under %.2f in frames %d-%d (%s)\n", job.options.min_confidence,
+                       low.first, low.last, curves.c_str());
+      }
+    }
+    if (!r.damaged.empty()) {
+      // Said even with --quiet, like the loss: the motion's points there follow a damaged picture.
+      std::string list;
+      for (size_t i = 0; i < r.damaged.size() && i < 10; ++i) list += (i ? ", " : "") + std::to_string(r.damaged[i]);
+      if (r.damaged.size() > 10) list += ", ...";
+      std::fprintf(stderr, "rotowarp track: warning: %zu frame%s of %s %s damaged (decoded with errors concealed): %s\n",
+                   r.damaged.size(), r.damaged.size() == 1 ? "" : "s", job.video.c_str(),
+                   r.damaged.size() == 1 ? "is" : "are", list.c_str());
+    }
+    if (!r.outliers.empty()) {
+      std::string list;
+      for (size_t i = 0; i < r.outliers.size() && i < 10; ++i) list += (i ? ", " : "") + std::to_string(r.outliers[i]);
+      if (r.outliers.size() > 10) list += ", ...";
+      std::fprintf(stderr,
+                   "rotowarp track: warning: frame%s %s of %s unlike the frames on both sides (damaged?): the curves "
+                   "there are the mean of their neighbours'\n",
+                   r.outliers.size() == 1 ? "" : "s", list.c_str(), job.video.c_str());
+    }
+    if (r.lost_at >= 0) {
+      // Said even with --quiet: the motion is not what was asked for from there on.
+      if (job.stop_at_loss)
+        std::fprintf(stderr, "rotowarp track: lost at frame %d; the motion ends at frame %d (--stop-at-loss)\n", r.lost_at,
+                     r.lost_at - 1);
+      else if (r.found_again_at >= 0)
+        std::fprintf(stderr, "rotowarp track: lost at frame %d, found again at frame %d; the curves are held between\n",
+                     r.lost_at, r.found_again_at);
+      else
+        std::fprintf(stderr, "rotowarp track: lost at frame %d; the curves are held from there to the end\n", r.lost_at);
+    }
     if (!quiet)
       std::fprintf(stderr,
                    "rotowarp track: %dx%d, %d frames at %.3g fps; device %.0f ms, decode %.0f ms, track %.0f ms (%.1f "

@@ -1,5 +1,6 @@
 #include "drawing/drawing_io.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -346,6 +347,25 @@ void check_same_canvas(const Drawing& d, int width, int height, const std::strin
 
 namespace {
 
+// A curve's optional "confidence": one number in [0, 1] per point.
+std::vector<double> read_confidence(const json& jc, std::size_t points, const std::string& path, const std::string& place) {
+  const auto it = jc.find("confidence");
+  if (it == jc.end()) return {};
+  if (!it->is_array()) throw file_error(path, place + ".confidence: not an array (it is " + describe(*it) + ")");
+  if (it->size() != points)
+    throw file_error(path, place + ".confidence: " + std::to_string(it->size()) + " values for " + std::to_string(points) +
+                               " points");
+  std::vector<double> out;
+  for (std::size_t j = 0; j < it->size(); ++j) {
+    const json& v = (*it)[j];
+    if (!v.is_number() || !(v.get<double>() >= 0 && v.get<double>() <= 1))
+      throw file_error(path, place + ".confidence[" + std::to_string(j) + "]: not a number in [0, 1] (it is " +
+                                 describe(v) + ")");
+    out.push_back(v.get<double>());
+  }
+  return out;
+}
+
 void check_motion(const Motion& m, const std::string& path) {
   Drawing canvas;
   canvas.width = m.width;
@@ -382,6 +402,9 @@ void check_motion(const Motion& m, const std::string& path) {
         throw file_error(path, cp + ".points: " + std::to_string(fr.curves[c].points.size()) + " points, but " +
                                    std::to_string(first[c].points.size()) + " in frames[0]");
       total += fr.curves[c].points.size();
+      if (c < fr.confidence.size() && !fr.confidence[c].empty() && fr.confidence[c].size() != fr.curves[c].points.size())
+        throw file_error(path, cp + ".confidence: " + std::to_string(fr.confidence[c].size()) + " values for " +
+                                   std::to_string(fr.curves[c].points.size()) + " points");
     }
     if (total > max_points_per_motion)
       throw file_error(path, place + ": the frames so far hold " + std::to_string(total) +
@@ -417,7 +440,16 @@ Motion parse_motion(const std::string& text, const std::string& path) {
     const json& curves = array_field(jf, "curves", place + ".", path);
     // Points are counted per frame against the drawing limits, and over the motion below.
     std::size_t frame_total = 0;
-    for (std::size_t c = 0; c < curves.size(); ++c) fr.curves.push_back(read_curve(curves[c], c, frame_total, path, place + "."));
+    for (std::size_t c = 0; c < curves.size(); ++c) {
+      fr.curves.push_back(read_curve(curves[c], c, frame_total, path, place + "."));
+      fr.confidence.push_back(read_confidence(curves[c], fr.curves.back().points.size(), path,
+                                              place + ".curves[" + std::to_string(c) + "]"));
+    }
+    const auto lost = jf.find("lost");
+    if (lost != jf.end()) {
+      if (!lost->is_boolean()) throw file_error(path, place + ".lost: not true or false (it is " + describe(*lost) + ")");
+      fr.lost = lost->get<bool>();
+    }
     total += frame_total;
     if (total > max_points_per_motion)
       throw file_error(path, place + ": the frames so far hold " + std::to_string(total) +
@@ -440,14 +472,25 @@ void write_motion(const std::string& path, const Motion& m) {
   out << "{\n  \"format\": \"" << motion_format_tag << "\",\n  \"width\": " << m.width << ",\n  \"height\": "
       << m.height << ",\n  \"fps\": " << format_number(m.fps) << ",\n  \"frames\": [";
   for (std::size_t f = 0; f < m.frames.size(); ++f) {
-    out << (f == 0 ? "\n" : ",\n") << "    {\"index\": " << m.frames[f].index << ", \"curves\": [";
+    out << (f == 0 ? "\n" : ",\n") << "    {\"index\": " << m.frames[f].index;
+    if (m.frames[f].lost) out << ", \"lost\": true";
+    out << ", \"curves\": [";
     const std::vector<Curve>& curves = m.frames[f].curves;
     for (std::size_t c = 0; c < curves.size(); ++c) {
       out << (c == 0 ? "\n" : ",\n") << "      {\"name\": " << quote_name(curves[c].name) << ", \"points\": [";
       for (std::size_t j = 0; j < curves[c].points.size(); ++j)
         out << (j == 0 ? "[" : ", [") << format_number(curves[c].points[j].x) << ", "
             << format_number(curves[c].points[j].y) << "]";
-      out << "]}";
+      out << "]";
+      const auto& confidence = m.frames[f].confidence;
+      if (c < confidence.size() && !confidence[c].empty()) {
+        out << ", \"confidence\": [";
+        // Three decimals: what a colour or a threshold can use.
+        for (std::size_t j = 0; j < confidence[c].size(); ++j)
+          out << (j == 0 ? "" : ", ") << format_number(std::round(std::clamp(confidence[c][j], 0.0, 1.0) * 1000) / 1000);
+      out << "]";
+      }
+      out << "}";
     }
     out << (curves.empty() ? "]}" : "\n    ]}");
   }

@@ -12,6 +12,12 @@ namespace rw {
 struct MotionFrame {
   int index = 0;              // the frame's index in its video, ascending
   std::vector<Curve> curves;  // name and points
+  // Optional, from the tracker (`"confidence"` beside a curve's `"points"`): per curve, how sure
+  // the tracker is of each point, in [0, 1]; an empty vector where the file has none. The
+  // preview colours driver points by it.
+  std::vector<std::vector<double>> confidence;
+  // Optional (`"lost": true`): the tracker lost the region here and held the curves.
+  bool lost = false;
 };
 
 struct Motion {

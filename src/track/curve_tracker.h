@@ -25,6 +25,9 @@ struct TrackedFrame {
   // The region tracker lost the region (a shot cut, the face gone): the curves are held where
   // they were last seen.
   bool lost = false;
+  // The region tracker found the frame before this one unlike both its neighbours, which are
+  // like each other (a damaged or misplaced frame): its curves are not to be trusted.
+  bool previous_is_outlier = false;
 };
 
 // Where a step's time went, summed over the steps so far (for `rotowarp bench track`).

@@ -149,7 +149,12 @@ bool RegionTracker::track_features(const GrayPyramid& next, Affine2& step_motion
     }
   const RansacFit step = ransac_similarity(from, to, options_.ransac_threshold);
   step_motion = double(step.inliers) >= options_.min_inlier_fraction * double(n) ? step.motion : last_step_;
-  if (region_zncc(prev_, next, step_motion) < options_.min_region_zncc) return true;
+  const double zncc = region_zncc(prev_, next, step_motion);
+  frame_.previous_is_outlier = prev_zncc_ < options_.outlier_zncc && zncc < options_.outlier_zncc &&
+                               !before_prev_.levels.empty() &&
+                               region_zncc(before_prev_, next, before_step_.then(step_motion)) >= options_.outlier_zncc;
+  prev_zncc_ = zncc;
+  if (zncc < options_.min_region_zncc) return true;
   std::vector<bool> followed(n, false);
   for (size_t k = 0; k < which.size(); ++k) followed[which[k]] = step.inlier[k];
 
@@ -271,6 +276,7 @@ const TrackedFrame& RegionTracker::step(const Image& next_image) {
   timings_.pyramid_ms += ms_since(t0);
   ++frame_.index;
   ++timings_.steps;
+  frame_.previous_is_outlier = false;
   t0 = Clock::now();
   if (frame_.lost) {
     // Looked for where it was last seen, against the keyframe; the frame before is the last
@@ -296,7 +302,9 @@ const TrackedFrame& RegionTracker::step(const Image& next_image) {
     return frame_;
   }
   track_points(next, step_motion);
+  before_step_ = last_step_;
   last_step_ = step_motion;
+  before_prev_ = std::move(prev_);
   prev_ = next;
   return frame_;
 }

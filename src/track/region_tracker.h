@@ -57,6 +57,9 @@ struct RegionTrackOptions {
   // Lost: the region's picture in the frame before, moved by that motion, correlates with this
   // frame's (ZNCC at a quarter of the size) less than this. A shot cut or the face gone.
   double min_region_zncc = 0.5;
+  // A frame is an outlier (damaged, or out of place) where it correlates with both neighbours
+  // less than this and they with each other at least this.
+  double outlier_zncc = 0.9;
   // Found again: at least this fraction of the corners matched against the keyframe.
   double resume_fraction = 0.5;
 };
@@ -91,7 +94,9 @@ class RegionTracker : public CurveTracker {
 
   RegionTrackOptions options_;
   GrayFrame key_;
-  GrayPyramid prev_;
+  GrayPyramid prev_, before_prev_;  // frames k−1 and k−2
+  Affine2 before_step_;             // the region's motion from k−2 to k−1
+  double prev_zncc_ = 1;            // region_zncc from k−2 to k−1
   std::vector<Curve> key_curves_;
   std::vector<glm::dvec2> feature_key_, feature_now_;
   std::vector<std::vector<glm::dvec2>> offsets_;  // window_offsets of the keyframe's curves

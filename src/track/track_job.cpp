@@ -1,6 +1,8 @@
 #include "track/track_job.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <memory>
 #include <filesystem>
 #include <optional>
 
@@ -12,6 +14,7 @@
 #include "io/user_error.h"
 #include "snap/edge_image.h"
 #include "snap/snap_job.h"
+#include "track/curve_shape.h"
 #include "track/track_overlay.h"
 #include "video/video_writer.h"
 
@@ -73,6 +76,137 @@ Drawing first_frame_drawing(const Drawing& rough, const Image& first, bool snap,
   return snap ? snap_drawing(edge_image(first, options.sigma), rough, s) : rough;
 }
 
+namespace {
+
+// The motion's frame of a tracked frame; with `confidence` (the region tracker's, in [0, 1]) the
+// per-point confidence and the loss go with it.
+MotionFrame motion_frame(const TrackedFrame& f, int index, bool confidence) {
+  MotionFrame m = motion_frame(f, index);
+  if (confidence) {
+    for (const auto& c : f.confidence) {
+      std::vector<double> v(c.size());
+      for (size_t i = 0; i < c.size(); ++i) v[i] = std::clamp(c[i], 0.0, 1.0);
+      m.confidence.push_back(std::move(v));
+    }
+    m.lost = f.lost;
+  }
+  return m;
+}
+
+// A keyframe's drawing, held to the first frame's: the same curves in the same order with the
+// same point counts (a motion holds every curve in every frame), on the video's canvas.
+Drawing read_keyframe(const Keyframe& k, const Drawing& first, const std::string& first_path) {
+  Drawing d = read_drawing(k.drawing);
+  if (d.width != first.width || d.height != first.height)
+    throw file_error(k.drawing, "drawing is " + std::to_string(d.width) + "x" + std::to_string(d.height) + " but " +
+                                    first_path + " is " + std::to_string(first.width) + "x" + std::to_string(first.height));
+  if (d.curves.size() != first.curves.size())
+    throw file_error(k.drawing, std::to_string(d.curves.size()) + " curves, but " + first_path + " has " +
+                                    std::to_string(first.curves.size()));
+  for (size_t c = 0; c < d.curves.size(); ++c) {
+    if (d.curves[c].name != first.curves[c].name)
+      throw file_error(k.drawing, "curves[" + std::to_string(c) + "] is \"" + d.curves[c].name + "\", but \"" +
+                                      first.curves[c].name + "\" in " + first_path);
+    if (d.curves[c].points.size() != first.curves[c].points.size())
+      throw file_error(k.drawing, "curve \"" + d.curves[c].name + "\" has " + std::to_string(d.curves[c].points.size()) +
+                                      " points, but " + std::to_string(first.curves[c].points.size()) + " in " + first_path);
+    d.curves[c].closed = first.curves[c].closed;
+    d.curves[c].tear = first.curves[c].tear;
+    d.curves[c].corners = first.curves[c].corners;
+  }
+  return d;
+}
+
+// A keyframe as a tracked frame: every point given by the user.
+TrackedFrame keyframe_frame(const Drawing& d) {
+  TrackedFrame f;
+  f.curves = d.curves;
+  for (const Curve& c : d.curves) {
+    f.confidence.emplace_back(c.points.size(), 1.0);
+    f.source.emplace_back(c.points.size(), PointSource::Frame0);
+  }
+  return f;
+}
+
+// Between keyframes a and b, frame k's points from the pass forward from a (weight w, the
+// nearer a is, the more) and the pass backward from b, each also weighted by its confidence, so
+// that a pass that lost a point or the region leaves it to the other (Agarwala et al. 2004
+// solve the two jointly; a blend of two independent passes carries a correction at a keyframe to
+// both sides in the same way and needs no solver). A curve that would gain a self-crossing takes
+// the nearer pass' shape.
+TrackedFrame blend(const TrackedFrame& fwd, const TrackedFrame& bwd, double w, const std::vector<Curve>& key) {
+  TrackedFrame out = fwd;
+  out.lost = fwd.lost && bwd.lost;
+  for (size_t c = 0; c < out.curves.size(); ++c) {
+    for (size_t i = 0; i < out.curves[c].points.size(); ++i) {
+      // Floored: two passes both unsure of a point still give a position between them.
+      const double a = w * std::max(0.05, fwd.confidence[c][i]), b = (1 - w) * std::max(0.05, bwd.confidence[c][i]);
+      out.curves[c].points[i] = (a * fwd.curves[c].points[i] + b * bwd.curves[c].points[i]) / (a + b);
+      out.confidence[c][i] = w * fwd.confidence[c][i] + (1 - w) * bwd.confidence[c][i];
+      out.source[c][i] = a >= b ? fwd.source[c][i] : bwd.source[c][i];
+    }
+    if (self_crossings(out.curves[c].points, key[c].closed) > self_crossings(key[c].points, key[c].closed))
+      out.curves[c].points = (w >= 0.5 ? fwd : bwd).curves[c].points;
+  }
+  return out;
+}
+
+// The frames lo..hi of `frames` (positions in the range) tracked from frame `from` with drawing d,
+// forwards (from < lo) or backwards (from > hi); out[k − lo].
+std::vector<TrackedFrame> track_pass(const std::vector<Frame>& frames, int from, int lo, int hi, const Drawing& d,
+                                     const TrackOptions& opt, const gpu::Context* device, const std::function<void()>& tick) {
+  std::vector<TrackedFrame> out(size_t(std::max(0, hi - lo + 1)));
+  if (hi < lo) return out;
+  const std::unique_ptr<CurveTracker> tracker = make_tracker(d, frames[size_t(from)].image, opt, device);
+  const int dir = from < lo ? 1 : -1;
+  for (int k = from + dir; k >= lo && k <= hi; k += dir) {
+    out[size_t(k - lo)] = tracker->step(frames[size_t(k)].image);
+    tick();
+  }
+  return out;
+}
+
+// The frame before f was unlike both its neighbours (a damaged or misplaced frame): its curves
+// become the mean of its neighbours', with no confidence, and it is reported.
+void mend_outlier(Motion& m, const TrackedFrame& f, TrackReport& rep) {
+  MotionFrame& bad = m.frames.back();
+  const MotionFrame& before = m.frames[m.frames.size() - 2];
+  for (size_t c = 0; c < bad.curves.size(); ++c) {
+    for (size_t i = 0; i < bad.curves[c].points.size(); ++i)
+      bad.curves[c].points[i] = 0.5 * (before.curves[c].points[i] + f.curves[c].points[i]);
+    if (c < bad.confidence.size()) std::fill(bad.confidence[c].begin(), bad.confidence[c].end(), 0.0);
+  }
+  bad.lost = false;
+  if (rep.lost_at == bad.index) rep.lost_at = -1, rep.found_again_at = -1;
+  rep.outliers.push_back(bad.index);
+}
+
+// The frames where some curve's mean confidence is under `threshold`, in runs.
+std::vector<LowConfidence> low_confidence_runs(const Motion& m, double threshold) {
+  std::vector<LowConfidence> runs;
+  for (const MotionFrame& f : m.frames) {
+    std::vector<std::string> low;
+    for (size_t c = 0; c < f.confidence.size(); ++c) {
+      if (f.confidence[c].empty()) continue;
+      double mean = 0;
+      for (double v : f.confidence[c]) mean += v;
+      if (mean / double(f.confidence[c].size()) < threshold) low.push_back(f.curves[c].name);
+    }
+    if (low.empty()) continue;
+    if (!runs.empty() && runs.back().last + 1 == f.index) {
+      runs.back().last = f.index;
+      for (const std::string& n : low)
+        if (std::find(runs.back().curves.begin(), runs.back().curves.end(), n) == runs.back().curves.end())
+          runs.back().curves.push_back(n);
+    } else {
+      runs.push_back({f.index, f.index, low});
+    }
+  }
+  return runs;
+}
+
+}  // namespace
+
 TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int)>& progress,
                           const gpu::Context* device) {
   check_output_path(job.output, ".json", "the output motion");
@@ -85,6 +219,19 @@ TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int
   Frame frame;
   if (!source.next(frame)) throw file_error(job.video, "no frames in the range");
   check_drawing_on_frames(rough, job.drawing, frame.image, job.video);
+  // Keyframes, checked before anything is tracked.
+  std::vector<std::pair<int, Drawing>> keys;
+  for (const Keyframe& k : job.keyframes) {
+    if (k.index <= frame.index)
+      throw UserError("--keyframe " + std::to_string(k.index) + ": a keyframe must come after the first frame (" +
+                      std::to_string(frame.index) + "), whose drawing is --drawing");
+    if (job.range.last >= 0 && k.index > job.range.last)
+      throw UserError("--keyframe " + std::to_string(k.index) + ": after --last " + std::to_string(job.range.last));
+    for (const auto& [i, d] : keys)
+      if (i == k.index) throw UserError("--keyframe " + std::to_string(k.index) + " is given twice");
+    keys.emplace_back(k.index, read_keyframe(k, rough, job.drawing));
+  }
+  std::sort(keys.begin(), keys.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   rep.width = frame.image.width;
   rep.height = frame.image.height;
   rep.fps = source.fps();
@@ -98,32 +245,103 @@ TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int
   t0 = Clock::now();
   TrackOptions opt = job.options;
   const Drawing first = first_frame_drawing(rough, frame.image, job.snap_first, opt);
-  const std::unique_ptr<CurveTracker> tracker_owner =
-      make_tracker(first, frame.image, opt, job.on_device ? device : nullptr);
-  CurveTracker& tracker = *tracker_owner;
+  const bool region = opt.method == TrackMethod::Region;
+  const gpu::Context* match_device = job.on_device ? device : nullptr;
   Motion motion;
   motion.width = rep.width;
   motion.height = rep.height;
   motion.fps = rep.fps;
-  motion.frames.push_back(motion_frame(tracker.current(), frame.index));
   rep.track_ms += ms_since(t0);
   OverlayOut overlay(job.overlay, rep.width, rep.height, rep.fps, opt.min_confidence);
-  overlay.add(frame.image, tracker.current(), frame.index);
-  rep.frames = 1;
   const int expected = source.frame_count_hint();
-  if (progress) progress(rep.frames, expected);
-  for (;;) {
+  // Whether frame f (a tracked frame) ends the motion: the region lost there, with --stop-at-loss.
+  auto note_loss = [&](const TrackedFrame& f, int index) {
+    if (f.lost && rep.lost_at < 0) rep.lost_at = index;
+    if (!f.lost && rep.lost_at >= 0 && rep.found_again_at < 0) rep.found_again_at = index;
+    return f.lost && job.stop_at_loss;
+  };
+
+  if (keys.empty()) {
+    // Streaming: one pass forwards, a frame in memory at a time.
     t0 = Clock::now();
-    const bool more = source.next(frame);
-    rep.decode_ms += ms_since(t0);
-    if (!more) break;
-    t0 = Clock::now();
-    motion.frames.push_back(motion_frame(tracker.step(frame.image), frame.index));
+    const std::unique_ptr<CurveTracker> tracker = make_tracker(first, frame.image, opt, match_device);
+    motion.frames.push_back(motion_frame(tracker->current(), frame.index, region));
     rep.track_ms += ms_since(t0);
-    overlay.add(frame.image, tracker.current(), frame.index);
-    ++rep.frames;
+    overlay.add(frame.image, tracker->current(), frame.index);
+    rep.frames = 1;
     if (progress) progress(rep.frames, expected);
+    for (;;) {
+      t0 = Clock::now();
+      const bool more = source.next(frame);
+      rep.decode_ms += ms_since(t0);
+      if (!more) break;
+      t0 = Clock::now();
+      const TrackedFrame& f = tracker->step(frame.image);
+      rep.track_ms += ms_since(t0);
+      if (frame.damaged) rep.damaged.push_back(frame.index);
+      if (f.previous_is_outlier && motion.frames.size() >= 2) mend_outlier(motion, f, rep);
+      if (note_loss(f, frame.index)) break;
+      motion.frames.push_back(motion_frame(f, frame.index, region));
+      overlay.add(frame.image, f, frame.index);
+      ++rep.frames;
+      if (progress) progress(rep.frames, expected);
+    }
+  } else {
+    // Keyframes: the range is held in memory, each stretch between two keyframes tracked from
+    // both ends and blended, the stretch after the last forwards.
+    std::vector<Frame> frames;
+    frames.push_back(frame);
+    t0 = Clock::now();
+    while (source.next(frame)) {
+      if (frame.damaged) rep.damaged.push_back(frame.index);
+      frames.push_back(frame);
+    }
+    rep.decode_ms += ms_since(t0);
+    t0 = Clock::now();
+    const int n = int(frames.size());
+    std::vector<std::pair<int, Drawing>> anchors{{0, first}};  // positions in `frames`
+    for (const auto& [index, d] : keys) {
+      const int at = index - frames.front().index;
+      if (at >= n || frames[size_t(at)].index != index)
+        throw UserError("--keyframe " + std::to_string(index) + ": " + job.video + " has no such frame in the range");
+      anchors.emplace_back(at, d);
+    }
+    std::vector<TrackedFrame> tracked(static_cast<size_t>(n));
+    int done = 0;
+    const int work = [&] {
+      int w = 0;
+      for (size_t a = 0; a < anchors.size(); ++a)
+        w += a + 1 < anchors.size() ? 2 * (anchors[a + 1].first - anchors[a].first - 1) : n - 1 - anchors[a].first;
+      return w;
+    }();
+    auto tick = [&] {
+      if (progress) progress(++done, work);
+    };
+    for (size_t a = 0; a < anchors.size(); ++a) {
+      const auto& [at, d] = anchors[a];
+      tracked[size_t(at)] = keyframe_frame(d);
+      if (a + 1 == anchors.size()) {
+        const auto f = track_pass(frames, at, at + 1, n - 1, d, opt, match_device, tick);
+        for (size_t k = 0; k < f.size(); ++k) tracked[size_t(at + 1) + k] = f[k];
+        continue;
+      }
+      const auto& [bt, bd] = anchors[a + 1];
+      const auto fwd = track_pass(frames, at, at + 1, bt - 1, d, opt, match_device, tick);
+      const auto bwd = track_pass(frames, bt, at + 1, bt - 1, bd, opt, match_device, tick);
+      for (int k = at + 1; k < bt; ++k) {
+        const double w = double(bt - k) / double(bt - at);
+        tracked[size_t(k)] = blend(fwd[size_t(k - at - 1)], bwd[size_t(k - at - 1)], w, (w >= 0.5 ? d : bd).curves);
+      }
+    }
+    rep.track_ms += ms_since(t0);
+    for (int k = 0; k < n; ++k) {
+      if (note_loss(tracked[size_t(k)], frames[size_t(k)].index)) break;
+      motion.frames.push_back(motion_frame(tracked[size_t(k)], frames[size_t(k)].index, region));
+      overlay.add(frames[size_t(k)].image, tracked[size_t(k)], frames[size_t(k)].index);
+      ++rep.frames;
+    }
   }
+  if (region) rep.low_confidence = low_confidence_runs(motion, opt.min_confidence);
 
   t0 = Clock::now();
   overlay.close();

@@ -4,14 +4,24 @@
 // is written once, atomically, at the end: an interrupted or failed run leaves no partial file.
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "track/tracker.h"
 #include "video/frame_source.h"
 
 namespace rw {
 
+// A user's drawing of one frame (`track --keyframe N=FILE`): the motion passes exactly through
+// it, and the frames between two keyframes blend the tracks from both (track_job.cpp).
+struct Keyframe {
+  int index = 0;
+  std::string drawing;
+};
+
 struct TrackJob {
   std::string video, drawing, output;
+  std::vector<Keyframe> keyframes;
+  bool stop_at_loss = false;  // end the motion at the first frame where the region is lost
   FrameRange range;
   bool snap_first = true;  // snap the drawing onto the first frame before tracking (no: take it as snapped)
   std::string overlay;     // optional: the frames with their curves drawn on them, a .mp4 or a folder (%06d.png)
@@ -20,9 +30,21 @@ struct TrackJob {
   bool on_device = true;
 };
 
+// Frames first..last (video indices) where some curve's mean confidence fell under the job's
+// min_confidence, and which curves.
+struct LowConfidence {
+  int first = 0, last = 0;
+  std::vector<std::string> curves;
+};
+
 struct TrackReport {
   int width = 0, height = 0, frames = 0;
   double fps = 0;
+  std::vector<LowConfidence> low_confidence;
+  int lost_at = -1;  // the first frame where the region was lost (-1: never)
+  int found_again_at = -1;  // the first frame after lost_at where it was found again
+  std::vector<int> damaged;  // frames the decoder reported damaged (and concealed)
+  std::vector<int> outliers; // frames unlike both neighbours (damaged or misplaced), their curves mended
   double decode_ms = 0, device_ms = 0, track_ms = 0, write_ms = 0;  // device_ms: making a context
 };
 

@@ -181,10 +181,10 @@ void retrack_from(const gpu::Context& ctx, PreviewState& s, int k) {
   const Drawing start = driver_drawing(s, s.motion.frames[size_t(k)].curves);
   TrackOptions opt;
   opt.sigma = snap_sigma(s.frames[size_t(k)], SnapOptions{});
-  Tracker tracker(start, s.frames[size_t(k)], opt, &ctx);
-  s.tracked[size_t(k)] = tracker.current();
+  const std::unique_ptr<CurveTracker> tracker = make_tracker(start, s.frames[size_t(k)], opt, &ctx);
+  s.tracked[size_t(k)] = tracker->current();
   for (size_t j = size_t(k) + 1; j < s.frames.size(); ++j) {
-    s.tracked[j] = tracker.step(s.frames[j]);
+    s.tracked[j] = tracker->step(s.frames[j]);
     s.motion.frames[j].curves.clear();
     for (const Curve& c : s.tracked[j].curves) s.motion.frames[j].curves.push_back(Curve{c.name, false, false, c.points, {}});
   }
