@@ -112,11 +112,14 @@ if(ROTOWARP_TESTS)
   set_source_files_properties(${CMAKE_SOURCE_DIR}/tests/main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
   # FFmpeg directly too: the video tests encode their input clips with it. OpenCV is the outside
   # truth some tests compare with (cv::matchTemplate); required here so that they never skip.
-  find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc video)
   target_include_directories(rotowarp_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(rotowarp_tests PRIVATE rotowarp_core Catch2::Catch2 PkgConfig::FFMPEG ${OpenCV_LIBS})
   target_compile_definitions(rotowarp_tests PRIVATE
     ROTOWARP_ASSETS="${CMAKE_SOURCE_DIR}/assets"
+    ROTOWARP_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
+    # Real footage for the tracking tests: Debian's opencv-doc (tools/install_deps.sh).
+    ROTOWARP_OPENCV_DATA="/usr/share/doc/opencv-doc/examples/data"
     ROTOWARP_BINARY="$<TARGET_FILE:rotowarp>")
   add_dependencies(rotowarp_tests rotowarp)
   # Kernels that only tests run (tests/shaders), as headers beside the project's own.

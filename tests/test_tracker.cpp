@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <random>
 
 #include "animate/synthetic_drive.h"
@@ -25,19 +26,18 @@ namespace {
 constexpr int kFrames = 30;  // one period of the motion
 
 // Per frame 1..frames, the distance of every tracked point from its truth.
-std::vector<std::vector<double>> track_errors(const TrackOptions& base, int frames) {
+std::vector<std::vector<double>> track_errors(const TrackOptions& base, int frames, const SyntheticDrive& drive = {}) {
   const Image first = load_image(ROTOWARP_ASSETS "/astronaut.png");
   const SnapOptions snap;
   const double sigma = snap_sigma(first, snap);
   const Drawing frame0 = snap_drawing(edge_image(first, sigma), read_drawing(ROTOWARP_ASSETS "/astronaut.drawing.json"), snap);
   TrackOptions opt = base;
   opt.sigma = sigma;
-  Tracker tracker(frame0, first, opt);
-  const SyntheticDrive drive;  // its defaults are the sequence described above
+  const std::unique_ptr<CurveTracker> tracker = make_tracker(frame0, first, opt);
   std::mt19937 rng(21);
   std::vector<std::vector<double>> errors(size_t(frames) + 1);
   for (int k = 1; k <= frames; ++k) {
-    const TrackedFrame& f = tracker.step(drive.frame(first, k, rng));
+    const TrackedFrame& f = tracker->step(drive.frame(first, k, rng));
     for (size_t c = 0; c < f.curves.size(); ++c) {
       REQUIRE(f.curves[c].points.size() == frame0.curves[c].points.size());
       for (size_t i = 0; i < f.curves[c].points.size(); ++i)
@@ -71,8 +71,10 @@ ErrorStats stats(const std::vector<std::vector<double>>& errors, int k0, int k1)
 // second's error above the first's. Measured on this sequence: 0.19 px mean, 0.55 px 95th
 // percentile; frame to frame, as the thesis tracks, 0.48 and 1.53 px, the error building up;
 // with the snake on every frame (TrackOptions::refine), 1.2–1.8 px mean.
-TEST_CASE("tracker: curves follow a known deformation over 30 frames without drift", "[cpu][track][slow]") {
-  const auto errors = track_errors(TrackOptions{}, 2 * kFrames);
+TEST_CASE("tracker: the thesis' scheme follows a known deformation over 30 frames without drift", "[cpu][track][slow]") {
+  TrackOptions thesis;
+  thesis.method = TrackMethod::Thesis;
+  const auto errors = track_errors(thesis, 2 * kFrames);
   const ErrorStats one = stats(errors, 1, kFrames), two = stats(errors, kFrames + 1, 2 * kFrames);
   INFO("frames 1–30: mean " << one.mean << " px, 95th percentile " << one.p95 << " px, max " << one.max
                             << "; frames 31–60: mean " << two.mean << ", 95th percentile " << two.p95 << ", max "
@@ -92,7 +94,9 @@ TEST_CASE("tracker: on the device, the CPU's curves", "[gpu][track]") {
   const Drawing frame0 = read_drawing(ROTOWARP_ASSETS "/astronaut.drawing.json");
   TrackOptions on_device;
   on_device.flow_on_device = true;
-  Tracker cpu(frame0, first, TrackOptions{}), gpu(frame0, first, on_device, &test::gpu_context());
+  TrackOptions on_cpu;
+  on_cpu.method = on_device.method = TrackMethod::Thesis;
+  Tracker cpu(frame0, first, on_cpu), gpu(frame0, first, on_device, &test::gpu_context());
   const SyntheticDrive drive;
   std::mt19937 rng(5);
   double worst = 0;
@@ -108,4 +112,31 @@ TEST_CASE("tracker: on the device, the CPU's curves", "[gpu][track]") {
   }
   INFO("largest difference " << worst << " px");
   CHECK(worst <= 1e-3);
+}
+
+// The region tracker (track/region_tracker.h, the default) on the same sequence: issue 16 asks
+// that it keep the thesis scheme's figures (mean ≤ 0.25 px).
+TEST_CASE("tracker: the region tracker follows the known deformation", "[cpu][track][slow]") {
+  const auto errors = track_errors(TrackOptions{}, 2 * kFrames);
+  const ErrorStats one = stats(errors, 1, kFrames), two = stats(errors, kFrames + 1, 2 * kFrames);
+  INFO("frames 1–30: mean " << one.mean << " px, 95th percentile " << one.p95 << " px, max " << one.max
+                            << "; frames 31–60: mean " << two.mean << ", 95th percentile " << two.p95);
+  CHECK(one.mean <= 0.25);
+  CHECK(two.mean <= 0.25);
+  CHECK(two.mean <= one.mean * 1.1);
+}
+
+// Large head motion on top of the expression: the head turns ±15°, scales ±15 % and moves
+// ±40 px (issue 16: mean ≤ 0.5 px, 95th percentile ≤ 1.5 px from the truth).
+TEST_CASE("tracker: the region tracker follows a large head motion", "[cpu][track][slow]") {
+  SyntheticDrive drive;
+  drive.turn_degrees = 15;
+  drive.scale = 0.15;
+  drive.shift_x = 40;
+  drive.shift_y = 20;  // (1 − cos): 0 to 40 px
+  const auto errors = track_errors(TrackOptions{}, kFrames, drive);
+  const ErrorStats s = stats(errors, 1, kFrames);
+  INFO("mean " << s.mean << " px, 95th percentile " << s.p95 << " px, max " << s.max);
+  CHECK(s.mean <= 0.5);
+  CHECK(s.p95 <= 1.5);
 }

@@ -18,7 +18,10 @@ glm::dvec2 SyntheticDrive::backward(int k, glm::dvec2 q) const {
   const glm::dvec2 shift(shift_x * std::sin(2 * M_PI * t), shift_y * (1 - std::cos(2 * M_PI * t)));
   const double angle = turn_degrees * M_PI / 180 * std::sin(2 * M_PI * t);
   const glm::dvec2 d = q - centre;
-  const glm::dvec2 turned(std::cos(angle) * d.x + std::sin(angle) * d.y, -std::sin(angle) * d.x + std::cos(angle) * d.y);
+  // The face grows by 1 + scale·sin: a frame samples it at d / (1 + scale·sin) about the centre.
+  const double grow = 1.0 / (1.0 + scale * std::sin(2 * M_PI * t));
+  const glm::dvec2 turned = grow * glm::dvec2(std::cos(angle) * d.x + std::sin(angle) * d.y,
+                                              -std::sin(angle) * d.x + std::cos(angle) * d.y);
   const double open = jaw_px * std::pow(std::sin(M_PI * t), 2);
   const double closed = blink * std::pow(std::sin(2 * M_PI * t), 2);
   const double raised = brow_px * std::pow(std::sin(M_PI * t), 2);
@@ -30,9 +33,10 @@ glm::dvec2 SyntheticDrive::backward(int k, glm::dvec2 q) const {
 }
 
 glm::dvec2 SyntheticDrive::forward(int k, glm::dvec2 p0) const {
-  // The backward field moves by well under a pixel per pixel, so the fixed point converges.
+  // The backward field moves by under a pixel per pixel (about 0.3 at 15° and 15 %), so the
+  // fixed point converges.
   glm::dvec2 p = p0;
-  for (int i = 0; i < 50; ++i) p = p0 - backward(k, p);
+  for (int i = 0; i < 100; ++i) p = p0 - backward(k, p);
   return p;
 }
 

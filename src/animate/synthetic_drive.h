@@ -23,6 +23,7 @@ struct SyntheticDrive {
   glm::dvec2 brows[2] = {{202, 88}, {250, 90}};
   double shift_x = 2.5, shift_y = 1.5;  // px
   double turn_degrees = 2.0;
+  double scale = 0.0;      // ± fraction, about the centre, with the turn (0: none)
   double jaw_px = 4.0;     // downward, at the jaw's centre
   double blink = 0.35;     // fraction of the eye's height closed
   double brow_px = 0.0;    // upward
