@@ -160,12 +160,11 @@ TEST_CASE("track on Megamind: shots 2 and 4 followed from their first frames", "
     CHECK(f.new_crossings == 0);
     CHECK(f.gaps_outside == 0);
     CHECK(f.drift_median <= 0.05);
-    // Target 0.12; reached 0.137 (shot 2) and 0.140 (shot 4): held there.
-    CHECK(f.drift_p95 <= 0.15);
-    // Target r ≥ 0.85; not reached (0.10 and 0.15): the inner lips of a closed mouth in frame 0
-    // are one seam, and neither window nor shape model yet tells the lips apart as it opens.
-    // Checked only to be a number.
-    CHECK(std::isfinite(f.mouth_r));
+    // Target 0.12; reached 0.134 (shot 2) and 0.123 (shot 4): held there.
+    CHECK(f.drift_p95 <= 0.14);
+    // Target r ≥ 0.85; reached 0.63 on both: the opening with teeth showing (shot 4, frames
+    // 247–254) is followed to about half. Held there.
+    CHECK(f.mouth_r >= 0.55);
   }
 }
 

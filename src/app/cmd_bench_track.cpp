@@ -1,11 +1,14 @@
-// rotowarp bench track: frames per second of the tracker, split into decode, flow, matching
-// and the snake, with block matching on the CPU and on the device over the same frames. Without
+// rotowarp bench track: frames per second of the trackers over the same frames: the thesis'
+// scheme split into decode, flow, matching and the snake, with block matching on the CPU and on
+// the device; the region tracker (the default) split into its pyramid, prepass, refinement and
+// shape. Without
 // --video it tracks the bundled astronaut moving on a 720×528 canvas, encoded to a temporary
 // H.264 file first so that decoding is measured as `track` does it; with --video, the video's
 // own frames and a drawing of its first.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <unistd.h>
 
 #include "app/bench_timing.h"
@@ -64,18 +67,22 @@ struct TrackRun {
 
 TrackRun track(const Drawing& first, const std::vector<Image>& frames, const TrackOptions& opt,
                const gpu::Context* device) {
-  Tracker tracker(first, frames.front(), opt, device);
-  tracker.step(frames[1]);
-  const TrackTimings warm = tracker.timings();
+  const std::unique_ptr<CurveTracker> tracker = make_tracker(first, frames.front(), opt, device);
+  tracker->step(frames[1]);
+  const TrackTimings warm = tracker->timings();
   const auto t0 = BenchClock::now();
-  for (size_t k = 2; k < frames.size(); ++k) tracker.step(frames[k]);
+  for (size_t k = 2; k < frames.size(); ++k) tracker->step(frames[k]);
   TrackRun r;
   r.wall_ms = ms_since(t0);
-  r.t = tracker.timings();
+  r.t = tracker->timings();
   r.t.gray_ms -= warm.gray_ms;
   r.t.flow_ms -= warm.flow_ms;
   r.t.match_ms -= warm.match_ms;
   r.t.snake_ms -= warm.snake_ms;
+  r.t.pyramid_ms -= warm.pyramid_ms;
+  r.t.prepass_ms -= warm.prepass_ms;
+  r.t.refine_ms -= warm.refine_ms;
+  r.t.shape_ms -= warm.shape_ms;
   r.t.steps -= warm.steps;
   return r;
 }
@@ -134,6 +141,9 @@ void add_bench_track_command(CLI::App& bench) {
       anchors += Tracker::anchors(c).size();
     }
     const gpu::Context ctx;
+    opt.method = TrackMethod::Thesis;
+    TrackOptions region = opt;
+    region.method = TrackMethod::Region;
     TrackOptions flow_too = opt;
     flow_too.flow_on_device = true;
     // The three ways to run it over the same frames: all on the CPU, block matching (and the
@@ -156,6 +166,17 @@ void add_bench_track_command(CLI::App& bench) {
     row("snake:", [&](const TrackRun& r) { return r.t.snake_ms / n; });
     row("all, with decoding:", [&](const TrackRun& r) { return decode + r.wall_ms / n; });
     row("frames/s (target 30):", [&](const TrackRun& r) { return 1000.0 / (decode + r.wall_ms / n); });
+    // The region tracker (`track`'s default) is sparse work on the CPU alone.
+    const TrackRun reg = track(first, sequence, region, nullptr);
+    const double m = double(reg.t.steps);
+    std::printf("  the region tracker (track's default), on the CPU: ms a frame\n");
+    std::printf("  %-24s %8.2f\n", "decode:", decode);
+    std::printf("  %-24s %8.2f\n", "gray and pyramid:", reg.t.pyramid_ms / m);
+    std::printf("  %-24s %8.2f\n", "prepass (LK, RANSAC):", reg.t.prepass_ms / m);
+    std::printf("  %-24s %8.2f\n", "refine (keyframe):", reg.t.refine_ms / m);
+    std::printf("  %-24s %8.2f\n", "shape:", reg.t.shape_ms / m);
+    std::printf("  %-24s %8.2f\n", "all, with decoding:", decode + reg.wall_ms / m);
+    std::printf("  %-24s %8.2f\n", "frames/s (target 30):", 1000.0 / (decode + reg.wall_ms / m));
   });
 }
 

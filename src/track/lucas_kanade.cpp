@@ -11,7 +11,7 @@ namespace {
 // One point at one level: `v` is where b's window is relative to p (in the level's pixels),
 // refined in place. False where the window is too flat.
 bool track_level(const GrayFrame& a, const GrayFrame& adx, const GrayFrame& ady, const GrayFrame& b, glm::dvec2 p,
-                 glm::dvec2& v, const LucasKanadeOptions& o, double& residual) {
+                 glm::dvec2& v, const LucasKanadeOptions& o, double epsilon, double& residual) {
   const int r = o.window / 2, n = o.window * o.window;
   std::vector<float> t(static_cast<size_t>(n)), ix(static_cast<size_t>(n)), iy(static_cast<size_t>(n)),
       w(static_cast<size_t>(n));
@@ -44,7 +44,7 @@ bool track_level(const GrayFrame& a, const GrayFrame& adx, const GrayFrame& ady,
     residual = res / n;
     const glm::dvec2 step((gyy * bx - gxy * by) / det, (gxx * by - gxy * bx) / det);
     v += step;
-    if (std::abs(step.x) < o.epsilon && std::abs(step.y) < o.epsilon) break;
+    if (std::abs(step.x) < epsilon && std::abs(step.y) < epsilon) break;
   }
   return true;
 }
@@ -58,7 +58,8 @@ bool inside(const GrayFrame& f, glm::dvec2 p) {
 std::vector<FlowPoint> lucas_kanade(const GrayPyramid& a, const GrayPyramid& b, const std::vector<glm::dvec2>& points,
                                     const std::vector<glm::dvec2>& guesses, const LucasKanadeOptions& o) {
   std::vector<FlowPoint> out(points.size());
-  const int top = int(std::min(a.levels.size(), b.levels.size())) - 1;
+  int top = int(std::min(a.levels.size(), b.levels.size())) - 1;
+  if (o.levels > 0) top = std::min(top, o.levels - 1);
   for (size_t i = 0; i < points.size(); ++i) {
     const glm::dvec2 p = points[i], guess = guesses.empty() ? p : guesses[i];
     glm::dvec2 v = (guess - p) / double(1 << top);
@@ -67,7 +68,8 @@ std::vector<FlowPoint> lucas_kanade(const GrayPyramid& a, const GrayPyramid& b, 
     for (int level = top; level >= 0 && ok; --level) {
       const double scale = 1.0 / double(1 << level);
       const size_t l = size_t(level);
-      ok = track_level(a.levels[l], a.dx[l], a.dy[l], b.levels[l], p * scale, v, o, residual);
+      ok = track_level(a.levels[l], a.dx[l], a.dy[l], b.levels[l], p * scale, v, o, level ? o.coarse_epsilon : o.epsilon,
+                       residual);
       if (level > 0) v *= 2.0;
     }
     out[i].position = p + v;

@@ -19,7 +19,11 @@ namespace rw {
 struct LucasKanadeOptions {
   int window = 15;          // side in px, odd
   int iterations = 20;      // Gauss–Newton steps a level at most
-  double epsilon = 0.01;    // px: a step shorter than this ends a level
+  double epsilon = 0.01;    // px: a step shorter than this ends the finest level
+  // Coarser levels only pass a start to the next, which refines it: they stop at a step shorter
+  // than this, in their own pixels.
+  double coarse_epsilon = 0.05;
+  int levels = 0;           // at most this many pyramid levels (0: all the pyramids have)
   // The structure tensor's smaller eigenvalue over the window's pixel count, in gray levels² per
   // px²: below it the window has no pattern to follow (a flat patch, or an edge along one axis
   // only where even that direction is faint) and the point is reported lost.

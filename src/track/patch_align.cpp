@@ -81,6 +81,41 @@ PatchFit align_patch(const GrayFrame& ref, glm::dvec2 ref_point, const GrayPyram
     // Residual of the normalised windows and its Jacobian j in (c, A), with the window's own
     // mean taken out of each column (the normalisation's first-order effect):
     // Σ w (j − m)(j − m)ᵀ = Σ w j jᵀ − m sᵀ − s mᵀ + (Σ w) m mᵀ, s = Σ w j, m the plain mean of j.
+    if (o.translation_only) {
+      // The 2 × 2 system of the position alone, A held.
+      double hxx = 0, hxy = 0, hyy = 0, gx2 = 0, gy2 = 0, mx = 0, my = 0, sx = 0, sy = 0, sw = 0, se = 0;
+      for (int k = 0; k < n; ++k) {
+        const double ax = wx[size_t(k)] / ws, ay = wy[size_t(k)] / ws, w = weight[size_t(k)];
+        const double e = t[size_t(k)] - (wv[size_t(k)] - wm) / ws;
+        mx += ax;
+        my += ay;
+        hxx += w * ax * ax;
+        hxy += w * ax * ay;
+        hyy += w * ay * ay;
+        sx += w * ax;
+        sy += w * ay;
+        gx2 += w * e * ax;
+        gy2 += w * e * ay;
+        sw += w;
+        se += w * e;
+      }
+      mx /= n;
+      my /= n;
+      hxx += -2 * mx * sx + sw * mx * mx;
+      hyy += -2 * my * sy + sw * my * my;
+      hxy += -mx * sy - my * sx + sw * mx * my;
+      gx2 -= se * mx;
+      gy2 -= se * my;
+      const double det = hxx * hyy - hxy * hxy;
+      if (!(det > 1e-12)) return fit;
+      glm::dvec2 dc((hyy * gx2 - hxy * gy2) / det, (hxx * gy2 - hxy * gx2) / det);
+      const double len = std::sqrt(dc.x * dc.x + dc.y * dc.y);
+      if (len > o.max_step) dc *= o.max_step / len;
+      fit.position += dc;
+      if (!in_frame(frame, fit.position)) return fit;
+      if (std::min(len, o.max_step) < o.epsilon) break;
+      continue;
+    }
     Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
     Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero(), mean = g, sj = g;
     double sw = 0, se = 0;

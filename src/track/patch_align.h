@@ -25,6 +25,9 @@ struct PatchAlignOptions {
   double stiffness = 2.0;   // ridge on A − A_guess, against the data's (normalised) curvature per pixel
   double max_step = 2.0;    // px a step
   double min_std = 2.0;     // gray levels: a flatter reference window is not aligned
+  // Hold A at its guess and find the position alone: for the region's corners, which move with
+  // the region (its rotation and scale are their A), at a third of the cost.
+  bool translation_only = false;
 };
 
 struct PatchFit {

@@ -38,48 +38,66 @@ std::vector<glm::dvec2> moved(const Affine2& m, const std::vector<glm::dvec2>& p
   return out;
 }
 
-double cross(glm::dvec2 a, glm::dvec2 b) { return a.x * b.y - a.y * b.x; }
-
-// Where the ray from p along d first meets a segment of the drawing (other than those ending at
-// the point itself), in units of |d|; infinite where it meets none.
-double ray_hit(const std::vector<Curve>& curves, size_t cc, size_t ii, glm::dvec2 p, glm::dvec2 d) {
-  double best = std::numeric_limits<double>::infinity();
-  for (size_t c = 0; c < curves.size(); ++c) {
-    const auto& q = curves[c].points;
-    const size_t n = q.size(), segs = curves[c].closed ? n : (n ? n - 1 : 0);
-    for (size_t s = 0; s < segs; ++s) {
-      const size_t s1 = (s + 1) % n;
-      if (c == cc && (s == ii || s1 == ii)) continue;
-      const glm::dvec2 e = q[s1] - q[s];
-      const double den = cross(d, e);
-      if (std::abs(den) < 1e-12) continue;
-      const double t = cross(q[s] - p, e) / den, u = cross(q[s] - p, d) / den;
-      if (t > 0 && u >= 0 && u <= 1) best = std::min(best, t);
-    }
-  }
-  return best;
+// Whether p is inside the polygon (even–odd rule).
+bool inside(const std::vector<glm::dvec2>& poly, glm::dvec2 p) {
+  bool in = false;
+  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
+    if ((poly[i].y > p.y) != (poly[j].y > p.y) &&
+        p.x < (poly[j].x - poly[i].x) * (p.y - poly[i].y) / (poly[j].y - poly[i].y) + poly[i].x)
+      in = !in;
+  return in;
 }
 
 }  // namespace
 
 std::vector<std::vector<glm::dvec2>> window_offsets(const std::vector<Curve>& curves, int radius) {
   std::vector<std::vector<glm::dvec2>> out;
-  for (size_t c = 0; c < curves.size(); ++c) {
-    const auto& p = curves[c].points;
-    const size_t n = p.size();
-    out.emplace_back(n, glm::dvec2(0.0));
-    for (size_t i = 0; i < n && n >= 2; ++i) {
-      const glm::dvec2 a = p[i > 0 ? i - 1 : (curves[c].closed ? n - 1 : 0)];
-      const glm::dvec2 b = p[i + 1 < n ? i + 1 : (curves[c].closed ? 0 : n - 1)];
-      const glm::dvec2 t = b - a;
-      const double len = glm::length(t);
-      if (len < 1e-9) continue;
-      const glm::dvec2 normal(-t.y / len, t.x / len);
-      const double reach = 2.0 * radius;
-      const double plus = ray_hit(curves, c, i, p[i], normal), minus = ray_hit(curves, c, i, p[i], -normal);
-      // Another curve close on one side only: the window moves to the other, off the gap.
-      if (plus <= reach && minus > plus * 2) out[c][i] = -normal * (0.6 * radius);
-      else if (minus <= reach && plus > minus * 2) out[c][i] = normal * (0.6 * radius);
+  for (const Curve& c : curves) out.emplace_back(c.points.size(), glm::dvec2(0.0));
+  // The loops: each closed curve, and each two open curves that share both end points.
+  std::vector<std::pair<std::vector<size_t>, std::vector<glm::dvec2>>> loops;  // curves, polygon
+  for (size_t c = 0; c < curves.size(); ++c)
+    if (curves[c].closed && curves[c].points.size() >= 3) loops.push_back({{c}, curves[c].points});
+  auto near = [](glm::dvec2 a, glm::dvec2 b) { return glm::length(a - b) <= 1.5; };
+  for (size_t a = 0; a < curves.size(); ++a)
+    for (size_t b = a + 1; b < curves.size(); ++b) {
+      const auto &p = curves[a].points, &q = curves[b].points;
+      if (curves[a].closed || curves[b].closed || p.size() < 2 || q.size() < 2) continue;
+      std::vector<glm::dvec2> poly = p;
+      if (near(p.back(), q.front()) && near(p.front(), q.back()))
+        poly.insert(poly.end(), q.begin() + 1, q.end() - 1);
+      else if (near(p.back(), q.back()) && near(p.front(), q.front()))
+        poly.insert(poly.end(), q.rbegin() + 1, q.rend() - 1);
+      else
+        continue;
+      loops.push_back({{a, b}, poly});
+    }
+  for (const auto& [members, poly] : loops) {
+    double area = 0;
+    for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) area += poly[j].x * poly[i].y - poly[i].x * poly[j].y;
+    if (std::abs(area) < 1.0) continue;  // a loop with nothing inside says nothing of sides
+    for (size_t c : members) {
+      const auto& p = curves[c].points;
+      const size_t n = p.size();
+      for (size_t i = 0; i < n; ++i) {
+        const bool closed = curves[c].closed;
+        const glm::dvec2 prev = p[i > 0 ? i - 1 : (closed ? n - 1 : 0)], next = p[i + 1 < n ? i + 1 : (closed ? 0 : n - 1)];
+        glm::dvec2 normal;
+        if (!closed && (i == 0 || i + 1 == n)) {
+          // An end the two curves share: outwards is away from the loop's middle.
+          glm::dvec2 mid(0.0);
+          for (const glm::dvec2& v : poly) mid += v;
+          normal = p[i] - mid / double(poly.size());
+        } else {
+          const glm::dvec2 t = next - prev;
+          normal = glm::dvec2(-t.y, t.x);
+        }
+        const double len = glm::length(normal);
+        if (len < 1e-9) continue;
+        normal /= len;
+        if (inside(poly, p[i] + 0.5 * normal)) normal = -normal;
+        if (inside(poly, p[i] + 0.5 * normal)) continue;  // neither side is clearly out
+        out[c][i] = normal * (0.6 * radius);
+      }
     }
   }
   return out;
@@ -128,7 +146,7 @@ RegionTracker::RegionTracker(const Drawing& keyframe, const Image& first, const 
   }
   feature_now_ = feature_key_;
   inliers_ = int(feature_key_.size());
-  offsets_ = window_offsets(key_curves_, options_.patch.radius);
+  offsets_ = window_offsets(key_curves_, options_.point_radius);
 }
 
 bool RegionTracker::track_features(const GrayPyramid& next, Affine2& step_motion) {
@@ -163,7 +181,9 @@ bool RegionTracker::track_features(const GrayPyramid& next, Affine2& step_motion
   std::vector<size_t> index;
   for (size_t i = 0; i < n; ++i) {
     const glm::dvec2 guess = followed[i] ? fwd[i].position : step_motion(feature_now_[i]);
-    const PatchFit fit = align_patch(key_, feature_key_[i], next, guess, predicted.linear, options_.patch);
+    PatchAlignOptions corner = options_.patch;
+    corner.translation_only = true;
+    const PatchFit fit = align_patch(key_, feature_key_[i], next, guess, predicted.linear, corner);
     if (fit.aligned && fit.zncc >= options_.keyframe_zncc && glm::length(fit.position - guess) <= options_.max_disagreement) {
       key.push_back(feature_key_[i]);
       now.push_back(fit.position);
@@ -199,8 +219,13 @@ void RegionTracker::track_points(const GrayPyramid& next, const Affine2& step_mo
       guesses.push_back(step_motion(centre));
     }
   auto t0 = Clock::now();
-  const std::vector<FlowPoint> fwd = lucas_kanade(prev_, next, prev_centres, guesses, options_.flow);
-  const std::vector<double> fb = forward_backward_error(prev_, next, prev_centres, fwd, options_.flow);
+  LucasKanadeOptions flow = options_.flow;
+  flow.levels = options_.point_levels;
+  flow.window = 2 * options_.point_radius + 1;
+  PatchAlignOptions point_patch = options_.patch;
+  point_patch.radius = options_.point_radius;
+  const std::vector<FlowPoint> fwd = lucas_kanade(prev_, next, prev_centres, guesses, flow);
+  const std::vector<double> fb = forward_backward_error(prev_, next, prev_centres, fwd, flow);
   timings_.prepass_ms += ms_since(t0);
   t0 = Clock::now();
   const Affine2 region_now = region_;
@@ -214,7 +239,7 @@ void RegionTracker::track_points(const GrayPyramid& next, const Affine2& step_mo
       const glm::dvec2 back = region_now.linear * o;  // from the centre to the point, now
       const bool followed = fb[k] < options_.max_forward_backward;
       auto confirm = [&](glm::dvec2 guess, PatchFit& fit) {
-        fit = align_patch(key_, key_centre, next, guess, region_now.linear, options_.patch);
+        fit = align_patch(key_, key_centre, next, guess, region_now.linear, point_patch);
         return fit.aligned && fit.zncc >= options_.keyframe_zncc &&
                glm::length(fit.position - guess) <= options_.max_disagreement;
       };
@@ -224,6 +249,10 @@ void RegionTracker::track_points(const GrayPyramid& next, const Affine2& step_mo
       PatchFit fit;
       bool confirmed = followed && confirm(fwd[k].position, fit);
       if (!confirmed) confirmed = confirm(region_now(key_centre), fit);
+      if (std::getenv("RW_DEBUG2") && (key_curves_[c].name == "lips_inner_lower" || key_curves_[c].name == "lips_inner_upper") && i == 2)
+        std::fprintf(stderr, "%d %s: fb %.2f lk (%.1f %.1f) confirmed %d zncc %.2f fit (%.1f %.1f) prev (%.1f %.1f)\n", frame_.index,
+                     key_curves_[c].name.c_str(), fb[k], fwd[k].position.x, fwd[k].position.y, int(confirmed), fit.zncc,
+                     fit.position.x, fit.position.y, frame_.curves[c].points[i].x, frame_.curves[c].points[i].y);
       if (confirmed) {
         measured[c].push_back(fit.position - fit.linear * o);
         weights[c].push_back(1.0);

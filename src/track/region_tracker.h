@@ -38,8 +38,12 @@ namespace rw {
 
 struct RegionTrackOptions {
   LucasKanadeOptions flow;
+  // The curve points start from the region's motion, close already: their prepass needs fewer
+  // pyramid levels than the corners', which start from the frame before's motion.
+  int point_levels = 3;
   int pyramid_levels = 4;  // with the 15 px window, motions up to ~50 px a frame
   PatchAlignOptions patch;
+  int point_radius = 7;  // the curve points' windows (the corners' are patch.radius)
   FeatureOptions features;
   CurveShapeOptions shape;
   double region_margin = 0.5;         // the corners' region: the drawing's box grown by this much of its size a side
@@ -64,11 +68,14 @@ struct RegionTrackOptions {
   double resume_fraction = 0.5;
 };
 
-// Where each point's window is centred, from the point, in the keyframe: beside the point,
-// 0.6·radius along its normal, where another curve (or the other side of its own) lies within
-// two radii on one side and not on the other: the window then holds what the point is on (the
-// upper lip, the lid) rather than the gap between the two, which opens and closes (a mouth, an
-// eye) and which a centred window would follow to either side. 0 for every other point.
+// Where each point's window is centred, from the point, in the keyframe. A curve that bounds a
+// loop (a closed curve; two open curves that share both ends, as upper and lower lips do) has
+// what moves apart from it inside the loop: the mouth's gap that opens, the eyeball that turns
+// under a lid. A centred window there straddles the point's own side and the inside, and as the
+// inside changes it follows neither; so the window moves out of the loop, 0.6·radius along the
+// point's normal, onto what the point is on. Measured on Megamind shots 2 and 4 against dlib: the
+// mouth opening's correlation went from 0.10 and 0.15 (windows centred) to 0.63 and 0.58. 0 for
+// a point on no loop.
 std::vector<std::vector<glm::dvec2>> window_offsets(const std::vector<Curve>& curves, int radius);
 
 class RegionTracker : public CurveTracker {
