@@ -100,6 +100,18 @@ if(ROTOWARP_OPENCV)
   endif()
 endif()
 
+# tools/landmarks: dlib's 68 face landmarks per frame, the tracking tests' outside truth, run once
+# and committed (tests/data). Not part of rotowarp; off by default, so that neither a build nor
+# CI needs dlib: -DROTOWARP_LANDMARKS=ON with Debian's libdlib-dev and libdlib-data.
+option(ROTOWARP_LANDMARKS "Build tools/landmarks (needs dlib)" OFF)
+if(ROTOWARP_LANDMARKS)
+  find_package(dlib REQUIRED)
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio imgcodecs)
+  add_executable(rotowarp_landmarks tools/landmarks/landmarks.cpp)
+  target_include_directories(rotowarp_landmarks SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(rotowarp_landmarks PRIVATE dlib::dlib ${OpenCV_LIBS})
+endif()
+
 if(ROTOWARP_TESTS)
   enable_testing()
   find_package(Catch2 2 REQUIRED)

@@ -83,3 +83,26 @@ TEST_CASE("motion writer refuses what the reader would and leaves no file", "[cp
   CHECK_THROWS_AS(rw::write_motion(dir.file("bad.motion.json"), m), rw::UserError);
   CHECK_FALSE(fs::exists(dir.file("bad.motion.json")));
 }
+
+// The tracker's optional fields: a confidence per point beside "points", and "lost".
+TEST_CASE("motion round trip keeps the tracker's confidence and loss; bad ones are refused", "[cpu]") {
+  TempDir dir;
+  rw::Motion m = sample_motion();
+  m.frames[1].confidence = {{0.25, 1.0, 0.0}, {0.5}};
+  m.frames[2].lost = true;
+  rw::write_motion(dir.file("c.motion.json"), m);
+  const rw::Motion back = rw::read_motion(dir.file("c.motion.json"));
+  CHECK(back.frames[0].confidence == std::vector<std::vector<double>>{{}, {}});
+  CHECK(back.frames[1].confidence == m.frames[1].confidence);
+  CHECK_FALSE(back.frames[1].lost);
+  CHECK(back.frames[2].lost);
+  const std::string p = "m.motion.json";
+  require_refused(p, head + R"([{"index": 0, "curves": [{"name": "a", "points": [[1, 2]], "confidence": [1.5]}]}]})",
+                  R"(frames[0].curves[0].confidence[0]: not a number in [0, 1])");
+  require_refused(p, head + R"([{"index": 0, "curves": [{"name": "a", "points": [[1, 2]], "confidence": [1, 1]}]}]})",
+                  R"(frames[0].curves[0].confidence: 2 values for 1 points)");
+  require_refused(p, head + R"([{"index": 0, "lost": 1, "curves": [{"name": "a", "points": [[1, 2]]}]}]})",
+                  "frames[0].lost: not true or false");
+  m.frames[1].confidence = {{0.25, 1.0}, {0.5}};
+  CHECK_THROWS_AS(rw::write_motion(dir.file("bad.motion.json"), m), rw::UserError);
+}

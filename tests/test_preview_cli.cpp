@@ -203,9 +203,10 @@ TEST_CASE("preview: resized while it plays, validation clean", "[gpu][cli][previ
   CHECK(shot.height == 700);
 }
 
-// With a video, the preview tracks it; a driver point dragged on frame 3 becomes frame 3's and the
-// frames after it are tracked again from there, the frames before left as they were.
-TEST_CASE("preview: an edited driver frame re-tracks the frames after it", "[gpu][cli][preview][track]") {
+// With a video, the preview tracks it; a driver point dragged on frame 3 makes frame 3 a keyframe
+// (as `track --keyframe`): the frames on both sides are tracked again up to the neighbouring
+// keyframes (frame 0 and the end), blended from both sides.
+TEST_CASE("preview: an edited driver frame re-tracks the frames on both sides", "[gpu][cli][preview][track]") {
   Sandbox box;
   const Image face = load_image(kFace);
   SyntheticDrive drive;
@@ -236,13 +237,46 @@ TEST_CASE("preview: an edited driver frame re-tracks the frames after it", "[gpu
     FAIL("no jaw");
     return f.curves.front();
   };
-  for (int k = 0; k < 3; ++k) CHECK(jaw(b.frames[size_t(k)]).points == jaw(a.frames[size_t(k)]).points);
+  CHECK(jaw(b.frames[0]).points == jaw(a.frames[0]).points);
   CHECK(jaw(b.frames[3]).points[3] == glm::dvec2(222, 186));
-  // The frames after follow the corrected point (the flow carries it from where it now is).
+  // The frames before move part of the way, more the nearer they are to the edit.
+  const auto moved = [&](int k) { return glm::length(jaw(b.frames[size_t(k)]).points[3] - jaw(a.frames[size_t(k)]).points[3]); };
+  CHECK(moved(1) > 0.3);
+  CHECK(moved(2) > moved(1));
+  // The frames after follow the corrected point (tracked from where it now is).
   for (int k = 4; k < 6; ++k) {
     INFO("frame " << k);
     CHECK(glm::length(jaw(b.frames[size_t(k)]).points[3] - jaw(a.frames[size_t(k)]).points[3]) > 3);
   }
+}
+
+// A motion with the tracker's confidence shows its driver points coloured by it: red where the
+// tracker was unsure (0), green where it was sure (1).
+TEST_CASE("preview: a motion's confidence colours its driver points", "[gpu][cli][preview][track]") {
+  Sandbox box;
+  SyntheticDrive drive;
+  Motion m = drive.motion(read_drawing(kFaceDrawing), 4, 24);
+  const auto red_pixels = [&](double confidence, const std::string& name) {
+    for (MotionFrame& f : m.frames) {
+      f.confidence.clear();
+      for (const Curve& c : f.curves) f.confidence.emplace_back(c.points.size(), confidence);
+    }
+    write_motion(box.path(name + ".motion.json"), m);
+    run_script(box, "--motion " + box.path(name + ".motion.json") + " --target " + kFace + " --target-drawing " + kFaceDrawing,
+               name, "frame 1\n");
+    const Image shot = load_image(box.path(name + ".png"));
+    int count = 0;
+    for (int y = 0; y < shot.height; ++y)
+      for (int x = 0; x < shot.width; ++x) {
+        const uint8_t* p = shot.pixel(x, y);
+        count += p[0] == 255 && p[1] == 0 && p[2] == 0;
+      }
+    return count;
+  };
+  const int unsure = red_pixels(0.0, "unsure"), sure = red_pixels(1.0, "sure");
+  INFO("pure red pixels: " << unsure << " unsure, " << sure << " sure");
+  CHECK(unsure > 100);
+  CHECK(sure == 0);
 }
 
 // A device lost while the preview plays (the Context's test hook) ends it with one line naming

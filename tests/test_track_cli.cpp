@@ -78,7 +78,8 @@ TEST_CASE("track command: a folder of frames becomes a motion that follows them"
 TEST_CASE("track command: the device's motion is the CPU's", "[gpu][cli][track]") {
   Sandbox box;
   write_frames(box, 5, 2);
-  for (const std::string extra : {"", " --refine"}) {
+  // The thesis' scheme: the region tracker (the default) runs on the CPU alone.
+  for (const std::string extra : {" --method thesis", " --method thesis --refine"}) {
     INFO("track" << extra);
     const Run device = run_rotowarp(box, track_args(box, "frames", ROTOWARP_ASSETS "/astronaut.drawing.json") + extra);
     INFO(device.err);
@@ -137,4 +138,55 @@ TEST_CASE("track command: bad input is refused with one line and no motion", "[c
           ".json");
   save_png(box.path("frames/0003.png"), Image::blank(100, 80));
   refused(run_rotowarp(box, track_args(box, "frames", ROTOWARP_ASSETS "/astronaut.drawing.json")), "0003.png", "100x80");
+}
+
+// Keyframes: the motion passes through each exactly; a bad one is refused before anything is
+// tracked, with one line naming it.
+TEST_CASE("track command: --keyframe is met exactly, and a bad one is refused", "[cpu][cli][track]") {
+  Sandbox box;
+  write_frames(box, 6, 2);
+  Drawing key = read_drawing(ROTOWARP_ASSETS "/astronaut.drawing.json");
+  for (Curve& c : key.curves)
+    for (glm::dvec2& p : c.points) p += glm::dvec2(8.5, 0.25);  // frame 4: moved 8 px, and a little more
+  write_drawing(box.path("key.drawing.json"), key);
+  const std::string args = track_args(box, "frames", ROTOWARP_ASSETS "/astronaut.drawing.json") + " --no-snap";
+  const Run r = run_rotowarp(box, args + " --keyframe 4=" + box.path("key.drawing.json"));
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const Motion m = read_motion(box.path("out.motion.json"));
+  REQUIRE(m.frames.size() == 6);
+  for (size_t c = 0; c < key.curves.size(); ++c) CHECK(m.frames[4].curves[c].points == key.curves[c].points);
+  REQUIRE(!m.frames[2].confidence.empty());
+  const auto refused = [&](const std::string& extra, const std::string& file, const std::string& what) {
+    test::check_refused(box, run_rotowarp(box, args + extra), file, what, {"out.motion.json"});
+  };
+  test::fs::remove(box.path("out.motion.json"));
+  refused(" --keyframe four=" + box.path("key.drawing.json"), "", "expected N=FILE.drawing.json");
+  refused(" --keyframe 0=" + box.path("key.drawing.json"), "", "after the first frame");
+  refused(" --keyframe 9=" + box.path("key.drawing.json"), "", "no such frame");
+  Drawing fewer = key;
+  fewer.curves.pop_back();
+  write_drawing(box.path("fewer.drawing.json"), fewer);
+  refused(" --keyframe 4=" + box.path("fewer.drawing.json"), "fewer.drawing.json", "curves, but");
+  const Run bad = run_rotowarp(box, args + " --method snake");
+  CHECK(bad.status == 2);
+  CHECK(bad.err.find("--method: snake not in {region,thesis}") != std::string::npos);
+}
+
+// A clip of two shots: the loss is said in one line at the cut; --stop-at-loss ends the motion
+// there.
+TEST_CASE("track command: the loss at a shot cut is said, --stop-at-loss ends there", "[cpu][cli][track][real]") {
+  Sandbox box;
+  const std::string args = "track --video " ROTOWARP_OPENCV_DATA "/Megamind.avi --drawing " ROTOWARP_TEST_DATA
+                           "/megamind_shot2.drawing.json --no-snap --first 148 --last 160 -o " +
+                           box.path("out.motion.json");
+  const Run r = run_rotowarp(box, args + " -q");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK(r.err.find("lost at frame 154") != std::string::npos);
+  CHECK(read_motion(box.path("out.motion.json")).frames.size() == 13);
+  const Run stop = run_rotowarp(box, args + " -q --stop-at-loss");
+  REQUIRE(stop.status == 0);
+  CHECK(stop.err.find("lost at frame 154; the motion ends at frame 153") != std::string::npos);
+  CHECK(read_motion(box.path("out.motion.json")).frames.back().index == 153);
 }

@@ -1,5 +1,4 @@
 #include <cstdio>
-#include <map>
 #include <string>
 #include <vector>
 
@@ -21,12 +20,12 @@ void add_track_command(CLI::App& app) {
   cmd->add_option("--first", job.range.first, "First frame to track (counted from 0)")->capture_default_str();
   cmd->add_option("--last", job.range.last, "Last frame to track (default: the end)");
   cmd->add_option("--overlay", job.overlay, "Also write each frame with its tracked curves: a video (.mp4) or a folder (%06d.png)");
-  static std::map<std::string, TrackMethod> methods{{"region", TrackMethod::Region}, {"thesis", TrackMethod::Thesis}};
-  cmd->add_option("--method", job.options.method,
+  static std::string method = "region";
+  cmd->add_option("--method", method,
                   "region: a motion model of the whole region, curves that keep their shape, failure checks; "
                   "thesis: the thesis' block matching and Horn-Schunck flow, for comparison")
-      ->transform(CLI::CheckedTransformer(methods, CLI::ignore_case))
-      ->default_str("region");
+      ->check(CLI::IsMember({"region", "thesis"}))
+      ->capture_default_str();
   cmd->add_flag("--no-snap", no_snap, "Take the drawing as already on the first frame's edges");
   cmd->add_flag("--refine", refine, "Also run the snake on every frame (the thesis'; measured less accurate, see README)");
   cmd->add_option("--min-confidence", job.options.min_confidence,
@@ -58,6 +57,7 @@ void add_track_command(CLI::App& app) {
         throw UserError("--keyframe " + k + ": expected N=FILE.drawing.json, N a frame index");
       job.keyframes.push_back(Keyframe{index, k.substr(eq + 1)});
     }
+    job.options.method = method == "thesis" ? TrackMethod::Thesis : TrackMethod::Region;
     job.snap_first = !no_snap;
     job.options.refine = refine;
     job.on_device = !cpu;

@@ -15,6 +15,7 @@
 #include "snap/edge_image.h"
 #include "snap/snap_job.h"
 #include "track/curve_shape.h"
+#include "track/keyframe_tracking.h"
 #include "track/track_overlay.h"
 #include "video/video_writer.h"
 
@@ -115,55 +116,6 @@ Drawing read_keyframe(const Keyframe& k, const Drawing& first, const std::string
     d.curves[c].corners = first.curves[c].corners;
   }
   return d;
-}
-
-// A keyframe as a tracked frame: every point given by the user.
-TrackedFrame keyframe_frame(const Drawing& d) {
-  TrackedFrame f;
-  f.curves = d.curves;
-  for (const Curve& c : d.curves) {
-    f.confidence.emplace_back(c.points.size(), 1.0);
-    f.source.emplace_back(c.points.size(), PointSource::Frame0);
-  }
-  return f;
-}
-
-// Between keyframes a and b, frame k's points from the pass forward from a (weight w, the
-// nearer a is, the more) and the pass backward from b, each also weighted by its confidence, so
-// that a pass that lost a point or the region leaves it to the other (Agarwala et al. 2004
-// solve the two jointly; a blend of two independent passes carries a correction at a keyframe to
-// both sides in the same way and needs no solver). A curve that would gain a self-crossing takes
-// the nearer pass' shape.
-TrackedFrame blend(const TrackedFrame& fwd, const TrackedFrame& bwd, double w, const std::vector<Curve>& key) {
-  TrackedFrame out = fwd;
-  out.lost = fwd.lost && bwd.lost;
-  for (size_t c = 0; c < out.curves.size(); ++c) {
-    for (size_t i = 0; i < out.curves[c].points.size(); ++i) {
-      // Floored: two passes both unsure of a point still give a position between them.
-      const double a = w * std::max(0.05, fwd.confidence[c][i]), b = (1 - w) * std::max(0.05, bwd.confidence[c][i]);
-      out.curves[c].points[i] = (a * fwd.curves[c].points[i] + b * bwd.curves[c].points[i]) / (a + b);
-      out.confidence[c][i] = w * fwd.confidence[c][i] + (1 - w) * bwd.confidence[c][i];
-      out.source[c][i] = a >= b ? fwd.source[c][i] : bwd.source[c][i];
-    }
-    if (self_crossings(out.curves[c].points, key[c].closed) > self_crossings(key[c].points, key[c].closed))
-      out.curves[c].points = (w >= 0.5 ? fwd : bwd).curves[c].points;
-  }
-  return out;
-}
-
-// The frames lo..hi of `frames` (positions in the range) tracked from frame `from` with drawing d,
-// forwards (from < lo) or backwards (from > hi); out[k − lo].
-std::vector<TrackedFrame> track_pass(const std::vector<Frame>& frames, int from, int lo, int hi, const Drawing& d,
-                                     const TrackOptions& opt, const gpu::Context* device, const std::function<void()>& tick) {
-  std::vector<TrackedFrame> out(size_t(std::max(0, hi - lo + 1)));
-  if (hi < lo) return out;
-  const std::unique_ptr<CurveTracker> tracker = make_tracker(d, frames[size_t(from)].image, opt, device);
-  const int dir = from < lo ? 1 : -1;
-  for (int k = from + dir; k >= lo && k <= hi; k += dir) {
-    out[size_t(k - lo)] = tracker->step(frames[size_t(k)].image);
-    tick();
-  }
-  return out;
 }
 
 // The frame before f was unlike both its neighbours (a damaged or misplaced frame): its curves
@@ -317,22 +269,19 @@ TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int
     auto tick = [&] {
       if (progress) progress(++done, work);
     };
+    std::vector<Image> images;
+    images.reserve(frames.size());
+    for (Frame& f : frames) images.push_back(std::move(f.image));
     for (size_t a = 0; a < anchors.size(); ++a) {
       const auto& [at, d] = anchors[a];
       tracked[size_t(at)] = keyframe_frame(d);
-      if (a + 1 == anchors.size()) {
-        const auto f = track_pass(frames, at, at + 1, n - 1, d, opt, match_device, tick);
-        for (size_t k = 0; k < f.size(); ++k) tracked[size_t(at + 1) + k] = f[k];
-        continue;
-      }
-      const auto& [bt, bd] = anchors[a + 1];
-      const auto fwd = track_pass(frames, at, at + 1, bt - 1, d, opt, match_device, tick);
-      const auto bwd = track_pass(frames, bt, at + 1, bt - 1, bd, opt, match_device, tick);
-      for (int k = at + 1; k < bt; ++k) {
-        const double w = double(bt - k) / double(bt - at);
-        tracked[size_t(k)] = blend(fwd[size_t(k - at - 1)], bwd[size_t(k - at - 1)], w, (w >= 0.5 ? d : bd).curves);
-      }
+      const bool last = a + 1 == anchors.size();
+      const int bt = last ? n : anchors[a + 1].first;
+      const auto between =
+          track_between(images, at, d, bt, last ? nullptr : &anchors[a + 1].second, opt, match_device, tick);
+      for (size_t k = 0; k < between.size(); ++k) tracked[size_t(at + 1) + k] = between[k];
     }
+    for (size_t k = 0; k < frames.size(); ++k) frames[k].image = std::move(images[k]);
     rep.track_ms += ms_since(t0);
     for (int k = 0; k < n; ++k) {
       if (note_loss(tracked[size_t(k)], frames[size_t(k)].index)) break;

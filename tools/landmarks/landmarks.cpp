@@ -1,15 +1,17 @@
 // The tests' outside truth for tracking on real footage (issue 16): dlib's 68-point face
 // landmarks (iBUG 300-W layout, shape_predictor_68_face_landmarks.dat from Debian's
 // libdlib-data) on every frame of a range of a video, written as JSON. Not part of rotowarp
-// and not a dependency of it: built only where dlib is found (CMakeLists.txt), run once, and
-// its output committed under tests/data/.
+// and not a dependency of it: built only when asked for (ROTOWARP_LANDMARKS, CMakeLists.txt),
+// run once, and its output committed under tests/data/, with the frames where dlib is visibly
+// wrong listed as "untrusted" by the person who looked at the sheets.
 //
-//   rotowarp_landmarks VIDEO FIRST LAST OUT.json [SHEET_DIR]
+//   cmake -S . -B build-landmarks -DROTOWARP_LANDMARKS=ON -DROTOWARP_TESTS=OFF && cmake --build build-landmarks --target rotowarp_landmarks
+//   build-landmarks/rotowarp_landmarks VIDEO FIRST LAST OUT.json [SHEET_DIR]
 //
 // Frames are read in order with OpenCV's VideoCapture and counted from 0, as rotowarp's
 // FrameSource counts them. The face box is dlib's HOG detector's largest box; where it finds
-// none, the box of the frame before (marked "detected": false). With SHEET_DIR, every frame is
-// also written with its landmarks drawn, for the person who marks the untrusted frames.
+// none, the box of the nearest frame where it found one (marked "detected": false). With
+// SHEET_DIR, every frame is also written with its landmarks drawn.
 #include <dlib/image_processing.h>
 #include <dlib/image_processing/frontal_face_detector.h>
 #include <dlib/opencv.h>

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
+#include <set>
 
 #include "animate/contact_sheet.h"
 #include "animate/frame_renderer.h"
@@ -25,6 +26,7 @@
 #include "image/draw.h"
 #include "image/image_io.h"
 #include "track/track_job.h"
+#include "track/keyframe_tracking.h"
 #include "track/track_overlay.h"
 #include "track/tracker.h"
 #include "video/frame_source.h"
@@ -55,9 +57,10 @@ struct PreviewState {
   std::unique_ptr<FrameRenderer> renderer;
   uint64_t rendered_revision = ~0ull;
   // With --video: its frames, and what the tracker knew of each point (an edit of a driver
-  // frame re-tracks the frames after it from there).
+  // frame makes it a keyframe and re-tracks the frames on both sides up to the next keyframes).
   std::vector<Image> frames;
   std::vector<TrackedFrame> tracked;
+  std::set<int> keyframes;     // frame 0 and every driver frame edited: tracking passes through them
   Drawing source0;             // the driver's frame 0 as snapped, with its flags and corners
   int source_frame = -1;       // the frame whose curves the source editor holds
   uint64_t source_committed = 0;
@@ -176,17 +179,36 @@ Drawing driver_drawing(const PreviewState& s, const std::vector<Curve>& curves) 
   return d;
 }
 
-// Tracks frames k+1.. from frame k's curves, as `rotowarp track` would from a drawing of frame k.
-void retrack_from(const gpu::Context& ctx, PreviewState& s, int k) {
-  const Drawing start = driver_drawing(s, s.motion.frames[size_t(k)].curves);
+// Frame k becomes a keyframe (its curves as they are now) and the frames from the keyframe before
+// it to the one after it are tracked again, blended from both sides as `rotowarp track
+// --keyframe` does (track/keyframe_tracking.h): an edit reaches back and forth up to the
+// neighbouring keyframes.
+void retrack_around(const gpu::Context& ctx, PreviewState& s, int k) {
   TrackOptions opt;
   opt.sigma = snap_sigma(s.frames[size_t(k)], SnapOptions{});
-  const std::unique_ptr<CurveTracker> tracker = make_tracker(start, s.frames[size_t(k)], opt, &ctx);
-  s.tracked[size_t(k)] = tracker->current();
-  for (size_t j = size_t(k) + 1; j < s.frames.size(); ++j) {
-    s.tracked[j] = tracker->step(s.frames[j]);
-    s.motion.frames[j].curves.clear();
-    for (const Curve& c : s.tracked[j].curves) s.motion.frames[j].curves.push_back(Curve{c.name, false, false, c.points, {}});
+  s.keyframes.insert(k);
+  s.tracked[size_t(k)] = keyframe_frame(driver_drawing(s, s.motion.frames[size_t(k)].curves));
+  auto store = [&](int a, const std::vector<TrackedFrame>& between) {
+    for (size_t j = 0; j < between.size(); ++j) {
+      const size_t f = size_t(a) + 1 + j;
+      s.tracked[f] = between[j];
+      s.motion.frames[f].curves.clear();
+      for (const Curve& c : between[j].curves) s.motion.frames[f].curves.push_back(Curve{c.name, false, false, c.points, {}});
+    }
+  };
+  const Drawing here = driver_drawing(s, s.motion.frames[size_t(k)].curves);
+  const auto after = s.keyframes.upper_bound(k);
+  if (k > 0) {
+    const int a = *std::prev(s.keyframes.lower_bound(k));
+    const Drawing before = driver_drawing(s, s.motion.frames[size_t(a)].curves);
+    store(a, track_between(s.frames, a, before, k, &here, opt, &ctx));
+  }
+  if (after == s.keyframes.end()) {
+    store(k, track_between(s.frames, k, here, int(s.frames.size()), nullptr, opt, &ctx));
+  } else {
+    const int b = *after;
+    const Drawing next = driver_drawing(s, s.motion.frames[size_t(b)].curves);
+    store(k, track_between(s.frames, k, here, b, &next, opt, &ctx));
   }
 }
 
@@ -211,8 +233,9 @@ void track_video(const gpu::Context& ctx, PreviewState& s, const std::string& vi
     s.motion.frames.push_back(std::move(m));
   }
   s.tracked.assign(s.frames.size(), TrackedFrame{});
+  s.keyframes.clear();
   s.motion_path = video;
-  retrack_from(ctx, s, 0);
+  retrack_around(ctx, s, 0);
   ++s.generation;
 }
 
@@ -229,7 +252,7 @@ void sync_source(const gpu::Context& ctx, PreviewState& s, bool dragging) {
         throw UserError("preview: a driver frame keeps its curves' point counts (" + m.curves[c].name + ")");
       m.curves[c].points = d.curves[c].points;
     }
-    retrack_from(ctx, s, s.frame);
+    retrack_around(ctx, s, s.frame);
     if (s.frame == 0) s.renderer.reset();  // frame 0 is what the map is fitted on
     ++s.generation;
     s.source_committed = s.source.revision();
@@ -499,6 +522,19 @@ void add_preview_command(CLI::App& app) {
           shown.curves = s.source.drawing().curves;
           window.picture(window.upload(0, track_overlay(s.frames[size_t(s.frame)], shown, TrackOptions{}.min_confidence)),
                          s.motion.width, s.motion.height, l.driver_x, l.y);
+        } else if (!s.motion.frames[size_t(s.frame)].confidence.empty()) {
+          // A tracked motion: its points coloured by the tracker's confidence, red to green.
+          const MotionFrame& m = s.motion.frames[size_t(s.frame)];
+          TrackedFrame shown;
+          shown.curves = driver_drawing(s, m.curves).curves;
+          for (size_t c = 0; c < m.curves.size(); ++c) {
+            const size_t n = m.curves[c].points.size();
+            shown.confidence.push_back(c < m.confidence.size() && m.confidence[c].size() == n ? m.confidence[c]
+                                                                                              : std::vector<double>(n, 1.0));
+            shown.source.emplace_back(n, PointSource::Keyframe);
+          }
+          window.picture(window.upload(0, track_overlay(driver_base, shown, 0.0)), s.motion.width, s.motion.height,
+                         l.driver_x, l.y);
         } else {
           window.picture(window.upload(0, with_curves(driver_base, driver, Rgba8{80, 255, 120, 255}, nullptr)),
                          s.motion.width, s.motion.height, l.driver_x, l.y);

@@ -1,0 +1,76 @@
+#include "track/keyframe_tracking.h"
+
+#include <algorithm>
+#include <memory>
+
+#include "track/curve_shape.h"
+
+namespace rw {
+
+TrackedFrame keyframe_frame(const Drawing& d) {
+  TrackedFrame f;
+  f.curves = d.curves;
+  for (const Curve& c : d.curves) {
+    f.confidence.emplace_back(c.points.size(), 1.0);
+    f.source.emplace_back(c.points.size(), PointSource::Frame0);
+  }
+  return f;
+}
+
+namespace {
+
+// Between keyframes a and b, frame k's points from the pass forward from a (weight w, the
+// nearer a is, the more) and the pass backward from b, each also weighted by its confidence, so
+// that a pass that lost a point or the region leaves it to the other (Agarwala et al. 2004
+// solve the two jointly; a blend of two independent passes carries a correction at a keyframe to
+// both sides in the same way and needs no solver). A curve that would gain a self-crossing takes
+// the nearer pass' shape.
+TrackedFrame blend(const TrackedFrame& fwd, const TrackedFrame& bwd, double w, const std::vector<Curve>& key) {
+  TrackedFrame out = fwd;
+  out.lost = fwd.lost && bwd.lost;
+  for (size_t c = 0; c < out.curves.size(); ++c) {
+    for (size_t i = 0; i < out.curves[c].points.size(); ++i) {
+      // Floored: two passes both unsure of a point still give a position between them.
+      const double a = w * std::max(0.05, fwd.confidence[c][i]), b = (1 - w) * std::max(0.05, bwd.confidence[c][i]);
+      out.curves[c].points[i] = (a * fwd.curves[c].points[i] + b * bwd.curves[c].points[i]) / (a + b);
+      out.confidence[c][i] = w * fwd.confidence[c][i] + (1 - w) * bwd.confidence[c][i];
+      out.source[c][i] = a >= b ? fwd.source[c][i] : bwd.source[c][i];
+    }
+    if (self_crossings(out.curves[c].points, key[c].closed) > self_crossings(key[c].points, key[c].closed))
+      out.curves[c].points = (w >= 0.5 ? fwd : bwd).curves[c].points;
+  }
+  return out;
+}
+
+// The frames lo..hi of `frames` (positions in the range) tracked from frame `from` with drawing d,
+// forwards (from < lo) or backwards (from > hi); out[k − lo].
+std::vector<TrackedFrame> track_pass(const std::vector<Image>& frames, int from, int lo, int hi, const Drawing& d,
+                                     const TrackOptions& opt, const gpu::Context* device, const std::function<void()>& tick) {
+  std::vector<TrackedFrame> out(size_t(std::max(0, hi - lo + 1)));
+  if (hi < lo) return out;
+  const std::unique_ptr<CurveTracker> tracker = make_tracker(d, frames[size_t(from)], opt, device);
+  const int dir = from < lo ? 1 : -1;
+  for (int k = from + dir; k >= lo && k <= hi; k += dir) {
+    out[size_t(k - lo)] = tracker->step(frames[size_t(k)]);
+    if (tick) tick();
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<TrackedFrame> track_between(const std::vector<Image>& frames, int a, const Drawing& da, int b,
+                                        const Drawing* db, const TrackOptions& options, const gpu::Context* device,
+                                        const std::function<void()>& tick) {
+  const std::vector<TrackedFrame> fwd = track_pass(frames, a, a + 1, b - 1, da, options, device, tick);
+  if (!db) return fwd;
+  const std::vector<TrackedFrame> bwd = track_pass(frames, b, a + 1, b - 1, *db, options, device, tick);
+  std::vector<TrackedFrame> out(fwd.size());
+  for (int k = a + 1; k < b; ++k) {
+    const double w = double(b - k) / double(b - a);
+    out[size_t(k - a - 1)] = blend(fwd[size_t(k - a - 1)], bwd[size_t(k - a - 1)], w, (w >= 0.5 ? da : *db).curves);
+  }
+  return out;
+}
+
+}  // namespace rw

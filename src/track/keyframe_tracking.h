@@ -1,0 +1,26 @@
+#pragma once
+// Tracking between keyframes (`track --keyframe`, the preview's edits of driver frames): the
+// frames between two keyframes are tracked from both and blended, so that a correction at a
+// keyframe reaches the frames on both sides up to the neighbouring keyframes; after the last
+// keyframe, from it alone.
+#include <functional>
+#include <vector>
+
+#include "drawing/drawing.h"
+#include "image/image.h"
+#include "track/tracker.h"
+
+namespace rw {
+
+// A keyframe as a tracked frame: every point given by the user, with confidence 1.
+TrackedFrame keyframe_frame(const Drawing& d);
+
+// Frames a+1 .. b−1 of `frames` (positions), tracked forwards from frame a (drawing da) and, with
+// db, backwards from frame b (drawing db) and blended: out[k − a − 1]. Without db, b is the end
+// (frames.size()) and only the forward pass runs. tick() is called after every tracked frame of
+// either pass.
+std::vector<TrackedFrame> track_between(const std::vector<Image>& frames, int a, const Drawing& da, int b,
+                                        const Drawing* db, const TrackOptions& options, const gpu::Context* device,
+                                        const std::function<void()>& tick = {});
+
+}  // namespace rw
