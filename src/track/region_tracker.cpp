@@ -4,8 +4,6 @@
 #include <cmath>
 #include <stdexcept>
 #include <limits>
-#include <cstdio>
-#include <cstdlib>
 
 #include <glm/geometric.hpp>
 
@@ -197,9 +195,6 @@ bool RegionTracker::track_features(const GrayPyramid& next, Affine2& step_motion
   const RansacFit region = ransac_similarity(key, now, options_.ransac_threshold);
   region_ = region.motion;
   inliers_ = step.inliers;
-  if (std::getenv("RW_DEBUG"))
-    std::fprintf(stderr, "frame %d: zncc %.3f %zu features, %zu fb ok, step inliers %d, key/now %zu, region inliers %d, scale %.3f shift %.1f %.1f\n",
-                 frame_.index, region_zncc(prev_, next, step_motion), n, from.size(), step.inliers, key.size(), region.inliers, region_.scale(), region_.shift.x, region_.shift.y);
   // Every corner where the region puts it unless it was measured and agrees: a lost corner is
   // found again from there on the next frame.
   feature_now_ = moved(region_, feature_key_);
@@ -249,10 +244,6 @@ void RegionTracker::track_points(const GrayPyramid& next, const Affine2& step_mo
       PatchFit fit;
       bool confirmed = followed && confirm(fwd[k].position, fit);
       if (!confirmed) confirmed = confirm(region_now(key_centre), fit);
-      if (std::getenv("RW_DEBUG2") && (key_curves_[c].name == "lips_inner_lower" || key_curves_[c].name == "lips_inner_upper") && i == 2)
-        std::fprintf(stderr, "%d %s: fb %.2f lk (%.1f %.1f) confirmed %d zncc %.2f fit (%.1f %.1f) prev (%.1f %.1f)\n", frame_.index,
-                     key_curves_[c].name.c_str(), fb[k], fwd[k].position.x, fwd[k].position.y, int(confirmed), fit.zncc,
-                     fit.position.x, fit.position.y, frame_.curves[c].points[i].x, frame_.curves[c].points[i].y);
       if (confirmed) {
         measured[c].push_back(fit.position - fit.linear * o);
         weights[c].push_back(1.0);
