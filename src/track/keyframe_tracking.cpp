@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "track/curve_shape.h"
+#include "track/region_tracker.h"
 
 namespace rw {
 
@@ -45,10 +46,14 @@ TrackedFrame blend(const TrackedFrame& fwd, const TrackedFrame& bwd, double w, c
 // The frames lo..hi of `frames` (positions in the range) tracked from frame `from` with drawing d,
 // forwards (from < lo) or backwards (from > hi); out[k − lo].
 std::vector<TrackedFrame> track_pass(const std::vector<Image>& frames, int from, int lo, int hi, const Drawing& d,
-                                     const TrackOptions& opt, const gpu::Context* device, const std::function<void()>& tick) {
+                                     const TrackOptions& opt, const gpu::Context* device, const std::function<void()>& tick,
+                                     const std::vector<KeyframeRef>& all) {
   std::vector<TrackedFrame> out(size_t(std::max(0, hi - lo + 1)));
   if (hi < lo) return out;
   const std::unique_ptr<CurveTracker> tracker = make_tracker(d, frames[size_t(from)], opt, device);
+  if (auto* region = dynamic_cast<RegionTracker*>(tracker.get()))
+    for (const KeyframeRef& k : all)
+      if (k.at != from) region->add_reference(*k.drawing, frames[size_t(k.at)]);
   const int dir = from < lo ? 1 : -1;
   for (int k = from + dir; k >= lo && k <= hi; k += dir) {
     out[size_t(k - lo)] = tracker->step(frames[size_t(k)]);
@@ -61,10 +66,10 @@ std::vector<TrackedFrame> track_pass(const std::vector<Image>& frames, int from,
 
 std::vector<TrackedFrame> track_between(const std::vector<Image>& frames, int a, const Drawing& da, int b,
                                         const Drawing* db, const TrackOptions& options, const gpu::Context* device,
-                                        const std::function<void()>& tick) {
-  const std::vector<TrackedFrame> fwd = track_pass(frames, a, a + 1, b - 1, da, options, device, tick);
+                                        const std::function<void()>& tick, const std::vector<KeyframeRef>& all) {
+  const std::vector<TrackedFrame> fwd = track_pass(frames, a, a + 1, b - 1, da, options, device, tick, all);
   if (!db) return fwd;
-  const std::vector<TrackedFrame> bwd = track_pass(frames, b, a + 1, b - 1, *db, options, device, tick);
+  const std::vector<TrackedFrame> bwd = track_pass(frames, b, a + 1, b - 1, *db, options, device, tick, all);
   std::vector<TrackedFrame> out(fwd.size());
   for (int k = a + 1; k < b; ++k) {
     const double w = double(b - k) / double(b - a);

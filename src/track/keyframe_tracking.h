@@ -15,12 +15,20 @@ namespace rw {
 // A keyframe as a tracked frame: every point given by the user, with confidence 1.
 TrackedFrame keyframe_frame(const Drawing& d);
 
+// A keyframe: its position in the frames and its drawing.
+struct KeyframeRef {
+  int at = 0;
+  const Drawing* drawing = nullptr;
+};
+
 // Frames a+1 .. b−1 of `frames` (positions), tracked forwards from frame a (drawing da) and, with
 // db, backwards from frame b (drawing db) and blended: out[k − a − 1]. Without db, b is the end
-// (frames.size()) and only the forward pass runs. tick() is called after every tracked frame of
-// either pass.
+// (frames.size()) and only the forward pass runs. The region tracker of each pass also looks for
+// the points with the appearance of every keyframe in `all` other than its own
+// (RegionTracker::add_reference). tick() is called after every tracked frame of either pass.
 std::vector<TrackedFrame> track_between(const std::vector<Image>& frames, int a, const Drawing& da, int b,
                                         const Drawing* db, const TrackOptions& options, const gpu::Context* device,
-                                        const std::function<void()>& tick = {});
+                                        const std::function<void()>& tick = {},
+                                        const std::vector<KeyframeRef>& all = {});
 
 }  // namespace rw

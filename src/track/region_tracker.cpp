@@ -244,6 +244,25 @@ void RegionTracker::track_points(const GrayPyramid& next, const Affine2& step_mo
       PatchFit fit;
       bool confirmed = followed && confirm(fwd[k].position, fit);
       if (!confirmed) confirmed = confirm(region_now(key_centre), fit);
+      // Against the other keyframes' appearance of the point too, from where the prepass put it,
+      // each window turned from its keyframe by the region's motion through this pass' keyframe;
+      // the best match of all stands (an eye closed or a mouth open in this keyframe and not in
+      // that one).
+      if (followed) {
+        for (const Reference& r : references_) {
+          const glm::dvec2 ro = r.offsets[c][i], rc = r.curves[c].points[i] + ro;
+          const glm::dmat2 linear = region_now.linear * r.to_key.linear;
+          const glm::dvec2 guess = fwd[k].position - back + linear * ro;
+          const PatchFit other = align_patch(r.frame, rc, next, guess, linear, point_patch);
+          if (other.aligned && other.zncc >= options_.keyframe_zncc && (!confirmed || other.zncc > fit.zncc) &&
+              glm::length(other.position - guess) <= options_.max_disagreement) {
+            // Put back as a window of this keyframe's: the point, then this keyframe's offset.
+            fit = other;
+            fit.position = other.position - other.linear * ro + other.linear * o;
+            confirmed = true;
+          }
+        }
+      }
       if (confirmed) {
         measured[c].push_back(fit.position - fit.linear * o);
         weights[c].push_back(1.0);
@@ -270,6 +289,24 @@ void RegionTracker::track_points(const GrayPyramid& next, const Affine2& step_mo
         fit_curve_shape(key.points, measured[c], weights[c], key.closed, region_now, options_.shape).points;
   }
   timings_.shape_ms += ms_since(t0);
+}
+
+void RegionTracker::add_reference(const Drawing& keyframe, const Image& frame) {
+  if (keyframe.curves.size() != key_curves_.size())
+    throw std::invalid_argument("RegionTracker: a reference with other curves than the keyframe's");
+  Reference r;
+  r.frame = to_gray(frame);
+  r.curves = keyframe.curves;
+  r.offsets = window_offsets(r.curves, options_.point_radius);
+  std::vector<glm::dvec2> from, to;
+  for (size_t c = 0; c < r.curves.size(); ++c) {
+    if (r.curves[c].points.size() != key_curves_[c].points.size())
+      throw std::invalid_argument("RegionTracker: a reference with other point counts than the keyframe's");
+    from.insert(from.end(), r.curves[c].points.begin(), r.curves[c].points.end());
+    to.insert(to.end(), key_curves_[c].points.begin(), key_curves_[c].points.end());
+  }
+  r.to_key = fit_similarity(from, to);
+  references_.push_back(std::move(r));
 }
 
 bool RegionTracker::find_again(const GrayPyramid& next) {

@@ -87,6 +87,11 @@ class RegionTracker : public CurveTracker {
   const TrackedFrame& current() const override { return frame_; }
   const TrackTimings& timings() const override { return timings_; }
 
+  // Another keyframe's drawing and frame (of the same curves): where a point is not confirmed
+  // against this tracker's keyframe, it is looked for with that one's appearance too
+  // (keyframe_tracking.h gives each pass every other keyframe).
+  void add_reference(const Drawing& keyframe, const Image& frame);
+
   // The region's motion from the keyframe to the current frame.
   const Affine2& region_motion() const { return region_; }
   // How many corners the region has, and how many followed it into the current frame.
@@ -99,8 +104,16 @@ class RegionTracker : public CurveTracker {
   bool find_again(const GrayPyramid& next);
   double region_zncc(const GrayPyramid& prev, const GrayPyramid& next, const Affine2& step) const;
 
+  struct Reference {
+    GrayFrame frame;
+    std::vector<Curve> curves;
+    std::vector<std::vector<glm::dvec2>> offsets;
+    Affine2 to_key;  // similarity of its drawing to the keyframe's
+  };
+
   RegionTrackOptions options_;
   GrayFrame key_;
+  std::vector<Reference> references_;
   GrayPyramid prev_, before_prev_;  // frames k−1 and k−2
   Affine2 before_step_;             // the region's motion from k−2 to k−1
   double prev_zncc_ = 1;            // region_zncc from k−2 to k−1

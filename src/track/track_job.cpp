@@ -272,13 +272,15 @@ TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int
     std::vector<Image> images;
     images.reserve(frames.size());
     for (Frame& f : frames) images.push_back(std::move(f.image));
+    std::vector<KeyframeRef> all;
+    for (const auto& [at, d] : anchors) all.push_back({at, &d});
     for (size_t a = 0; a < anchors.size(); ++a) {
       const auto& [at, d] = anchors[a];
       tracked[size_t(at)] = keyframe_frame(d);
       const bool last = a + 1 == anchors.size();
       const int bt = last ? n : anchors[a + 1].first;
       const auto between =
-          track_between(images, at, d, bt, last ? nullptr : &anchors[a + 1].second, opt, match_device, tick);
+          track_between(images, at, d, bt, last ? nullptr : &anchors[a + 1].second, opt, match_device, tick, all);
       for (size_t k = 0; k < between.size(); ++k) tracked[size_t(at + 1) + k] = between[k];
     }
     for (size_t k = 0; k < frames.size(); ++k) frames[k].image = std::move(images[k]);
