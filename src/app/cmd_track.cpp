@@ -76,15 +76,6 @@ void add_track_command(CLI::App& app) {
                        low.first, low.last, curves.c_str());
       }
     }
-    if (!r.damaged.empty()) {
-      // Said even with --quiet, like the loss: the motion's points there follow a damaged picture.
-      std::string list;
-      for (size_t i = 0; i < r.damaged.size() && i < 10; ++i) list += (i ? ", " : "") + std::to_string(r.damaged[i]);
-      if (r.damaged.size() > 10) list += ", ...";
-      std::fprintf(stderr, "rotowarp track: warning: %zu frame%s of %s %s damaged (decoded with errors concealed): %s\n",
-                   r.damaged.size(), r.damaged.size() == 1 ? "" : "s", job.video.c_str(),
-                   r.damaged.size() == 1 ? "is" : "are", list.c_str());
-    }
     if (!r.outliers.empty()) {
       std::string list;
       for (size_t i = 0; i < r.outliers.size() && i < 10; ++i) list += (i ? ", " : "") + std::to_string(r.outliers[i]);

@@ -230,7 +230,6 @@ TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int
       t0 = Clock::now();
       const TrackedFrame& f = tracker->step(frame.image);
       rep.track_ms += ms_since(t0);
-      if (frame.damaged) rep.damaged.push_back(frame.index);
       if (f.previous_is_outlier && motion.frames.size() >= 2) mend_outlier(motion, f, rep);
       if (note_loss(f, frame.index)) break;
       motion.frames.push_back(motion_frame(f, frame.index, region));
@@ -245,7 +244,6 @@ TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int
     frames.push_back(frame);
     t0 = Clock::now();
     while (source.next(frame)) {
-      if (frame.damaged) rep.damaged.push_back(frame.index);
       frames.push_back(frame);
     }
     rep.decode_ms += ms_since(t0);

@@ -43,7 +43,6 @@ struct TrackReport {
   std::vector<LowConfidence> low_confidence;
   int lost_at = -1;  // the first frame where the region was lost (-1: never)
   int found_again_at = -1;  // the first frame after lost_at where it was found again
-  std::vector<int> damaged;  // frames the decoder reported damaged (and concealed)
   std::vector<int> outliers; // frames unlike both neighbours (damaged or misplaced), their curves mended
   double decode_ms = 0, device_ms = 0, track_ms = 0, write_ms = 0;  // device_ms: making a context
 };

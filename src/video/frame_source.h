@@ -13,9 +13,6 @@ namespace rw {
 struct Frame {
   int index = 0;  // counted from 0 in source order, whatever numbers the files carry
   Image image;
-  // The decoder reported errors in this frame and concealed them (a damaged file): the picture
-  // may hold blocks of another frame or none.
-  bool damaged = false;
 };
 
 // Inclusive; last = -1 runs to the end.

@@ -6,7 +6,6 @@
 #include <cstdarg>
 #include <filesystem>
 #include <memory>
-#include <atomic>
 #include <mutex>
 #include <new>
 #include <string>
@@ -36,10 +35,6 @@ struct FormatCloser {
 // follows it carries it as detail; only fatal messages still reach stderr.
 std::mutex log_mutex;
 std::string last_log_error;
-// Every error line counted: a frame received after new ones was decoded with errors concealed
-// (a damaged file). With the decoder's frame threads the count may be a frame or two early or
-// late.
-std::atomic<long> log_errors{0};
 
 void log_to_detail(void* context, int level, const char* format, va_list args) {
   if (level > AV_LOG_ERROR) return;
@@ -55,7 +50,6 @@ void log_to_detail(void* context, int level, const char* format, va_list args) {
     const std::lock_guard lock(log_mutex);
     last_log_error = std::move(text);
   }
-  ++log_errors;
   if (level <= AV_LOG_FATAL) av_log_default_callback(context, level, format, args);
 }
 
@@ -201,7 +195,6 @@ class VideoDecoder final : public FrameReader {
     codec_->thread_count = 0;  // as many as there are cores
     clear_log_detail();
     ret = avcodec_open2(codec_.get(), codec, nullptr);
-    errors_seen_ = log_errors.load();
     if (ret < 0) throw file_error(path_, "cannot open the " + std::string(codec->name) + " decoder: " + with_detail(ret));
 
     // Tracking steps from frame to frame, not through time, so the rate is only passed on (to a
@@ -278,9 +271,6 @@ class VideoDecoder final : public FrameReader {
 
   // frame_ (frame decoded_ - 1) into out as RGBA; frame_ is released for the next decode.
   void convert(Frame& out) {
-    const long errors = log_errors.load();
-    out.damaged = frame_->decode_error_flags != 0 || (frame_->flags & AV_FRAME_FLAG_CORRUPT) != 0 || errors != errors_seen_;
-    errors_seen_ = errors;
     const auto format = AVPixelFormat(frame_->format);
     const bool full_range = frame_->color_range == AVCOL_RANGE_JPEG || is_full_range_yuv(format);
     if (!sws_ || format != sws_format_ || frame_->colorspace != sws_colorspace_ || full_range != sws_full_range_) {
@@ -334,7 +324,6 @@ class VideoDecoder final : public FrameReader {
   bool pending_ = false;  // frame_ holds the range's first frame, decoded when opening
   bool flushed_ = false;  // the end-of-stream signal has been sent to the decoder
   bool done_ = false;
-  long errors_seen_ = 0;  // log_errors when the last frame was converted
 };
 
 }  // namespace
