@@ -92,7 +92,7 @@ TEST_CASE("determinism: `track` writes the same motion and overlay every run", "
                                                 {x0 + 4, y0 + 8}, {x0, y0 + 8}, {x0, y0 + 4}}, {}});
   d.curves.push_back({"top", false, false, {{x0 - 3, y0 - 2}, {x0 + 4, y0 - 2}, {x0 + 11, y0 - 2}}, {}});
   write_drawing(box.path("square.drawing.json"), d);
-  for (const std::string extra : {"", " --refine"}) {
+  for (const std::string extra : {"", " --method thesis", " --method thesis --refine"}) {
     INFO("track" << extra);
     check_twice_the_same(
         box,

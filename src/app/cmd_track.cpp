@@ -27,7 +27,7 @@ void add_track_command(CLI::App& app) {
       ->check(CLI::IsMember({"region", "thesis"}))
       ->capture_default_str();
   cmd->add_flag("--no-snap", no_snap, "Take the drawing as already on the first frame's edges");
-  cmd->add_flag("--refine", refine, "Also run the snake on every frame (the thesis'; measured less accurate, see README)");
+  cmd->add_flag("--refine", refine, "With --method thesis: also run the snake on every frame (the thesis'; measured less accurate, see README)");
   cmd->add_option("--min-confidence", job.options.min_confidence,
                   "Say which frames and curves have a mean confidence under this (region); block matches weaker than "
                   "this fall back to the flow (thesis)")
@@ -39,7 +39,7 @@ void add_track_command(CLI::App& app) {
       ->type_name("N=FILE");
   cmd->add_flag("--stop-at-loss", job.stop_at_loss,
                 "End the motion at the first frame where the tracked region is lost (a shot cut, the face gone)");
-  cmd->add_flag("--cpu", cpu, "Block-match on the CPU instead of the Vulkan device (the same matches)");
+  cmd->add_flag("--cpu", cpu, "With --method thesis: block-match on the CPU instead of the Vulkan device (the same matches); the region tracker runs on the CPU");
   cmd->add_flag("-q,--quiet", quiet, "Print nothing on success");
   cmd->callback([] {
     job.keyframes.clear();
@@ -58,6 +58,8 @@ void add_track_command(CLI::App& app) {
       job.keyframes.push_back(Keyframe{index, k.substr(eq + 1)});
     }
     job.options.method = method == "thesis" ? TrackMethod::Thesis : TrackMethod::Region;
+    if (refine && job.options.method != TrackMethod::Thesis)
+      throw UserError("--refine runs the thesis' snake on every frame: use it with --method thesis");
     job.snap_first = !no_snap;
     job.options.refine = refine;
     job.on_device = !cpu;

@@ -190,8 +190,9 @@ TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int
   rep.decode_ms += ms_since(t0);
 
   t0 = Clock::now();
+  // Only the thesis' scheme has device kernels (block matching); the region tracker needs none.
   std::optional<gpu::Context> own;
-  if (job.on_device && !device) device = &own.emplace();
+  if (job.on_device && !device && job.options.method == TrackMethod::Thesis) device = &own.emplace();
   rep.device_ms = ms_since(t0);
 
   t0 = Clock::now();
