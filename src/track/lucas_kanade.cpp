@@ -13,8 +13,12 @@ namespace {
 bool track_level(const GrayFrame& a, const GrayFrame& adx, const GrayFrame& ady, const GrayFrame& b, glm::dvec2 p,
                  glm::dvec2& v, const LucasKanadeOptions& o, double epsilon, double& residual) {
   const int r = o.window / 2, n = o.window * o.window;
-  std::vector<float> t(static_cast<size_t>(n)), ix(static_cast<size_t>(n)), iy(static_cast<size_t>(n)),
-      w(static_cast<size_t>(n));
+  // Scratch kept from call to call: this runs for every point at every level, frame after frame.
+  thread_local std::vector<float> t, ix, iy, w;
+  t.resize(size_t(n));
+  ix.resize(size_t(n));
+  iy.resize(size_t(n));
+  w.resize(size_t(n));
   sample_window(a, p, r, t.data());
   sample_window(adx, p, r, ix.data());
   sample_window(ady, p, r, iy.data());

@@ -1,6 +1,7 @@
 #include "track/patch_align.h"
 
 #include <cmath>
+#include <map>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -18,6 +19,28 @@ void moments(const std::vector<double>& v, double& mean, double& sd) {
   mean = s / double(v.size());
   for (double x : v) q += (x - mean) * (x - mean);
   sd = std::sqrt(q / double(v.size()));
+}
+
+// A window's offsets, row by row, and the Gaussian over it (σ = radius / 1.5: its middle, where
+// the point is, counts most), made once per radius: the tracker aligns a few hundred windows a
+// frame, and their exp() calls alone took about a millisecond.
+struct WindowLayout {
+  std::vector<glm::dvec2> offsets;
+  std::vector<double> weight;
+};
+
+const WindowLayout& window_layout(int r) {
+  thread_local std::map<int, WindowLayout> layouts;  // nodes stay put as radii are added
+  WindowLayout& l = layouts[r];
+  if (l.offsets.empty()) {
+    const double s2 = 2 * (r / 1.5) * (r / 1.5);
+    for (int j = -r; j <= r; ++j)
+      for (int i = -r; i <= r; ++i) {
+        l.offsets.emplace_back(i, j);
+        l.weight.push_back(std::exp(-(i * i + j * j) / s2));
+      }
+  }
+  return l;
 }
 
 bool in_frame(const GrayFrame& f, glm::dvec2 p) {
@@ -52,16 +75,11 @@ PatchFit align_patch(const GrayFrame& ref, glm::dvec2 ref_point, const GrayPyram
   fit.position = guess;
   fit.linear = linear_guess;
   const int r = o.radius, n = (2 * r + 1) * (2 * r + 1);
-  std::vector<double> t(static_cast<size_t>(n)), w(static_cast<size_t>(n)), gx(static_cast<size_t>(n)), gy(static_cast<size_t>(n)), weight(static_cast<size_t>(n));
-  std::vector<glm::dvec2> offsets(static_cast<size_t>(n));
-  // A Gaussian over the window (σ = radius / 1.5): its middle, where the point is, counts most.
-  const double s2 = 2 * (r / 1.5) * (r / 1.5);
-  for (int j = -r, k = 0; j <= r; ++j)
-    for (int i = -r; i <= r; ++i, ++k) {
-      offsets[size_t(k)] = glm::dvec2(i, j);
-      t[size_t(k)] = sample(ref, ref_point + offsets[size_t(k)]);
-      weight[size_t(k)] = std::exp(-(i * i + j * j) / s2);
-    }
+  const WindowLayout& layout = window_layout(r);
+  const std::vector<glm::dvec2>& offsets = layout.offsets;
+  const std::vector<double>& weight = layout.weight;
+  std::vector<double> t(static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k) t[size_t(k)] = sample(ref, ref_point + offsets[size_t(k)]);
   double tm, ts;
   moments(t, tm, ts);
   if (ts < o.min_std || !in_frame(frame, guess)) return fit;
