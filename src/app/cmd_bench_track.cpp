@@ -74,16 +74,7 @@ TrackRun track(const Drawing& first, const std::vector<Image>& frames, const Tra
   for (size_t k = 2; k < frames.size(); ++k) tracker->step(frames[k]);
   TrackRun r;
   r.wall_ms = ms_since(t0);
-  r.t = tracker->timings();
-  r.t.gray_ms -= warm.gray_ms;
-  r.t.flow_ms -= warm.flow_ms;
-  r.t.match_ms -= warm.match_ms;
-  r.t.snake_ms -= warm.snake_ms;
-  r.t.pyramid_ms -= warm.pyramid_ms;
-  r.t.prepass_ms -= warm.prepass_ms;
-  r.t.refine_ms -= warm.refine_ms;
-  r.t.shape_ms -= warm.shape_ms;
-  r.t.steps -= warm.steps;
+  r.t = tracker->timings().since(warm);
   return r;
 }
 

@@ -30,6 +30,17 @@ struct TrackedFrame {
   bool previous_is_outlier = false;
 };
 
+// A keyframe as a tracked frame: every point given, with confidence 1.
+inline TrackedFrame keyframe_frame(const std::vector<Curve>& curves) {
+  TrackedFrame f;
+  f.curves = curves;
+  for (const Curve& c : curves) {
+    f.confidence.emplace_back(c.points.size(), 1.0);
+    f.source.emplace_back(c.points.size(), PointSource::Frame0);
+  }
+  return f;
+}
+
 // Where a step's time went, summed over the steps so far (for `rotowarp bench track`).
 struct TrackTimings {
   double gray_ms = 0, flow_ms = 0, match_ms = 0, snake_ms = 0;
@@ -38,6 +49,13 @@ struct TrackTimings {
   // keyframe; the curves' shape.
   double pyramid_ms = 0, prepass_ms = 0, refine_ms = 0, shape_ms = 0;
   int steps = 0;
+
+  // The time of the steps since `earlier`.
+  TrackTimings since(const TrackTimings& earlier) const {
+    return {gray_ms - earlier.gray_ms,       flow_ms - earlier.flow_ms,       match_ms - earlier.match_ms,
+            snake_ms - earlier.snake_ms,     pyramid_ms - earlier.pyramid_ms, prepass_ms - earlier.prepass_ms,
+            refine_ms - earlier.refine_ms,   shape_ms - earlier.shape_ms,     steps - earlier.steps};
+  }
 };
 
 // A tracker of a drawing's curves, frame after frame.

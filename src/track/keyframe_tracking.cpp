@@ -8,16 +8,6 @@
 
 namespace rw {
 
-TrackedFrame keyframe_frame(const Drawing& d) {
-  TrackedFrame f;
-  f.curves = d.curves;
-  for (const Curve& c : d.curves) {
-    f.confidence.emplace_back(c.points.size(), 1.0);
-    f.source.emplace_back(c.points.size(), PointSource::Frame0);
-  }
-  return f;
-}
-
 namespace {
 
 // Between keyframes a and b, frame k's points from the pass forward from a (weight w, the

@@ -12,9 +12,6 @@
 
 namespace rw {
 
-// A keyframe as a tracked frame: every point given by the user, with confidence 1.
-TrackedFrame keyframe_frame(const Drawing& d);
-
 // A keyframe: its position in the frames and its drawing.
 struct KeyframeRef {
   int at = 0;

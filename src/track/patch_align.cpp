@@ -50,6 +50,16 @@ bool in_frame(const GrayFrame& f, glm::dvec2 p) {
 
 }  // namespace
 
+double zncc(const std::vector<double>& a, const std::vector<double>& b) {
+  double am, as, bm, bs;
+  moments(a, am, as);
+  moments(b, bm, bs);
+  if (as < 1e-6 || bs < 1e-6) return 0;
+  double s = 0;
+  for (size_t k = 0; k < a.size(); ++k) s += (a[k] - am) * (b[k] - bm);
+  return s / (double(a.size()) * as * bs);
+}
+
 double patch_zncc(const GrayFrame& ref, glm::dvec2 ref_point, const GrayFrame& frame, glm::dvec2 c,
                   const glm::dmat2& linear, int radius) {
   std::vector<double> t, w;
@@ -59,13 +69,7 @@ double patch_zncc(const GrayFrame& ref, glm::dvec2 ref_point, const GrayFrame& f
       t.push_back(sample(ref, ref_point + d));
       w.push_back(sample(frame, c + linear * d));
     }
-  double tm, ts, wm, ws;
-  moments(t, tm, ts);
-  moments(w, wm, ws);
-  if (ts < 1e-6 || ws < 1e-6) return 0;
-  double s = 0;
-  for (size_t k = 0; k < t.size(); ++k) s += (t[k] - tm) * (w[k] - wm);
-  return s / (double(t.size()) * ts * ws);
+  return zncc(t, w);
 }
 
 PatchFit align_patch(const GrayFrame& ref, glm::dvec2 ref_point, const GrayPyramid& pyramid, glm::dvec2 guess,
@@ -174,7 +178,11 @@ PatchFit align_patch(const GrayFrame& ref, glm::dvec2 ref_point, const GrayPyram
     if (!in_frame(frame, fit.position)) return fit;
     if (len * cut < o.epsilon) break;
   }
-  fit.zncc = patch_zncc(ref, ref_point, frame, fit.position, fit.linear, r);
+  // The template is in t already (normalised, which ZNCC does not see); only the frame's window
+  // at the final warp is sampled again.
+  std::vector<double> final_window(static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k) final_window[size_t(k)] = sample(frame, fit.position + fit.linear * offsets[size_t(k)]);
+  fit.zncc = zncc(t, final_window);
   fit.aligned = true;
   return fit;
 }

@@ -10,6 +10,8 @@
 // The warp is x ↦ c + A·(x − c₀) for the window's offsets x − c₀ around the reference point c₀;
 // A starts at the guess and is held to it by a ridge (`stiffness`), so that a window on a plain
 // edge, which says nothing of the motion along it, keeps the guess's rotation and scale.
+#include <vector>
+
 #include <glm/mat2x2.hpp>
 #include <glm/vec2.hpp>
 
@@ -40,6 +42,9 @@ struct PatchFit {
 // `frame` is matched at its finest level (with its derivatives).
 PatchFit align_patch(const GrayFrame& ref, glm::dvec2 ref_point, const GrayPyramid& frame, glm::dvec2 guess,
                      const glm::dmat2& linear_guess, const PatchAlignOptions& options);
+
+// The ZNCC of two equal-length lists of samples; 0 where either is flat.
+double zncc(const std::vector<double>& a, const std::vector<double>& b);
 
 // The ZNCC of the reference window at ref_point with the frame's window warped by (c, A).
 double patch_zncc(const GrayFrame& ref, glm::dvec2 ref_point, const GrayFrame& frame, glm::dvec2 c,

@@ -9,6 +9,7 @@
 
 #include "image/gray_frame.h"
 #include "io/elapsed.h"
+#include "track/patch_align.h"
 
 namespace rw {
 
@@ -16,9 +17,11 @@ namespace {
 
 struct Box {
   double x0, y0, x1, y1;
+  bool empty() const { return x1 < x0; }
 };
 
-Box box_of(const std::vector<Curve>& curves) {
+// The box around every point, grown by `margin` of its larger side on each side: the region.
+Box region_box(const std::vector<Curve>& curves, double margin) {
   Box b{1e300, 1e300, -1e300, -1e300};
   for (const Curve& c : curves)
     for (const glm::dvec2& p : c.points) {
@@ -27,7 +30,9 @@ Box box_of(const std::vector<Curve>& curves) {
       b.x1 = std::max(b.x1, p.x);
       b.y1 = std::max(b.y1, p.y);
     }
-  return b;
+  if (b.empty()) return b;
+  const double m = margin * std::max(b.x1 - b.x0, b.y1 - b.y0);
+  return {b.x0 - m, b.y0 - m, b.x1 + m, b.y1 + m};
 }
 
 std::vector<glm::dvec2> moved(const Affine2& m, const std::vector<glm::dvec2>& points) {
@@ -73,6 +78,9 @@ std::vector<std::vector<glm::dvec2>> window_offsets(const std::vector<Curve>& cu
     double area = 0;
     for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) area += poly[j].x * poly[i].y - poly[i].x * poly[j].y;
     if (std::abs(area) < 1.0) continue;  // a loop with nothing inside says nothing of sides
+    glm::dvec2 mid(0.0);
+    for (const glm::dvec2& v : poly) mid += v;
+    mid /= double(poly.size());
     for (size_t c : members) {
       const auto& p = curves[c].points;
       const size_t n = p.size();
@@ -81,10 +89,7 @@ std::vector<std::vector<glm::dvec2>> window_offsets(const std::vector<Curve>& cu
         const glm::dvec2 prev = p[i > 0 ? i - 1 : (closed ? n - 1 : 0)], next = p[i + 1 < n ? i + 1 : (closed ? 0 : n - 1)];
         glm::dvec2 normal;
         if (!closed && (i == 0 || i + 1 == n)) {
-          // An end the two curves share: outwards is away from the loop's middle.
-          glm::dvec2 mid(0.0);
-          for (const glm::dvec2& v : poly) mid += v;
-          normal = p[i] - mid / double(poly.size());
+          normal = p[i] - mid;  // an end the two curves share: outwards is away from the loop's middle
         } else {
           const glm::dvec2 t = next - prev;
           normal = glm::dvec2(-t.y, t.x);
@@ -105,25 +110,14 @@ double RegionTracker::region_zncc(const GrayPyramid& prev, const GrayPyramid& ne
   // On the third level (a quarter of the size): the region's picture as a whole, not its detail.
   const size_t level = std::min<size_t>(2, std::min(prev.levels.size(), next.levels.size()) - 1);
   const double scale = 1.0 / double(1 << level);
-  const Box b = box_of(frame_.curves);
-  const double m = options_.region_margin * std::max(b.x1 - b.x0, b.y1 - b.y0);
+  const Box b = region_box(frame_.curves, options_.region_margin);
   std::vector<double> a, c;
-  for (double y = b.y0 - m; y <= b.y1 + m; y += 1.0 / scale)
-    for (double x = b.x0 - m; x <= b.x1 + m; x += 1.0 / scale) {
+  for (double y = b.y0; y <= b.y1; y += 1.0 / scale)
+    for (double x = b.x0; x <= b.x1; x += 1.0 / scale) {
       a.push_back(sample(prev.levels[level], glm::dvec2(x, y) * scale));
       c.push_back(sample(next.levels[level], step(glm::dvec2(x, y)) * scale));
     }
-  double ma = 0, mc = 0;
-  for (size_t i = 0; i < a.size(); ++i) ma += a[i], mc += c[i];
-  ma /= double(std::max<size_t>(1, a.size()));
-  mc /= double(std::max<size_t>(1, c.size()));
-  double sac = 0, saa = 0, scc = 0;
-  for (size_t i = 0; i < a.size(); ++i) {
-    sac += (a[i] - ma) * (c[i] - mc);
-    saa += (a[i] - ma) * (a[i] - ma);
-    scc += (c[i] - mc) * (c[i] - mc);
-  }
-  return saa > 0 && scc > 0 ? sac / std::sqrt(saa * scc) : 0.0;
+  return a.empty() ? 0.0 : zncc(a, c);
 }
 
 RegionTracker::RegionTracker(const Drawing& keyframe, const Image& first, const RegionTrackOptions& options)
@@ -131,19 +125,12 @@ RegionTracker::RegionTracker(const Drawing& keyframe, const Image& first, const 
   if (keyframe.width != first.width || keyframe.height != first.height)
     throw std::invalid_argument("RegionTracker: the drawing and the first frame differ in size");
   prev_ = make_pyramid(key_, options_.pyramid_levels);
-  frame_.curves = keyframe.curves;
-  for (const Curve& c : frame_.curves) {
-    frame_.confidence.emplace_back(c.points.size(), 1.0);
-    frame_.source.emplace_back(c.points.size(), PointSource::Frame0);
-  }
-  const Box b = box_of(key_curves_);
-  if (b.x1 >= b.x0) {
-    const double m = options_.region_margin * std::max(b.x1 - b.x0, b.y1 - b.y0);
-    feature_key_ = good_features(key_, int(std::floor(b.x0 - m)), int(std::floor(b.y0 - m)), int(std::ceil(b.x1 + m)),
-                                 int(std::ceil(b.y1 + m)), options_.features);
-  }
+  frame_ = keyframe_frame(keyframe.curves);
+  const Box b = region_box(key_curves_, options_.region_margin);
+  if (!b.empty())
+    feature_key_ = good_features(key_, int(std::floor(b.x0)), int(std::floor(b.y0)), int(std::ceil(b.x1)),
+                                 int(std::ceil(b.y1)), options_.features);
   feature_now_ = feature_key_;
-  inliers_ = int(feature_key_.size());
   offsets_ = window_offsets(key_curves_, options_.point_radius);
 }
 
@@ -175,12 +162,12 @@ bool RegionTracker::track_features(const GrayPyramid& next, Affine2& step_motion
   for (size_t k = 0; k < which.size(); ++k) followed[which[k]] = step.inlier[k];
 
   const Affine2 predicted = region_.then(step_motion);
+  PatchAlignOptions corner = options_.patch;
+  corner.translation_only = true;
   std::vector<glm::dvec2> key, now;
   std::vector<size_t> index;
   for (size_t i = 0; i < n; ++i) {
     const glm::dvec2 guess = followed[i] ? fwd[i].position : step_motion(feature_now_[i]);
-    PatchAlignOptions corner = options_.patch;
-    corner.translation_only = true;
     const PatchFit fit = align_patch(key_, feature_key_[i], next, guess, predicted.linear, corner);
     if (fit.aligned && fit.zncc >= options_.keyframe_zncc && glm::length(fit.position - guess) <= options_.max_disagreement) {
       key.push_back(feature_key_[i]);
@@ -194,7 +181,6 @@ bool RegionTracker::track_features(const GrayPyramid& next, Affine2& step_motion
   }
   const RansacFit region = ransac_similarity(key, now, options_.ransac_threshold);
   region_ = region.motion;
-  inliers_ = step.inliers;
   // Every corner where the region puts it unless it was measured and agrees: a lost corner is
   // found again from there on the next frame.
   feature_now_ = moved(region_, feature_key_);
@@ -343,7 +329,10 @@ const TrackedFrame& RegionTracker::step(const Image& next_image) {
       return frame_;
     }
     frame_.lost = false;
-    last_step_ = Affine2{};
+    // The frames before the loss are no neighbours of this one for the outlier check.
+    last_step_ = before_step_ = Affine2{};
+    before_prev_ = GrayPyramid{};
+    prev_zncc_ = 1;
     timings_.prepass_ms += ms_since(t0);
     track_points(next, Affine2{});
     prev_ = next;

@@ -92,12 +92,6 @@ class RegionTracker : public CurveTracker {
   // (keyframe_tracking.h gives each pass every other keyframe).
   void add_reference(const Drawing& keyframe, const Image& frame);
 
-  // The region's motion from the keyframe to the current frame.
-  const Affine2& region_motion() const { return region_; }
-  // How many corners the region has, and how many followed it into the current frame.
-  int features() const { return int(feature_key_.size()); }
-  int inliers() const { return inliers_; }
-
  private:
   bool track_features(const GrayPyramid& next, Affine2& step_motion);
   void track_points(const GrayPyramid& next, const Affine2& step_motion);
@@ -121,7 +115,6 @@ class RegionTracker : public CurveTracker {
   std::vector<glm::dvec2> feature_key_, feature_now_;
   std::vector<std::vector<glm::dvec2>> offsets_;  // window_offsets of the keyframe's curves
   Affine2 region_, last_step_;
-  int inliers_ = 0;
   TrackedFrame frame_;
   TrackTimings timings_;
 };

@@ -65,8 +65,8 @@ RansacFit ransac_similarity(const std::vector<glm::dvec2>& src, const std::vecto
   };
   std::mt19937 rng(seed);
   std::uniform_int_distribution<size_t> pick(0, n - 1);
-  double best_cost = score(fit_similarity(src, dst), best.inlier).first;
   best.motion = fit_similarity(src, dst);
+  double best_cost = score(best.motion, best.inlier).first;
   std::vector<bool> in(n);
   for (int it = 0; it < iterations && n >= 2; ++it) {
     const size_t i = pick(rng), j = pick(rng);

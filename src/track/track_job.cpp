@@ -94,13 +94,12 @@ MotionFrame motion_frame(const TrackedFrame& f, int index, bool confidence) {
   return m;
 }
 
-// A keyframe's drawing, held to the first frame's: the same curves in the same order with the
-// same point counts (a motion holds every curve in every frame), on the video's canvas.
-Drawing read_keyframe(const Keyframe& k, const Drawing& first, const std::string& first_path) {
+// A keyframe's drawing, held to the first frame's: on the frames' canvas, the same curves in the
+// same order with the same point counts (a motion holds every curve in every frame).
+Drawing read_keyframe(const Keyframe& k, const Drawing& first, const std::string& first_path, const Image& frame,
+                      const std::string& video) {
   Drawing d = read_drawing(k.drawing);
-  if (d.width != first.width || d.height != first.height)
-    throw file_error(k.drawing, "drawing is " + std::to_string(d.width) + "x" + std::to_string(d.height) + " but " +
-                                    first_path + " is " + std::to_string(first.width) + "x" + std::to_string(first.height));
+  check_drawing_on_frames(d, k.drawing, frame, video);
   if (d.curves.size() != first.curves.size())
     throw file_error(k.drawing, std::to_string(d.curves.size()) + " curves, but " + first_path + " has " +
                                     std::to_string(first.curves.size()));
@@ -181,7 +180,7 @@ TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int
       throw UserError("--keyframe " + std::to_string(k.index) + ": after --last " + std::to_string(job.range.last));
     for (const auto& [i, d] : keys)
       if (i == k.index) throw UserError("--keyframe " + std::to_string(k.index) + " is given twice");
-    keys.emplace_back(k.index, read_keyframe(k, rough, job.drawing));
+    keys.emplace_back(k.index, read_keyframe(k, rough, job.drawing, frame.image, job.video));
   }
   std::sort(keys.begin(), keys.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   rep.width = frame.image.width;
@@ -241,19 +240,20 @@ TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int
   } else {
     // Keyframes: the range is held in memory, each stretch between two keyframes tracked from
     // both ends and blended, the stretch after the last forwards.
-    std::vector<Frame> frames;
-    frames.push_back(frame);
+    std::vector<Image> images{frame.image};
+    std::vector<int> indices{frame.index};
     t0 = Clock::now();
     while (source.next(frame)) {
-      frames.push_back(frame);
+      images.push_back(frame.image);
+      indices.push_back(frame.index);
     }
     rep.decode_ms += ms_since(t0);
     t0 = Clock::now();
-    const int n = int(frames.size());
-    std::vector<std::pair<int, Drawing>> anchors{{0, first}};  // positions in `frames`
+    const int n = int(images.size());
+    std::vector<std::pair<int, Drawing>> anchors{{0, first}};  // positions in `images`
     for (const auto& [index, d] : keys) {
-      const int at = index - frames.front().index;
-      if (at >= n || frames[size_t(at)].index != index)
+      const int at = index - indices.front();
+      if (at >= n || indices[size_t(at)] != index)
         throw UserError("--keyframe " + std::to_string(index) + ": " + job.video + " has no such frame in the range");
       anchors.emplace_back(at, d);
     }
@@ -268,26 +268,22 @@ TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int
     auto tick = [&] {
       if (progress) progress(++done, work);
     };
-    std::vector<Image> images;
-    images.reserve(frames.size());
-    for (Frame& f : frames) images.push_back(std::move(f.image));
     std::vector<KeyframeRef> all;
     for (const auto& [at, d] : anchors) all.push_back({at, &d});
     for (size_t a = 0; a < anchors.size(); ++a) {
       const auto& [at, d] = anchors[a];
-      tracked[size_t(at)] = keyframe_frame(d);
+      tracked[size_t(at)] = keyframe_frame(d.curves);
       const bool last = a + 1 == anchors.size();
       const int bt = last ? n : anchors[a + 1].first;
       const auto between =
           track_between(images, at, d, bt, last ? nullptr : &anchors[a + 1].second, opt, match_device, tick, all);
       for (size_t k = 0; k < between.size(); ++k) tracked[size_t(at + 1) + k] = between[k];
     }
-    for (size_t k = 0; k < frames.size(); ++k) frames[k].image = std::move(images[k]);
     rep.track_ms += ms_since(t0);
     for (int k = 0; k < n; ++k) {
-      if (note_loss(tracked[size_t(k)], frames[size_t(k)].index)) break;
-      motion.frames.push_back(motion_frame(tracked[size_t(k)], frames[size_t(k)].index, region));
-      overlay.add(frames[size_t(k)].image, tracked[size_t(k)], frames[size_t(k)].index);
+      if (note_loss(tracked[size_t(k)], indices[size_t(k)])) break;
+      motion.frames.push_back(motion_frame(tracked[size_t(k)], indices[size_t(k)], region));
+      overlay.add(images[size_t(k)], tracked[size_t(k)], indices[size_t(k)]);
       ++rep.frames;
     }
   }

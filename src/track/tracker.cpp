@@ -78,12 +78,7 @@ Tracker::Tracker(const Drawing& frame0, const Image& first, const TrackOptions& 
   }
   if (frame0.width != first.width || frame0.height != first.height)
     throw std::invalid_argument("Tracker: the drawing and the first frame differ in size");
-  frame_.index = 0;
-  frame_.curves = frame0.curves;
-  for (const Curve& c : frame_.curves) {
-    frame_.confidence.emplace_back(c.points.size(), 1.0);
-    frame_.source.emplace_back(c.points.size(), PointSource::Frame0);
-  }
+  frame_ = keyframe_frame(frame0.curves);
 }
 
 Tracker::~Tracker() = default;

@@ -11,6 +11,7 @@
 
 #include <deque>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -187,7 +188,12 @@ void retrack_around(const gpu::Context& ctx, PreviewState& s, int k) {
   TrackOptions opt;
   opt.sigma = snap_sigma(s.frames[size_t(k)], SnapOptions{});
   s.keyframes.insert(k);
-  s.tracked[size_t(k)] = keyframe_frame(driver_drawing(s, s.motion.frames[size_t(k)].curves));
+  // Every keyframe's drawing: the passes look for points with their appearance too.
+  std::map<int, Drawing> drawings;
+  std::vector<KeyframeRef> all;
+  for (int f : s.keyframes) all.push_back({f, &(drawings[f] = driver_drawing(s, s.motion.frames[size_t(f)].curves))});
+  const Drawing& here = drawings.at(k);
+  s.tracked[size_t(k)] = keyframe_frame(here.curves);
   auto store = [&](int a, const std::vector<TrackedFrame>& between) {
     for (size_t j = 0; j < between.size(); ++j) {
       const size_t f = size_t(a) + 1 + j;
@@ -196,20 +202,15 @@ void retrack_around(const gpu::Context& ctx, PreviewState& s, int k) {
       for (const Curve& c : between[j].curves) s.motion.frames[f].curves.push_back(Curve{c.name, false, false, c.points, {}});
     }
   };
-  const Drawing here = driver_drawing(s, s.motion.frames[size_t(k)].curves);
   const auto after = s.keyframes.upper_bound(k);
   if (k > 0) {
     const int a = *std::prev(s.keyframes.lower_bound(k));
-    const Drawing before = driver_drawing(s, s.motion.frames[size_t(a)].curves);
-    store(a, track_between(s.frames, a, before, k, &here, opt, &ctx));
+    store(a, track_between(s.frames, a, drawings.at(a), k, &here, opt, &ctx, {}, all));
   }
-  if (after == s.keyframes.end()) {
-    store(k, track_between(s.frames, k, here, int(s.frames.size()), nullptr, opt, &ctx));
-  } else {
-    const int b = *after;
-    const Drawing next = driver_drawing(s, s.motion.frames[size_t(b)].curves);
-    store(k, track_between(s.frames, k, here, b, &next, opt, &ctx));
-  }
+  if (after == s.keyframes.end())
+    store(k, track_between(s.frames, k, here, int(s.frames.size()), nullptr, opt, &ctx, {}, all));
+  else
+    store(k, track_between(s.frames, k, here, *after, &drawings.at(*after), opt, &ctx, {}, all));
 }
 
 void track_video(const gpu::Context& ctx, PreviewState& s, const std::string& video, const std::string& drawing) {
