@@ -231,3 +231,32 @@ TEST_CASE("track on Megamind_bugy.avi: through its damaged frames, which are nam
   CHECK(f.drift_median <= 0.055);
   CHECK(f.drift_p95 <= 0.15);
 }
+
+TEST_CASE("track on Megamind_bugy.avi with a keyframe: the damaged frames are named and mended too",
+          "[cpu][track][slow][real]") {
+  test::TempDir dir;
+  const Landmarks l = read_landmarks(ROTOWARP_TEST_DATA "/megamind_shot2.landmarks.json");
+  const Drawing frame0 = read_drawing(ROTOWARP_TEST_DATA "/megamind_shot2.drawing.json");
+  TrackJob job = shot_job("shot2", l, dir.file("bugy.motion.json"));
+  job.video = ROTOWARP_OPENCV_DATA "/Megamind_bugy.avi";
+  job.keyframes.push_back({126, keyframe_from_landmarks(l, frame0, 126, dir.file("key.drawing.json"))});
+  const TrackReport r = run_track_job(job, {});
+  // Both passes run over frame 115 (the forward from 98 and the backward from 126); 100 only the
+  // forward one. Each is the mean of its neighbours, with no confidence.
+  CHECK(r.outliers == std::vector<int>{100, 115});
+  const Motion m = read_motion(job.output);
+  for (int bad : {100, 115}) {
+    const MotionFrame &f = m.frames[size_t(bad - l.first)], &a = m.frames[size_t(bad - l.first - 1)],
+                      &b = m.frames[size_t(bad - l.first + 1)];
+    REQUIRE(f.index == bad);
+    for (size_t c = 0; c < f.curves.size(); ++c)
+      for (size_t i = 0; i < f.curves[c].points.size(); ++i) {
+        CHECK(glm::length(f.curves[c].points[i] - 0.5 * (a.curves[c].points[i] + b.curves[c].points[i])) < 1e-9);
+        CHECK(f.confidence[c][i] == 0.0);
+      }
+  }
+  const Figures f = measure(m, l, frame0);
+  INFO("drift median " << f.drift_median << ", 95th percentile " << f.drift_p95);
+  CHECK(f.drift_median <= 0.055);
+  CHECK(f.drift_p95 <= 0.15);
+}

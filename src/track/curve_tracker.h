@@ -28,6 +28,9 @@ struct TrackedFrame {
   // The region tracker found the frame before this one unlike both its neighbours, which are
   // like each other (a damaged or misplaced frame): its curves are not to be trusted.
   bool previous_is_outlier = false;
+  // Between keyframes (keyframe_tracking.h), where either pass found this frame unlike both its
+  // neighbours: the passes run both ways, so the flag is put on the frame itself.
+  bool outlier = false;
 };
 
 // A keyframe as a tracked frame: every point given, with confidence 1.

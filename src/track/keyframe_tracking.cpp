@@ -19,6 +19,7 @@ namespace {
 TrackedFrame blend(const TrackedFrame& fwd, const TrackedFrame& bwd, double w, const std::vector<Curve>& key) {
   TrackedFrame out = fwd;
   out.lost = fwd.lost && bwd.lost;
+  out.outlier = fwd.outlier || bwd.outlier;
   for (size_t c = 0; c < out.curves.size(); ++c) {
     for (size_t i = 0; i < out.curves[c].points.size(); ++i) {
       // Floored: two passes both unsure of a point still give a position between them.
@@ -47,6 +48,9 @@ std::vector<TrackedFrame> track_pass(const std::vector<Image>& frames, int from,
   const int dir = from < lo ? 1 : -1;
   for (int k = from + dir; k >= lo && k <= hi; k += dir) {
     out[size_t(k - lo)] = tracker->step(frames[size_t(k)]);
+    // The frame before in this pass' direction; a keyframe is never one (it is given).
+    const int before = k - dir;
+    if (out[size_t(k - lo)].previous_is_outlier && before >= lo && before <= hi) out[size_t(before - lo)].outlier = true;
     if (tick) tick();
   }
   return out;

@@ -23,6 +23,7 @@ struct KeyframeRef {
 // (frames.size()) and only the forward pass runs. The region tracker of each pass also looks for
 // the points with the appearance of every keyframe in `all` other than its own
 // (RegionTracker::add_reference). tick() is called after every tracked frame of either pass.
+// A frame either pass found unlike both its neighbours has `outlier` set (the caller mends it).
 std::vector<TrackedFrame> track_between(const std::vector<Image>& frames, int a, const Drawing& da, int b,
                                         const Drawing* db, const TrackOptions& options, const gpu::Context* device,
                                         const std::function<void()>& tick = {},
