@@ -5,6 +5,7 @@
 // exits non-zero on any message), through window creation, presentation and shutdown.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -248,6 +249,23 @@ TEST_CASE("preview: an edited driver frame re-tracks the frames on both sides", 
     INFO("frame " << k);
     CHECK(glm::length(jaw(b.frames[size_t(k)]).points[3] - jaw(a.frames[size_t(k)]).points[3]) > 3);
   }
+  // Both motions keep the tracker's confidence, as `track` writes it: 1 on the keyframes (0, and
+  // 3 once edited), the tracker's elsewhere, which is under 1 somewhere.
+  for (const Motion* m : {&a, &b}) {
+    double lowest = 1;
+    for (const MotionFrame& f : m->frames) {
+      REQUIRE(f.confidence.size() == f.curves.size());
+      for (const auto& c : f.confidence)
+        for (double v : c) {
+          CHECK(v >= 0.0);
+          CHECK(v <= 1.0);
+          if (f.index != 0 && !(m == &b && f.index == 3)) lowest = std::min(lowest, v);
+        }
+    }
+    for (const auto& c : m->frames[0].confidence) CHECK(std::count(c.begin(), c.end(), 1.0) == std::ptrdiff_t(c.size()));
+    CHECK(lowest < 1.0);
+  }
+  for (const auto& c : b.frames[3].confidence) CHECK(std::count(c.begin(), c.end(), 1.0) == std::ptrdiff_t(c.size()));
 }
 
 // A motion with the tracker's confidence shows its driver points coloured by it: red where the

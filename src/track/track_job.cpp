@@ -23,12 +23,6 @@ namespace rw {
 
 namespace {
 
-MotionFrame motion_frame(const TrackedFrame& f, int index) {
-  MotionFrame m;
-  m.index = index;
-  for (const Curve& c : f.curves) m.curves.push_back(Curve{c.name, false, false, c.points, {}});
-  return m;
-}
 // The overlay: into a video when it names an .mp4, else frame by frame into a folder.
 class OverlayOut {
  public:
@@ -77,12 +71,10 @@ Drawing first_frame_drawing(const Drawing& rough, const Image& first, bool snap,
   return snap ? snap_drawing(edge_image(first, options.sigma), rough, s) : rough;
 }
 
-namespace {
-
-// The motion's frame of a tracked frame; with `confidence` (the region tracker's, in [0, 1]) the
-// per-point confidence and the loss go with it.
 MotionFrame motion_frame(const TrackedFrame& f, int index, bool confidence) {
-  MotionFrame m = motion_frame(f, index);
+  MotionFrame m;
+  m.index = index;
+  for (const Curve& c : f.curves) m.curves.push_back(Curve{c.name, false, false, c.points, {}});
   if (confidence) {
     for (const auto& c : f.confidence) {
       std::vector<double> v(c.size());
@@ -93,6 +85,8 @@ MotionFrame motion_frame(const TrackedFrame& f, int index, bool confidence) {
   }
   return m;
 }
+
+namespace {
 
 // A keyframe's drawing, held to the first frame's: on the frames' canvas, the same curves in the
 // same order with the same point counts (a motion holds every curve in every frame).

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "drawing/motion.h"
 #include "track/tracker.h"
 #include "video/frame_source.h"
 
@@ -56,6 +57,11 @@ void check_drawing_on_frames(const Drawing& drawing, const std::string& drawing_
 // preview start: snapped onto the frame unless `snap` is false, and options.sigma (the snake's
 // smoothing) set from the frame's noise.
 Drawing first_frame_drawing(const Drawing& rough, const Image& first, bool snap, TrackOptions& options);
+
+// A tracked frame as the motion file's frame `index`; with `confidence` (the region tracker's,
+// in [0, 1]) its per-point confidence and its loss go with it. The preview's re-tracked frames
+// are written with it too, so that a motion saved there keeps its confidence.
+MotionFrame motion_frame(const TrackedFrame& f, int index, bool confidence);
 
 // progress(frames done, frames expected or −1) is called after every frame. With on_device, the
 // matching runs on `device`, or on a context of its own made once the inputs are checked (on

@@ -194,12 +194,13 @@ void retrack_around(const gpu::Context& ctx, PreviewState& s, int k) {
   for (int f : s.keyframes) all.push_back({f, &(drawings[f] = driver_drawing(s, s.motion.frames[size_t(f)].curves))});
   const Drawing& here = drawings.at(k);
   s.tracked[size_t(k)] = keyframe_frame(here.curves);
+  s.motion.frames[size_t(k)] = motion_frame(s.tracked[size_t(k)], s.motion.frames[size_t(k)].index, true);
+  // With the tracker's confidence, as `track` writes it: a motion saved here keeps it.
   auto store = [&](int a, const std::vector<TrackedFrame>& between) {
     for (size_t j = 0; j < between.size(); ++j) {
       const size_t f = size_t(a) + 1 + j;
       s.tracked[f] = between[j];
-      s.motion.frames[f].curves.clear();
-      for (const Curve& c : between[j].curves) s.motion.frames[f].curves.push_back(Curve{c.name, false, false, c.points, {}});
+      s.motion.frames[f] = motion_frame(between[j], s.motion.frames[f].index, opt.method == TrackMethod::Region);
     }
   };
   const auto after = s.keyframes.upper_bound(k);
