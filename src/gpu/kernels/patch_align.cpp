@@ -1,0 +1,228 @@
+#include "gpu/kernels/patch_align.h"
+
+#include <vulkan/vulkan.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include "gpu/commands.h"
+#include "gpu/context.h"
+#include "patch_align.spv.h"
+#include "patch_align_params.h"
+
+namespace rw::gpu {
+
+namespace {
+
+// FIGURES
+constexpr uint32_t kLocal = 64;
+
+// Bands of the RW_PATCH_UNSURE tests. BANDS
+constexpr float kStepBand = 2e-4f;
+constexpr float kEdgeBand = 2e-4f;
+
+// align_patch's in-frame test of a position (track/patch_align.cpp).
+bool in_frame(const GrayFrame& f, glm::dvec2 p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && p.x >= -0.5 && p.y >= -0.5 && p.x <= f.width - 0.5 &&
+         p.y <= f.height - 0.5;
+}
+
+// align_patch's moments: mean and standard deviation, two passes in double.
+void moments(const std::vector<double>& v, double& mean, double& sd) {
+  double s = 0, q = 0;
+  for (double x : v) s += x;
+  mean = s / double(v.size());
+  for (double x : v) q += (x - mean) * (x - mean);
+  sd = std::sqrt(q / double(v.size()));
+}
+
+bool has_subgroup_arithmetic(const Context& ctx) {
+  VkPhysicalDeviceSubgroupProperties sub{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
+  VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+  props.pNext = &sub;
+  vkGetPhysicalDeviceProperties2(ctx.physical_device(), &props);
+  return (sub.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) &&
+         (sub.supportedOperations & VK_SUBGROUP_FEATURE_ARITHMETIC_BIT);
+}
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+}  // namespace
+
+std::vector<PatchFit> align_patch_ref(const GrayFrame& ref, const std::vector<PatchRequest>& requests,
+                                      const GrayPyramid& frame, const PatchAlignOptions& options) {
+  std::vector<PatchFit> out;
+  out.reserve(requests.size());
+  for (const PatchRequest& q : requests)
+    out.push_back(align_patch(ref, q.ref_point, frame, q.guess, q.linear_guess, options));
+  return out;
+}
+
+PatchAlignKernel::PatchAlignKernel(const Context& ctx) : ctx_(ctx) {
+  if (!has_subgroup_arithmetic(ctx))
+    throw std::runtime_error("patch alignment: " + ctx.device_name() +
+                             " has no subgroup arithmetic in compute shaders");
+}
+
+PatchAlignKernel::~PatchAlignKernel() = default;
+
+Pipeline& PatchAlignKernel::pipeline(int radius) {
+  for (Specialised& s : pipelines_)
+    if (s.radius == radius) return *s.pipeline;
+  const uint32_t n = uint32_t(2 * radius + 1) * uint32_t(2 * radius + 1);
+  pipelines_.push_back({radius, std::make_unique<Pipeline>(
+                                    ctx_, PipelineDesc{"patch_align", patch_align_spv, 4, sizeof(glsl::PatchAlignParams),
+                                                       kLocal, 1, 1, {uint32_t(radius), (n + kLocal - 1) / kLocal}})});
+  return *pipelines_.back().pipeline;
+}
+
+void PatchAlignKernel::reserve(Buffer& b, uint64_t bytes, BufferRole role) {
+  if (b.size() >= bytes) return;
+  set_ = DescriptorSet{};
+  set_pipeline_ = nullptr;
+  b = Buffer(ctx_, std::max<uint64_t>(bytes, b.size() + b.size() / 2), role);
+}
+
+std::vector<PatchFit> PatchAlignKernel::run(const GrayFrame& ref, const std::vector<PatchRequest>& requests,
+                                            const GrayPyramid& pyramid, const PatchAlignOptions& o) {
+  realigned_ = 0;
+  if (o.radius < 0) throw std::invalid_argument("patch alignment: negative radius");
+  const GrayFrame &f = pyramid.levels.at(0), &fdx = pyramid.dx.at(0), &fdy = pyramid.dy.at(0);
+  const int r = o.radius, side = 2 * r + 1;
+  const size_t n = size_t(side) * size_t(side);
+
+  // The templates and the verdicts on the guesses, as align_patch makes them.
+  std::vector<PatchFit> out(requests.size());
+  std::vector<double> weight(n), t(n);
+  const double s2 = 2 * (r / 1.5) * (r / 1.5);
+  double sum_weight = 0;
+  for (int j = -r, k = 0; j <= r; ++j)
+    for (int i = -r; i <= r; ++i, ++k) {
+      weight[size_t(k)] = std::exp(-(i * i + j * j) / s2);
+      sum_weight += weight[size_t(k)];
+    }
+  std::vector<int> todo;
+  std::vector<float> tpl(n);
+  for (size_t k = 0; k < n; ++k) tpl[k] = float(weight[k]);
+  std::vector<glsl::PatchAlignRequest> gpu_requests;
+  for (size_t q = 0; q < requests.size(); ++q) {
+    const PatchRequest& rq = requests[q];
+    out[q].position = rq.guess;
+    out[q].linear = rq.linear_guess;
+    for (int j = -r, k = 0; j <= r; ++j)
+      for (int i = -r; i <= r; ++i, ++k) t[size_t(k)] = sample(ref, rq.ref_point + glm::dvec2(i, j));
+    double tm, ts;
+    moments(t, tm, ts);
+    if (ts < o.min_std || !in_frame(f, rq.guess)) continue;
+    for (double& v : t) v = (v - tm) / ts;
+    glsl::PatchAlignRequest g{};
+    moments(t, tm, ts);
+    g.t_mean = float(tm);
+    g.t_sd = float(ts);
+    const glm::ivec2 origin(int(std::lround(rq.guess.x)), int(std::lround(rq.guess.y)));
+    g.origin_x = origin.x;
+    g.origin_y = origin.y;
+    g.guess_x = float(rq.guess.x - origin.x);
+    g.guess_y = float(rq.guess.y - origin.y);
+    const glm::dmat2& a = rq.linear_guess;  // glm is column-major: a[col][row]
+    g.a11 = float(a[0][0]);
+    g.a12 = float(a[1][0]);
+    g.a21 = float(a[0][1]);
+    g.a22 = float(a[1][1]);
+    gpu_requests.push_back(g);
+    for (double v : t) tpl.push_back(float(v));
+    todo.push_back(int(q));
+  }
+  if (todo.empty()) return out;
+
+  // The frame's three planes, one after the other.
+  const size_t plane = f.v.size();
+  if (fdx.v.size() != plane || fdy.v.size() != plane)
+    throw std::invalid_argument("patch alignment: the frame's derivatives are not its size");
+  reserve(frame_, 3 * plane * sizeof(float), BufferRole::Upload);
+  reserve(templates_, tpl.size() * sizeof(float), BufferRole::Upload);
+  reserve(requests_, gpu_requests.size() * sizeof(glsl::PatchAlignRequest), BufferRole::Upload);
+  reserve(results_, todo.size() * sizeof(glsl::PatchAlignResult), BufferRole::Readback);
+  Pipeline& pipe = pipeline(r);
+  if (!set_.handle() || set_pipeline_ != &pipe) {
+    set_ = pipe.bind({&frame_, &templates_, &requests_, &results_});
+    set_pipeline_ = &pipe;
+  }
+  // Upload buffers are host-visible and coherent: written in place.
+  float* fdst = static_cast<float*>(frame_.mapped());
+  std::memcpy(fdst, f.v.data(), plane * sizeof(float));
+  std::memcpy(fdst + plane, fdx.v.data(), plane * sizeof(float));
+  std::memcpy(fdst + 2 * plane, fdy.v.data(), plane * sizeof(float));
+  std::memcpy(templates_.mapped(), tpl.data(), tpl.size() * sizeof(float));
+  std::memcpy(requests_.mapped(), gpu_requests.data(), gpu_requests.size() * sizeof(glsl::PatchAlignRequest));
+
+  glsl::PatchAlignParams p{};
+  p.width = f.width;
+  p.height = f.height;
+  p.iterations = o.iterations;
+  p.translation_only = o.translation_only ? 1 : 0;
+  p.epsilon = float(o.epsilon);
+  p.stiffness = float(o.stiffness);
+  p.max_step = float(o.max_step);
+  p.sum_weight = float(sum_weight);
+  p.step_band = kStepBand;
+  p.edge_band = kEdgeBand;
+  Commands cmd(ctx_);
+  const int per_dispatch = int(std::min<uint32_t>(ctx_.properties().limits.maxComputeWorkGroupCount[0], 1u << 30));
+  for (int first = 0; first < int(todo.size()); first += per_dispatch) {
+    p.first = first;
+    p.count = std::min(per_dispatch, int(todo.size()) - first);
+    cmd.dispatch(pipe, set_, p, uint32_t(p.count) * kLocal);
+  }
+  cmd.submit_and_wait();
+  std::vector<glsl::PatchAlignResult> res(todo.size());
+  results_.download(ctx_, res.data(), res.size() * sizeof(glsl::PatchAlignResult));
+
+  for (size_t j = 0; j < todo.size(); ++j) {
+    const size_t q = size_t(todo[j]);
+    const glsl::PatchAlignResult& g = res[j];
+    if (g.status & RW_PATCH_UNSURE) {
+      out[q] = align_patch(ref, requests[q].ref_point, pyramid, requests[q].guess, requests[q].linear_guess, o);
+      ++realigned_;
+      continue;
+    }
+    const glsl::PatchAlignRequest& rq = gpu_requests[j];
+    PatchFit& fit = out[q];
+    fit.position = glm::dvec2(rq.origin_x + double(g.x), rq.origin_y + double(g.y));
+    fit.linear[0][0] = g.a11;
+    fit.linear[1][0] = g.a12;
+    fit.linear[0][1] = g.a21;
+    fit.linear[1][1] = g.a22;
+    fit.zncc = g.zncc;
+    fit.aligned = (g.status & RW_PATCH_ALIGNED) != 0;
+  }
+  return out;
+}
+
+PatchAlignTiming time_patch_align(const Context& ctx, const GrayFrame& ref, const std::vector<PatchRequest>& requests,
+                                  const GrayPyramid& frame, const PatchAlignOptions& options, int runs) {
+  PatchAlignKernel kernel(ctx);
+  kernel.run(ref, requests, frame, options);  // the pipeline made, the buffers grown
+  std::vector<double> cpu, device;
+  for (int k = 0; k < runs; ++k) {
+    auto t0 = std::chrono::steady_clock::now();
+    const std::vector<PatchFit> a = align_patch_ref(ref, requests, frame, options);
+    cpu.push_back(ms_since(t0));
+    t0 = std::chrono::steady_clock::now();
+    const std::vector<PatchFit> b = kernel.run(ref, requests, frame, options);
+    device.push_back(ms_since(t0));
+  }
+  return {median(cpu), median(device), kernel.last_realigned()};
+}
+
+}  // namespace rw::gpu
