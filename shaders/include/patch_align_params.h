@@ -36,7 +36,8 @@ struct PatchAlignRequest {
   float guess_x, guess_y;    // c's guess − origin
   int origin_x, origin_y;
   float t_mean, t_sd;  // moments of the normalised template, in double, for the final ZNCC
-  int pad0, pad1;
+  float v0;  // the frame at the guess: where the first step's sums of the window are taken from
+  int pad0;
 };
 
 struct PatchAlignResult {

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <cstdio>
+#include <cstdlib>
 
 #include "gpu/commands.h"
 #include "gpu/context.h"
@@ -18,7 +20,6 @@ namespace rw::gpu {
 namespace {
 
 // FIGURES
-constexpr uint32_t kLocal = 64;
 
 // Bands of the RW_PATCH_UNSURE tests. BANDS
 constexpr float kStepBand = 2e-4f;
@@ -39,13 +40,12 @@ void moments(const std::vector<double>& v, double& mean, double& sd) {
   sd = std::sqrt(q / double(v.size()));
 }
 
-bool has_subgroup_arithmetic(const Context& ctx) {
+VkPhysicalDeviceSubgroupProperties subgroups(const Context& ctx) {
   VkPhysicalDeviceSubgroupProperties sub{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
   VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
   props.pNext = &sub;
   vkGetPhysicalDeviceProperties2(ctx.physical_device(), &props);
-  return (sub.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) &&
-         (sub.supportedOperations & VK_SUBGROUP_FEATURE_ARITHMETIC_BIT);
+  return sub;
 }
 
 double ms_since(std::chrono::steady_clock::time_point t0) {
@@ -69,9 +69,12 @@ std::vector<PatchFit> align_patch_ref(const GrayFrame& ref, const std::vector<Pa
 }
 
 PatchAlignKernel::PatchAlignKernel(const Context& ctx) : ctx_(ctx) {
-  if (!has_subgroup_arithmetic(ctx))
+  const VkPhysicalDeviceSubgroupProperties sub = subgroups(ctx);
+  if (!(sub.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) || !(sub.supportedOperations & VK_SUBGROUP_FEATURE_ARITHMETIC_BIT))
     throw std::runtime_error("patch alignment: " + ctx.device_name() +
                              " has no subgroup arithmetic in compute shaders");
+  local_ = std::clamp<uint32_t>(sub.subgroupSize, 8, 128);
+  if (const char* e = std::getenv("PA_LOCAL")) local_ = uint32_t(std::atoi(e));
 }
 
 PatchAlignKernel::~PatchAlignKernel() = default;
@@ -82,7 +85,7 @@ Pipeline& PatchAlignKernel::pipeline(int radius) {
   const uint32_t n = uint32_t(2 * radius + 1) * uint32_t(2 * radius + 1);
   pipelines_.push_back({radius, std::make_unique<Pipeline>(
                                     ctx_, PipelineDesc{"patch_align", patch_align_spv, 4, sizeof(glsl::PatchAlignParams),
-                                                       kLocal, 1, 1, {uint32_t(radius), (n + kLocal - 1) / kLocal}})});
+                                                       local_, 1, 1, {uint32_t(radius), (n + local_ - 1) / local_}})});
   return *pipelines_.back().pipeline;
 }
 
@@ -129,6 +132,7 @@ std::vector<PatchFit> PatchAlignKernel::run(const GrayFrame& ref, const std::vec
     moments(t, tm, ts);
     g.t_mean = float(tm);
     g.t_sd = float(ts);
+    g.v0 = sample(f, rq.guess);
     const glm::ivec2 origin(int(std::lround(rq.guess.x)), int(std::lround(rq.guess.y)));
     g.origin_x = origin.x;
     g.origin_y = origin.y;
@@ -177,14 +181,17 @@ std::vector<PatchFit> PatchAlignKernel::run(const GrayFrame& ref, const std::vec
   p.sum_weight = float(sum_weight);
   p.step_band = kStepBand;
   p.edge_band = kEdgeBand;
+  static const bool dbg = std::getenv("PA_DEBUG") != nullptr;
+  auto T0 = std::chrono::steady_clock::now();
   Commands cmd(ctx_);
   const int per_dispatch = int(std::min<uint32_t>(ctx_.properties().limits.maxComputeWorkGroupCount[0], 1u << 30));
   for (int first = 0; first < int(todo.size()); first += per_dispatch) {
     p.first = first;
     p.count = std::min(per_dispatch, int(todo.size()) - first);
-    cmd.dispatch(pipe, set_, p, uint32_t(p.count) * kLocal);
+    cmd.dispatch(pipe, set_, p, uint32_t(p.count) * local_);
   }
   cmd.submit_and_wait();
+  if (dbg) std::fprintf(stderr, "submit %.3f ms\n", ms_since(T0));
   std::vector<glsl::PatchAlignResult> res(todo.size());
   results_.download(ctx_, res.data(), res.size() * sizeof(glsl::PatchAlignResult));
 

@@ -71,6 +71,7 @@ class PatchAlignKernel {
   Buffer frame_, templates_, requests_, results_;
   DescriptorSet set_;
   const Pipeline* set_pipeline_ = nullptr;  // the pipeline set_ was made for
+  uint32_t local_ = 64;  // invocations a workgroup
   int realigned_ = 0;
 };
 
