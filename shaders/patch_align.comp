@@ -2,11 +2,12 @@
 // align_patch (track/patch_align.h) for a batch of requests, in float: forwards-additive affine
 // Lucas–Kanade of a (2R + 1)² window, both windows brightness-normalised, Gaussian weights, a
 // ridge holding A to its guess, the step cut to max_step, the epsilon stop, then the window's
-// ZNCC. One workgroup aligns one request: each invocation samples a strided share of the window
-// and keeps it in registers, the sums are subgroup sums gathered in shared memory, and
-// invocation 0 solves the small system and moves the warp. The host has made each request's
-// normalised template and made the flatness and in-frame checks of the guess, and re-aligns in
-// double the requests this kernel marks RW_PATCH_UNSURE.
+// ZNCC. One workgroup (the device's subgroup, where it can be) aligns one request: each
+// invocation samples a strided share of the window, the step's sums are subgroup sums, and
+// every invocation solves the same small system and moves its copy of the warp identically.
+// The host has made each request's normalised template and the flatness and in-frame checks
+// of the guess, and re-aligns in double the requests this kernel marks RW_PATCH_UNSURE.
+// Layouts measured: gpu/kernels/patch_align.cpp.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
 #extension GL_KHR_shader_subgroup_basic : require
@@ -37,13 +38,13 @@ shared float partial[SUMS * gl_WorkGroupSize.x];
 // the same step, so that no decision needs a broadcast or a barrier of its own. Where the
 // workgroup is one subgroup (the local size is the device's subgroup size), no barrier at all.
 void sum_all(inout float v[SUMS], int m) {
-  for (int j = 0; j < m; ++j) v[j] = subgroupAdd(v[j]);
+  [[unroll]] for (int j = 0; j < m; ++j) v[j] = subgroupAdd(v[j]);
   if (gl_NumSubgroups == 1) return;
   barrier();  // the last sums' partials are read
   if (subgroupElect())
-    for (int j = 0; j < m; ++j) partial[j * gl_WorkGroupSize.x + gl_SubgroupID] = v[j];
+    [[unroll]] for (int j = 0; j < m; ++j) partial[j * gl_WorkGroupSize.x + gl_SubgroupID] = v[j];
   barrier();
-  for (int j = 0; j < m; ++j) {
+  [[unroll]] for (int j = 0; j < m; ++j) {
     float t = 0.0;
     for (uint i = 0; i < gl_NumSubgroups; ++i) t += partial[j * gl_WorkGroupSize.x + i];
     v[j] = t;
@@ -276,7 +277,10 @@ void main() {
           [[unroll]] for (int jj = i; jj < 6; ++jj, ++u2) sums[u2] += wk * j[i] * j[jj];
       }
     }
-    sum_all(sums, translation_only ? 15 : SUMS);
+    if (translation_only)
+      sum_all(sums, 15);
+    else
+      sum_all(sums, SUMS);
     const float um = sums[0] / float(N);
     const float ws = sqrt(max(sums[1] / float(N) - um * um, 0.0));
     if (ws < 2e-3) w.status |= RW_PATCH_UNSURE;

@@ -265,22 +265,3 @@ TEST_CASE("patch alignment on the device: timing against the CPU loop", "[.][gpu
                                              << tc.realigned << " aligned again); 100 affine: CPU " << tp.cpu_ms
                                              << " ms, device " << tp.device_ms << " ms (" << tp.realigned << ")");
 }
-
-TEST_CASE("pa tmp", "[.][pa_tmp]") {
-  const int w = 720, h = 528;
-  const Texture tex(77);
-  const glm::dmat2 m = similarity(1.5, 1.01);
-  const glm::dvec2 shift(2.3, -1.7);
-  const GrayFrame ref = tex.frame(w, h, glm::dmat2(1.0), {0, 0}, 1.0, 0.0, 1.0, 1);
-  const GrayPyramid pyramid = make_pyramid(tex.frame(w, h, m, shift, 0.9, 10.0, 1.0, 2), 1);
-  std::vector<gpu::PatchRequest> corners = requests_over(w, h, 200, m, shift, 1.0, 0, 3);
-  for (int its : {0, 1, 2, 10}) for (int rad : {1, 7}) {
-    PatchAlignOptions o;
-    o.radius = rad;
-    o.translation_only = true;
-    o.iterations = its;
-    o.epsilon = 0;
-    const gpu::PatchAlignTiming tc = gpu::time_patch_align(test::gpu_context(), ref, corners, pyramid, o, 7);
-    WARN("rad " << rad << " its " << its << " CPU " << tc.cpu_ms << " device " << tc.device_ms);
-  }
-}

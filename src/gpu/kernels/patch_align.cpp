@@ -7,8 +7,6 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
-#include <cstdio>
-#include <cstdlib>
 
 #include "gpu/commands.h"
 #include "gpu/context.h"
@@ -19,9 +17,33 @@ namespace rw::gpu {
 
 namespace {
 
-// FIGURES
+// How the work is laid out, measured on lavapipe (llvmpipe, 2 cores, a shared and noisy
+// machine: another build ran beside it), a 720×528 frame, radius 7, medians of 21 interleaved
+// runs of run() (templates, upload and readback included) against align_patch_ref:
+//                                                 200 translation-only   100 affine
+//   align_patch_ref (one core)                    4.7–6.8 ms             5.8–6.9 ms
+//   64 invocations a request, two passes a step,
+//     invocation 0 solving and broadcasting       56 ms                  44 ms
+//   8 invocations (llvmpipe's subgroup), same     38                     26
+//   8 invocations, one pass of raw sums a step,
+//     every invocation solving (no barrier)       28                     20
+//   the same, 64 invocations (8 subgroups)        79                     90
+//   8 invocations, no edge branch in sampling     21–29                  18–20    (chosen)
+// The device is 3–4× slower than the CPU loop here, and no layout tried came near it: llvmpipe
+// gathers every storage-buffer load lane by lane, and each sample of each step needs 12 (four
+// corners of three planes) that nothing else reuses, unlike block matching's window rows.
+// Replacing those loads by arithmetic took a 10-step run from 92 to 28 ms; the host's share
+// (templates, the frame's 4.5 MB, readback) is about 1.5 ms. Interleaving the planes as vec4
+// (one load a corner) changed nothing: llvmpipe still loads lane by lane and component by
+// component. On lavapipe the tracker is better off with align_patch_ref; the layout is the one
+// a GPU wants (a request's samples across a subgroup, its sums by subgroupAdd, no barrier
+// where the workgroup is one subgroup), but it has not been timed on one.
 
-// Bands of the RW_PATCH_UNSURE tests. BANDS
+// Bands of the RW_PATCH_UNSURE tests: 40× the largest position difference measured against
+// align_patch (5e-6 px, tests/test_patch_align_gpu.cpp), which a step's length differs by about
+// as much. Over the tests' ~1150 requests they send 2 % back to the host, and none of those
+// would have come out differently without them (with both bands 0 the tests pass as well):
+// a guard for the rare step that ends within rounding of epsilon, not a measured need.
 constexpr float kStepBand = 2e-4f;
 constexpr float kEdgeBand = 2e-4f;
 
@@ -73,8 +95,7 @@ PatchAlignKernel::PatchAlignKernel(const Context& ctx) : ctx_(ctx) {
   if (!(sub.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) || !(sub.supportedOperations & VK_SUBGROUP_FEATURE_ARITHMETIC_BIT))
     throw std::runtime_error("patch alignment: " + ctx.device_name() +
                              " has no subgroup arithmetic in compute shaders");
-  local_ = std::clamp<uint32_t>(sub.subgroupSize, 8, 128);
-  if (const char* e = std::getenv("PA_LOCAL")) local_ = uint32_t(std::atoi(e));
+  local_ = std::clamp<uint32_t>(sub.subgroupSize, 8, 64);
 }
 
 PatchAlignKernel::~PatchAlignKernel() = default;
@@ -181,8 +202,6 @@ std::vector<PatchFit> PatchAlignKernel::run(const GrayFrame& ref, const std::vec
   p.sum_weight = float(sum_weight);
   p.step_band = kStepBand;
   p.edge_band = kEdgeBand;
-  static const bool dbg = std::getenv("PA_DEBUG") != nullptr;
-  auto T0 = std::chrono::steady_clock::now();
   Commands cmd(ctx_);
   const int per_dispatch = int(std::min<uint32_t>(ctx_.properties().limits.maxComputeWorkGroupCount[0], 1u << 30));
   for (int first = 0; first < int(todo.size()); first += per_dispatch) {
@@ -191,7 +210,6 @@ std::vector<PatchFit> PatchAlignKernel::run(const GrayFrame& ref, const std::vec
     cmd.dispatch(pipe, set_, p, uint32_t(p.count) * local_);
   }
   cmd.submit_and_wait();
-  if (dbg) std::fprintf(stderr, "submit %.3f ms\n", ms_since(T0));
   std::vector<glsl::PatchAlignResult> res(todo.size());
   results_.download(ctx_, res.data(), res.size() * sizeof(glsl::PatchAlignResult));
 
