@@ -54,7 +54,8 @@ void sum_all(inout float v[SUMS], int m) {
 // track/gray_pyramid.h's sample3() at origin + q, edges repeated: the value and its derivatives.
 // One path for the whole frame: sample()'s rule at the edge (the position clamped to the frame,
 // the cell to its last whole one) is the plain bilinear cell inside it, and llvmpipe runs both
-// sides of a branch that any lane takes (the edge branch cost a third of the kernel).
+// sides of a branch that any lane takes (without the branch: 28 → 23 ms for 200 windows, on a
+// noisy machine).
 void cell(vec2 q, ivec2 o, out int k, out vec2 a) {
   const int W = p.width, H = p.height;
   const vec2 c = clamp(q, vec2(-o), vec2(W - 1, H - 1) - vec2(o));

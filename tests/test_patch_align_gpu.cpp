@@ -14,9 +14,10 @@ using namespace rw;
 
 namespace {
 
-// The tolerances of the device against align_patch's doubles (figures in patch_align.cpp).
-// About 10× the largest differences measured on lavapipe over these tests' ~1150 requests:
-// position 4.8e-6 px, A 4.4e-7, ZNCC 3.6e-7.
+// The tolerances of the device against align_patch's doubles, from the largest differences
+// measured on lavapipe over these tests' ~1150 requests: position 5.2e-6 px, A 3.3e-7, ZNCC
+// 6.6e-7 (the tolerances 6–15× these). A ridge 0.1 % stiffer on the device, its weights' sum
+// 0.01 % off, failed 601 of the 4662 checks.
 constexpr double kPositionTolerance = 5e-5;  // px
 constexpr double kLinearTolerance = 5e-6;
 constexpr double kZnccTolerance = 4e-6;

@@ -2,8 +2,9 @@
 // align_patch (track/patch_align.h) on the device, shaders/patch_align.comp: a batch of windows
 // of one reference frame aligned in one frame, the region tracker's few hundred calls a frame,
 // held to align_patch_ref: the same `aligned` on every request, the position within 5e-5 px,
-// A within 5e-6 and the ZNCC within 4e-6, about 10× the largest differences measured
-// (tests/test_patch_align_gpu.cpp).
+// A within 5e-6 and the ZNCC within 4e-6, 6–15× the largest differences measured
+// (tests/test_patch_align_gpu.cpp). On lavapipe it is 3–4× slower than align_patch_ref
+// (figures in patch_align.cpp): there, use that.
 //
 // The work is split where each side is cheapest and exact (figures in patch_align.cpp):
 // - the host samples each request's template from `ref` in double as align_patch does, and
