@@ -143,3 +143,14 @@ TEST_CASE("commands: bench preview solves a short drive", "[gpu][cli]") {
                            "inverted (the device's)"})
     CHECK(r.out.find(line) != std::string::npos);
 }
+
+TEST_CASE("commands: bench track times both trackers and the keyframe alignment on both sides", "[gpu][cli][track]") {
+  Sandbox box;
+  const Run r = run_rotowarp(box, "bench track --frames 3");
+  INFO(r.out + r.err);
+  REQUIRE(r.status == 0);
+  for (const char* line : {"all on the CPU", "the region tracker (track's default)", "prepass (LK, RANSAC):",
+                           "refine (keyframe):", "keyframe alignment of one frame (", "on the CPU (the tracker):",
+                           "on the device:"})
+    CHECK(r.out.find(line) != std::string::npos);
+}

@@ -20,6 +20,10 @@
 #include "track/tracker.h"
 #include "io/user_error.h"
 #include "gpu/context.h"
+#include "gpu/kernels/patch_align.h"
+#include "image/gray_frame.h"
+#include "track/lucas_kanade.h"
+#include "track/region_tracker.h"
 #include "video/frame_source.h"
 #include "video/video_writer.h"
 
@@ -76,6 +80,42 @@ TrackRun track(const Drawing& first, const std::vector<Image>& frames, const Tra
   r.wall_ms = ms_since(t0);
   r.t = tracker->timings().since(warm);
   return r;
+}
+
+// The region tracker's keyframe alignments of one frame, as it asks for them: its corners
+// (found as it finds them, in the drawing's box grown by half its size a side), translation
+// only, and every curve point's window, affine; each looked for in frame 2 where it was in the
+// keyframe. Timed on the CPU (what the tracker runs) and on the device, interleaved.
+gpu::PatchAlignTiming time_keyframe_alignment(const gpu::Context& ctx, const Drawing& first,
+                                              const std::vector<Image>& frames, size_t& corners, size_t& points) {
+  const RegionTrackOptions o;
+  const GrayFrame key = to_gray(frames.front());
+  const GrayPyramid next = make_pyramid(to_gray(frames[2]), o.pyramid_levels);
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (const Curve& c : first.curves)
+    for (const glm::dvec2& p : c.points) {
+      x0 = std::min(x0, p.x), y0 = std::min(y0, p.y);
+      x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+    }
+  const double m = o.region_margin * std::max(x1 - x0, y1 - y0);
+  std::vector<gpu::PatchRequest> corner, point;
+  for (const glm::dvec2& p : good_features(key, int(std::floor(x0 - m)), int(std::floor(y0 - m)), int(std::ceil(x1 + m)),
+                                           int(std::ceil(y1 + m)), o.features))
+    corner.push_back({p, p, glm::dmat2(1.0)});
+  const auto offsets = window_offsets(first.curves, o.point_radius);
+  for (size_t c = 0; c < first.curves.size(); ++c)
+    for (size_t i = 0; i < first.curves[c].points.size(); ++i) {
+      const glm::dvec2 centre = first.curves[c].points[i] + offsets[c][i];
+      point.push_back({centre, centre, glm::dmat2(1.0)});
+    }
+  corners = corner.size();
+  points = point.size();
+  PatchAlignOptions t = o.patch, a = o.patch;
+  t.translation_only = true;
+  a.radius = o.point_radius;
+  const gpu::PatchAlignTiming ct = gpu::time_patch_align(ctx, key, corner, next, t);
+  const gpu::PatchAlignTiming pt = gpu::time_patch_align(ctx, key, point, next, a);
+  return {ct.cpu_ms + pt.cpu_ms, ct.device_ms + pt.device_ms, ct.realigned + pt.realigned};
 }
 
 }  // namespace
@@ -168,6 +208,15 @@ void add_bench_track_command(CLI::App& bench) {
     std::printf("  %-24s %8.2f\n", "shape:", reg.t.shape_ms / m);
     std::printf("  %-24s %8.2f\n", "all, with decoding:", decode + reg.wall_ms / m);
     std::printf("  %-24s %8.2f\n", "frames/s (target 30):", 1000.0 / (decode + reg.wall_ms / m));
+    // Its densest work, the keyframe alignments, held against the device kernel: the tracker
+    // runs them where they measure faster (on lavapipe, the CPU; gpu/kernels/patch_align.cpp).
+    size_t corners = 0, aligned_points = 0;
+    const gpu::PatchAlignTiming pa = time_keyframe_alignment(ctx, first, sequence, corners, aligned_points);
+    std::printf("  keyframe alignment of one frame (%zu corners, translation only; %zu points, affine), median of 21:\n",
+                corners, aligned_points);
+    std::printf("  %-24s %8.2f\n", "on the CPU (the tracker):", pa.cpu_ms);
+    std::printf("  %-24s %8.2f   (%.2fx the CPU's; %d windows redone on the host)\n", "on the device:", pa.device_ms,
+                pa.device_ms / std::max(1e-9, pa.cpu_ms), pa.realigned);
   });
 }
 

@@ -24,7 +24,9 @@
 //    marked lost and the curves are held; on each later frame the corners are looked for again
 //    against the keyframe where they were last seen, and tracking resumes once most are found.
 //
-// Everything is sparse (a few hundred small windows a frame), so it runs on the CPU.
+// Everything is sparse (a few hundred small windows a frame), so it runs on the CPU: the
+// keyframe alignments, its densest part, have a device kernel (gpu/kernels/patch_align.h) that
+// `rotowarp bench track` times beside the CPU's; on lavapipe it is 4× slower.
 #include <vector>
 
 #include "track/curve_shape.h"
