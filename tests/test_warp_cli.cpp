@@ -150,7 +150,7 @@ TEST_CASE("commands: bench track times both trackers and the keyframe alignment 
   INFO(r.out + r.err);
   REQUIRE(r.status == 0);
   for (const char* line : {"all on the CPU", "the region tracker (track's default)", "prepass (LK, RANSAC):",
-                           "refine (keyframe):", "keyframe alignment of one frame (", "on the CPU (the tracker):",
+                           "refine (keyframe):", "keyframe alignment of one frame (", "on the CPU, one thread:",
                            "on the device:"})
     CHECK(r.out.find(line) != std::string::npos);
 }

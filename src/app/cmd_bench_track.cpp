@@ -5,10 +5,12 @@
 // --video it tracks the bundled astronaut moving on a 720×528 canvas, encoded to a temporary
 // H.264 file first so that decoding is measured as `track` does it; with --video, the video's
 // own frames and a drawing of its first.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <thread>
 #include <unistd.h>
 
 #include "app/bench_timing.h"
@@ -200,7 +202,8 @@ void add_bench_track_command(CLI::App& bench) {
     // The region tracker (`track`'s default) is sparse work on the CPU alone.
     const TrackRun reg = track(first, sequence, region, nullptr);
     const double m = double(reg.t.steps);
-    std::printf("  the region tracker (track's default), on the CPU: ms a frame\n");
+    std::printf("  the region tracker (track's default), on the CPU, its windows on %u threads: ms a frame\n",
+                std::max(1u, std::min(8u, std::thread::hardware_concurrency())));
     std::printf("  %-24s %8.2f\n", "decode:", decode);
     std::printf("  %-24s %8.2f\n", "gray and pyramid:", reg.t.pyramid_ms / m);
     std::printf("  %-24s %8.2f\n", "prepass (LK, RANSAC):", reg.t.prepass_ms / m);
@@ -214,7 +217,7 @@ void add_bench_track_command(CLI::App& bench) {
     const gpu::PatchAlignTiming pa = time_keyframe_alignment(ctx, first, sequence, corners, aligned_points);
     std::printf("  keyframe alignment of one frame (%zu corners, translation only; %zu points, affine), median of 21:\n",
                 corners, aligned_points);
-    std::printf("  %-24s %8.2f\n", "on the CPU (the tracker):", pa.cpu_ms);
+    std::printf("  %-24s %8.2f\n", "on the CPU, one thread:", pa.cpu_ms);
     std::printf("  %-24s %8.2f   (%.2fx the CPU's; %d windows redone on the host)\n", "on the device:", pa.device_ms,
                 pa.device_ms / std::max(1e-9, pa.cpu_ms), pa.realigned);
   });

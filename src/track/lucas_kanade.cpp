@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "io/parallel_for.h"
+
 namespace rw {
 
 namespace {
@@ -64,7 +66,7 @@ std::vector<FlowPoint> lucas_kanade(const GrayPyramid& a, const GrayPyramid& b, 
   std::vector<FlowPoint> out(points.size());
   int top = int(std::min(a.levels.size(), b.levels.size())) - 1;
   if (o.levels > 0) top = std::min(top, o.levels - 1);
-  for (size_t i = 0; i < points.size(); ++i) {
+  parallel_for(points.size(), [&](size_t i) {
     const glm::dvec2 p = points[i], guess = guesses.empty() ? p : guesses[i];
     glm::dvec2 v = (guess - p) / double(1 << top);
     bool ok = inside(a.levels[0], p);
@@ -79,7 +81,7 @@ std::vector<FlowPoint> lucas_kanade(const GrayPyramid& a, const GrayPyramid& b, 
     out[i].position = p + v;
     out[i].found = ok && inside(b.levels[0], out[i].position);
     out[i].residual = residual;
-  }
+  });
   return out;
 }
 

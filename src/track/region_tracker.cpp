@@ -9,6 +9,7 @@
 
 #include "image/gray_frame.h"
 #include "io/elapsed.h"
+#include "io/parallel_for.h"
 #include "track/patch_align.h"
 
 namespace rw {
@@ -164,12 +165,18 @@ bool RegionTracker::track_features(const GrayPyramid& next, Affine2& step_motion
   const Affine2 predicted = region_.then(step_motion);
   PatchAlignOptions corner = options_.patch;
   corner.translation_only = true;
+  // The windows are aligned apart (on every core), then taken in order.
+  std::vector<glm::dvec2> guess(n);
+  std::vector<PatchFit> fits(n);
+  parallel_for(n, [&](size_t i) {
+    guess[i] = followed[i] ? fwd[i].position : step_motion(feature_now_[i]);
+    fits[i] = align_patch(key_, feature_key_[i], next, guess[i], predicted.linear, corner);
+  });
   std::vector<glm::dvec2> key, now;
   std::vector<size_t> index;
   for (size_t i = 0; i < n; ++i) {
-    const glm::dvec2 guess = followed[i] ? fwd[i].position : step_motion(feature_now_[i]);
-    const PatchFit fit = align_patch(key_, feature_key_[i], next, guess, predicted.linear, corner);
-    if (fit.aligned && fit.zncc >= options_.keyframe_zncc && glm::length(fit.position - guess) <= options_.max_disagreement) {
+    const PatchFit& fit = fits[i];
+    if (fit.aligned && fit.zncc >= options_.keyframe_zncc && glm::length(fit.position - guess[i]) <= options_.max_disagreement) {
       key.push_back(feature_key_[i]);
       now.push_back(fit.position);
       index.push_back(i);
@@ -212,59 +219,71 @@ void RegionTracker::track_points(const GrayPyramid& next, const Affine2& step_mo
   const Affine2 region_now = region_;
   std::vector<std::vector<glm::dvec2>> measured(frame_.curves.size());
   std::vector<std::vector<double>> weights(frame_.curves.size());
-  size_t k = 0;
-  for (size_t c = 0; c < frame_.curves.size(); ++c) {
+  // Each point's window is matched apart (on every core), then the points are taken in order.
+  std::vector<std::pair<size_t, size_t>> at;  // (curve, point) of each k
+  for (size_t c = 0; c < frame_.curves.size(); ++c)
+    for (size_t i = 0; i < key_curves_[c].points.size(); ++i) at.emplace_back(c, i);
+  std::vector<PatchFit> fits(at.size());
+  std::vector<char> confirmed_at(at.size(), 0);
+  parallel_for(at.size(), [&](size_t k) {
+    const auto [c, i] = at[k];
     const Curve& key = key_curves_[c];
-    for (size_t i = 0; i < key.points.size(); ++i, ++k) {
-      const glm::dvec2 o = offsets_[c][i], key_centre = key.points[i] + o;
-      const glm::dvec2 back = region_now.linear * o;  // from the centre to the point, now
-      const bool followed = fb[k] < options_.max_forward_backward;
-      auto confirm = [&](glm::dvec2 guess, PatchFit& fit) {
-        fit = align_patch(key_, key_centre, next, guess, region_now.linear, point_patch);
-        return fit.aligned && fit.zncc >= options_.keyframe_zncc &&
-               glm::length(fit.position - guess) <= options_.max_disagreement;
-      };
-      // Against the keyframe from where the prepass followed it; failing that, from where the
-      // region puts it, so that a point that drifted while its window was not to be found (a
-      // blink, a fast turn) is found again once it is.
-      PatchFit fit;
-      bool confirmed = followed && confirm(fwd[k].position, fit);
-      if (!confirmed) confirmed = confirm(region_now(key_centre), fit);
-      // Against the other keyframes' appearance of the point too, from where the prepass put it,
-      // each window turned from its keyframe by the region's motion through this pass' keyframe;
-      // the best match of all stands (an eye closed or a mouth open in this keyframe and not in
-      // that one).
-      if (followed) {
-        for (const Reference& r : references_) {
-          const glm::dvec2 ro = r.offsets[c][i], rc = r.curves[c].points[i] + ro;
-          const glm::dmat2 linear = region_now.linear * r.to_key.linear;
-          const glm::dvec2 guess = fwd[k].position - back + linear * ro;
-          const PatchFit other = align_patch(r.frame, rc, next, guess, linear, point_patch);
-          if (other.aligned && other.zncc >= options_.keyframe_zncc && (!confirmed || other.zncc > fit.zncc) &&
-              glm::length(other.position - guess) <= options_.max_disagreement) {
-            // Put back as a window of this keyframe's: the point, then this keyframe's offset.
-            fit = other;
-            fit.position = other.position - other.linear * ro + other.linear * o;
-            confirmed = true;
-          }
+    const glm::dvec2 o = offsets_[c][i], key_centre = key.points[i] + o;
+    const glm::dvec2 back = region_now.linear * o;  // from the centre to the point, now
+    const bool followed = fb[k] < options_.max_forward_backward;
+    auto confirm = [&](glm::dvec2 guess, PatchFit& fit) {
+      fit = align_patch(key_, key_centre, next, guess, region_now.linear, point_patch);
+      return fit.aligned && fit.zncc >= options_.keyframe_zncc &&
+             glm::length(fit.position - guess) <= options_.max_disagreement;
+    };
+    // Against the keyframe from where the prepass followed it; failing that, from where the
+    // region puts it, so that a point that drifted while its window was not to be found (a
+    // blink, a fast turn) is found again once it is.
+    PatchFit fit;
+    bool confirmed = followed && confirm(fwd[k].position, fit);
+    if (!confirmed) confirmed = confirm(region_now(key_centre), fit);
+    // Against the other keyframes' appearance of the point too, from where the prepass put it,
+    // each window turned from its keyframe by the region's motion through this pass' keyframe;
+    // the best match of all stands (an eye closed or a mouth open in this keyframe and not in
+    // that one).
+    if (followed) {
+      for (const Reference& r : references_) {
+        const glm::dvec2 ro = r.offsets[c][i], rc = r.curves[c].points[i] + ro;
+        const glm::dmat2 linear = region_now.linear * r.to_key.linear;
+        const glm::dvec2 guess = fwd[k].position - back + linear * ro;
+        const PatchFit other = align_patch(r.frame, rc, next, guess, linear, point_patch);
+        if (other.aligned && other.zncc >= options_.keyframe_zncc && (!confirmed || other.zncc > fit.zncc) &&
+            glm::length(other.position - guess) <= options_.max_disagreement) {
+          // Put back as a window of this keyframe's: the point, then this keyframe's offset.
+          fit = other;
+          fit.position = other.position - other.linear * ro + other.linear * o;
+          confirmed = true;
         }
       }
-      if (confirmed) {
-        measured[c].push_back(fit.position - fit.linear * o);
-        weights[c].push_back(1.0);
-        frame_.source[c][i] = PointSource::Keyframe;
-        frame_.confidence[c][i] = fit.zncc;
-      } else if (followed) {
-        measured[c].push_back(fwd[k].position - back);
-        weights[c].push_back(options_.followed_weight);
-        frame_.source[c][i] = PointSource::FrameToFrame;
-        frame_.confidence[c][i] = options_.followed_weight * std::max(0.0, 1.0 - fb[k] / options_.max_forward_backward);
-      } else {
-        measured[c].push_back(region_now(key.points[i]));
-        weights[c].push_back(0.0);
-        frame_.source[c][i] = PointSource::CurveModel;
-        frame_.confidence[c][i] = 0.0;
-      }
+    }
+    fits[k] = fit;
+    confirmed_at[k] = confirmed;
+  });
+  for (size_t k = 0; k < at.size(); ++k) {
+    const auto [c, i] = at[k];
+    const glm::dvec2 o = offsets_[c][i], back = region_now.linear * o;
+    const bool followed = fb[k] < options_.max_forward_backward, confirmed = confirmed_at[k];
+    const PatchFit& fit = fits[k];
+    if (confirmed) {
+      measured[c].push_back(fit.position - fit.linear * o);
+      weights[c].push_back(1.0);
+      frame_.source[c][i] = PointSource::Keyframe;
+      frame_.confidence[c][i] = fit.zncc;
+    } else if (followed) {
+      measured[c].push_back(fwd[k].position - back);
+      weights[c].push_back(options_.followed_weight);
+      frame_.source[c][i] = PointSource::FrameToFrame;
+      frame_.confidence[c][i] = options_.followed_weight * std::max(0.0, 1.0 - fb[k] / options_.max_forward_backward);
+    } else {
+      measured[c].push_back(region_now(key_curves_[c].points[i]));
+      weights[c].push_back(0.0);
+      frame_.source[c][i] = PointSource::CurveModel;
+      frame_.confidence[c][i] = 0.0;
     }
   }
   timings_.refine_ms += ms_since(t0);
