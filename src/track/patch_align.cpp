@@ -10,16 +10,20 @@
 
 namespace rw {
 
-namespace {
-
-// Mean and standard deviation of v.
-void moments(const std::vector<double>& v, double& mean, double& sd) {
+void window_moments(const std::vector<double>& v, double& mean, double& sd) {
   double s = 0, q = 0;
   for (double x : v) s += x;
   mean = s / double(v.size());
   for (double x : v) q += (x - mean) * (x - mean);
   sd = std::sqrt(q / double(v.size()));
 }
+
+bool patch_in_frame(const GrayFrame& f, glm::dvec2 p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && p.x >= -0.5 && p.y >= -0.5 && p.x <= f.width - 0.5 &&
+         p.y <= f.height - 0.5;
+}
+
+namespace {
 
 // A window's offsets, row by row, and the Gaussian over it (σ = radius / 1.5: its middle, where
 // the point is, counts most), made once per radius: the tracker aligns a few hundred windows a
@@ -43,17 +47,12 @@ const WindowLayout& window_layout(int r) {
   return l;
 }
 
-bool in_frame(const GrayFrame& f, glm::dvec2 p) {
-  return std::isfinite(p.x) && std::isfinite(p.y) && p.x >= -0.5 && p.y >= -0.5 && p.x <= f.width - 0.5 &&
-         p.y <= f.height - 0.5;
-}
-
 }  // namespace
 
 double zncc(const std::vector<double>& a, const std::vector<double>& b) {
   double am, as, bm, bs;
-  moments(a, am, as);
-  moments(b, bm, bs);
+  window_moments(a, am, as);
+  window_moments(b, bm, bs);
   if (as < 1e-6 || bs < 1e-6) return 0;
   double s = 0;
   for (size_t k = 0; k < a.size(); ++k) s += (a[k] - am) * (b[k] - bm);
@@ -85,8 +84,8 @@ PatchFit align_patch(const GrayFrame& ref, glm::dvec2 ref_point, const GrayPyram
   std::vector<double> t(static_cast<size_t>(n));
   for (int k = 0; k < n; ++k) t[size_t(k)] = sample(ref, ref_point + offsets[size_t(k)]);
   double tm, ts;
-  moments(t, tm, ts);
-  if (ts < o.min_std || !in_frame(frame, guess)) return fit;
+  window_moments(t, tm, ts);
+  if (ts < o.min_std || !patch_in_frame(frame, guess)) return fit;
   for (double& v : t) v = (v - tm) / ts;
   std::vector<float> wv(static_cast<size_t>(n)), wx(static_cast<size_t>(n)), wy(static_cast<size_t>(n));
   for (int it = 0; it < o.iterations; ++it) {
@@ -134,7 +133,7 @@ PatchFit align_patch(const GrayFrame& ref, glm::dvec2 ref_point, const GrayPyram
       const double len = std::sqrt(dc.x * dc.x + dc.y * dc.y);
       if (len > o.max_step) dc *= o.max_step / len;
       fit.position += dc;
-      if (!in_frame(frame, fit.position)) return fit;
+      if (!patch_in_frame(frame, fit.position)) return fit;
       if (std::min(len, o.max_step) < o.epsilon) break;
       continue;
     }
@@ -175,7 +174,7 @@ PatchFit align_patch(const GrayFrame& ref, glm::dvec2 ref_point, const GrayPyram
     fit.linear[1][0] += cut * step(3);
     fit.linear[0][1] += cut * step(4);
     fit.linear[1][1] += cut * step(5);
-    if (!in_frame(frame, fit.position)) return fit;
+    if (!patch_in_frame(frame, fit.position)) return fit;
     if (len * cut < o.epsilon) break;
   }
   // The template is in t already (normalised, which ZNCC does not see); only the frame's window

@@ -43,6 +43,12 @@ struct PatchFit {
 PatchFit align_patch(const GrayFrame& ref, glm::dvec2 ref_point, const GrayPyramid& frame, glm::dvec2 guess,
                      const glm::dmat2& linear_guess, const PatchAlignOptions& options);
 
+// A window's mean and standard deviation (two passes, in double), as align_patch normalises it,
+// and whether it takes a position as inside the frame (pixel centres at integers, half a pixel
+// beyond them): the device kernel's host side makes the same checks (gpu/kernels/patch_align.h).
+void window_moments(const std::vector<double>& v, double& mean, double& sd);
+bool patch_in_frame(const GrayFrame& f, glm::dvec2 p);
+
 // The ZNCC of two equal-length lists of samples; 0 where either is flat.
 double zncc(const std::vector<double>& a, const std::vector<double>& b);
 

@@ -47,21 +47,6 @@ namespace {
 constexpr float kStepBand = 2e-4f;
 constexpr float kEdgeBand = 2e-4f;
 
-// align_patch's in-frame test of a position (track/patch_align.cpp).
-bool in_frame(const GrayFrame& f, glm::dvec2 p) {
-  return std::isfinite(p.x) && std::isfinite(p.y) && p.x >= -0.5 && p.y >= -0.5 && p.x <= f.width - 0.5 &&
-         p.y <= f.height - 0.5;
-}
-
-// align_patch's moments: mean and standard deviation, two passes in double.
-void moments(const std::vector<double>& v, double& mean, double& sd) {
-  double s = 0, q = 0;
-  for (double x : v) s += x;
-  mean = s / double(v.size());
-  for (double x : v) q += (x - mean) * (x - mean);
-  sd = std::sqrt(q / double(v.size()));
-}
-
 VkPhysicalDeviceSubgroupProperties subgroups(const Context& ctx) {
   VkPhysicalDeviceSubgroupProperties sub{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
   VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
@@ -146,11 +131,11 @@ std::vector<PatchFit> PatchAlignKernel::run(const GrayFrame& ref, const std::vec
     for (int j = -r, k = 0; j <= r; ++j)
       for (int i = -r; i <= r; ++i, ++k) t[size_t(k)] = sample(ref, rq.ref_point + glm::dvec2(i, j));
     double tm, ts;
-    moments(t, tm, ts);
-    if (ts < o.min_std || !in_frame(f, rq.guess)) continue;
+    window_moments(t, tm, ts);
+    if (ts < o.min_std || !patch_in_frame(f, rq.guess)) continue;
     for (double& v : t) v = (v - tm) / ts;
     glsl::PatchAlignRequest g{};
-    moments(t, tm, ts);
+    window_moments(t, tm, ts);
     g.t_mean = float(tm);
     g.t_sd = float(ts);
     g.v0 = sample(f, rq.guess);
