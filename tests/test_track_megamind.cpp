@@ -152,7 +152,8 @@ TEST_CASE("track on Megamind: shots 2 and 4 followed from their first frames", "
     const std::string out = dir.file("motion.json");
     const TrackReport r = run_track_job(shot_job(shot, l, out), {});
     const Figures f = measure(read_motion(out), l, frame0);
-    INFO(shot << ": " << f.frames << " frames; drift median " << f.drift_median << ", 95th percentile " << f.drift_p95
+    // Printed on every run (the closing notes quote them): ./build/rotowarp_tests "[real]"
+    WARN(shot << ": " << f.frames << " frames; drift median " << f.drift_median << ", 95th percentile " << f.drift_p95
               << " inter-ocular distances; mouth opening r = " << f.mouth_r << "; new crossings " << f.new_crossings
               << ", gaps outside 0.4–2.5× " << f.gaps_outside);
     CHECK(f.frames == l.last - l.first + 1);
@@ -193,8 +194,8 @@ TEST_CASE("track on Megamind: a keyframe in the middle is met exactly", "[cpu][t
   for (const Curve& c : at->curves)
     for (size_t i = 0; i < c.points.size(); ++i) CHECK(c.points[i] == l.frames.at(k)[size_t(l.drawing.at(c.name)[i])]);
   const Figures a = measure(read_motion(plain.output), l, frame0), b = measure(m, l, frame0);
-  INFO("drift median " << a.drift_median << " → " << b.drift_median << ", 95th percentile " << a.drift_p95 << " → "
-                       << b.drift_p95);
+  WARN("keyframe at " << k << ": drift median " << a.drift_median << " → " << b.drift_median << ", 95th percentile "
+                       << a.drift_p95 << " → " << b.drift_p95);
   CHECK(b.drift_median <= a.drift_median);
   CHECK(b.drift_p95 <= a.drift_p95);
   CHECK(b.new_crossings == 0);
