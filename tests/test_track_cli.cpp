@@ -2,6 +2,8 @@
 // first in, a motion out; bad input refused with one line and no motion file.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include <glm/geometric.hpp>
 
 #include "cli_sandbox.h"
@@ -102,6 +104,38 @@ TEST_CASE("track command: the device's motion is the CPU's", "[gpu][cli][track]"
     INFO("largest difference " << worst << " px over " << points << " points");
     CHECK(points > 500);
     CHECK(worst <= 1.5e-3);
+  }
+}
+
+// The region tracker's alignments on the device (--align-on-device) against the CPU's (the
+// default): align_patch within 5e-5 px (test_patch_align_gpu.cpp), so the same motion within
+// rounding; and the flag refused with --cpu or the thesis' scheme, in one line.
+TEST_CASE("track command: --align-on-device gives the CPU's motion", "[gpu][cli][track]") {
+  Sandbox box;
+  write_frames(box, 5, 2);
+  const std::string args = track_args(box, "frames", ROTOWARP_ASSETS "/astronaut.drawing.json");
+  const Run device = run_rotowarp(box, args + " --align-on-device");
+  INFO(device.err);
+  REQUIRE(device.status == 0);
+  const Motion a = read_motion(box.path("out.motion.json"));
+  const Run cpu = run_rotowarp(box, track_args(box, "frames", ROTOWARP_ASSETS "/astronaut.drawing.json", "cpu.motion.json"));
+  INFO(cpu.err);
+  REQUIRE(cpu.status == 0);
+  const Motion b = read_motion(box.path("cpu.motion.json"));
+  REQUIRE(a.frames.size() == b.frames.size());
+  double worst = 0;
+  for (size_t k = 0; k < a.frames.size(); ++k)
+    for (size_t c = 0; c < a.frames[k].curves.size(); ++c)
+      for (size_t i = 0; i < a.frames[k].curves[c].points.size(); ++i)
+        worst = std::max(worst, glm::length(a.frames[k].curves[c].points[i] - b.frames[k].curves[c].points[i]));
+  INFO("largest difference " << worst << " px");
+  CHECK(worst <= 1e-3);
+  for (const std::string bad : {" --align-on-device --cpu", " --align-on-device --method thesis"}) {
+    const Run r = run_rotowarp(box, args + bad);
+    INFO(bad << ": " << r.err);
+    CHECK(r.status == 2);
+    CHECK(r.err.find("--align-on-device") != std::string::npos);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
   }
 }
 

@@ -199,18 +199,25 @@ void add_bench_track_command(CLI::App& bench) {
     row("snake:", [&](const TrackRun& r) { return r.t.snake_ms / n; });
     row("all, with decoding:", [&](const TrackRun& r) { return decode + r.wall_ms / n; });
     row("frames/s (target 30):", [&](const TrackRun& r) { return 1000.0 / (decode + r.wall_ms / n); });
-    // The region tracker (`track`'s default) is sparse work on the CPU alone.
-    const TrackRun reg = track(first, sequence, region, nullptr);
-    const double m = double(reg.t.steps);
-    std::printf("  the region tracker (track's default), on the CPU, its windows on %u threads: ms a frame\n",
+    // The region tracker (`track`'s default): sparse work on the CPU's cores, or with its
+    // keyframe alignments on the device (--align-on-device).
+    TrackOptions region_device = region;
+    region_device.region.align_on_device = true;
+    const TrackRun regs[2] = {track(first, sequence, region, nullptr), track(first, sequence, region_device, &ctx)};
+    const double m = double(regs[0].t.steps);
+    std::printf("  the region tracker (track's default), its windows on %u threads: ms a frame\n",
                 std::max(1u, std::min(8u, std::thread::hardware_concurrency())));
-    std::printf("  %-24s %8.2f\n", "decode:", decode);
-    std::printf("  %-24s %8.2f\n", "gray and pyramid:", reg.t.pyramid_ms / m);
-    std::printf("  %-24s %8.2f\n", "prepass (LK, RANSAC):", reg.t.prepass_ms / m);
-    std::printf("  %-24s %8.2f\n", "refine (keyframe):", reg.t.refine_ms / m);
-    std::printf("  %-24s %8.2f\n", "shape:", reg.t.shape_ms / m);
-    std::printf("  %-24s %8.2f\n", "all, with decoding:", decode + reg.wall_ms / m);
-    std::printf("  %-24s %8.2f\n", "frames/s (target 30):", 1000.0 / (decode + reg.wall_ms / m));
+    std::printf("                           all on the CPU   alignments on the device\n");
+    const auto region_row = [&](const char* label, auto value) {
+      std::printf("  %-24s %8.2f         %8.2f\n", label, value(regs[0]), value(regs[1]));
+    };
+    region_row("decode:", [&](const TrackRun&) { return decode; });
+    region_row("gray and pyramid:", [&](const TrackRun& r) { return r.t.pyramid_ms / m; });
+    region_row("prepass (LK, RANSAC):", [&](const TrackRun& r) { return r.t.prepass_ms / m; });
+    region_row("refine (keyframe):", [&](const TrackRun& r) { return r.t.refine_ms / m; });
+    region_row("shape:", [&](const TrackRun& r) { return r.t.shape_ms / m; });
+    region_row("all, with decoding:", [&](const TrackRun& r) { return decode + r.wall_ms / m; });
+    region_row("frames/s (target 30):", [&](const TrackRun& r) { return 1000.0 / (decode + r.wall_ms / m); });
     // Its densest work, the keyframe alignments, held against the device kernel: the tracker
     // runs them where they measure faster (on lavapipe, the CPU; gpu/kernels/patch_align.cpp).
     size_t corners = 0, aligned_points = 0;

@@ -40,6 +40,10 @@ void add_track_command(CLI::App& app) {
   cmd->add_flag("--stop-at-loss", job.stop_at_loss,
                 "End the motion at the first frame where the tracked region is lost (a shot cut, the face gone)");
   cmd->add_flag("--cpu", cpu, "With --method thesis: block-match on the CPU instead of the Vulkan device (the same matches); the region tracker runs on the CPU");
+  static bool align_on_device = false;
+  cmd->add_flag("--align-on-device", align_on_device,
+                "Region tracker: align its windows on the Vulkan device (the same fits within float rounding; on a CPU "
+                "device such as lavapipe 4-5x slower than the CPU, see bench track)");
   cmd->add_flag("-q,--quiet", quiet, "Print nothing on success");
   cmd->callback([] {
     job.keyframes.clear();
@@ -62,6 +66,10 @@ void add_track_command(CLI::App& app) {
       throw UserError("--refine runs the thesis' snake on every frame: use it with --method thesis");
     job.snap_first = !no_snap;
     job.options.refine = refine;
+    if (align_on_device && cpu) throw UserError("--align-on-device and --cpu ask for opposite things: give one");
+    if (align_on_device && job.options.method != TrackMethod::Region)
+      throw UserError("--align-on-device is the region tracker's: the thesis' scheme uses the device already");
+    job.options.region.align_on_device = align_on_device;
     job.on_device = !cpu;
     ProgressBar bar("tracking", "frames", quiet);
     const TrackReport r = run_track_job(job, [&](int done, int expected) { bar.update(done, expected); });

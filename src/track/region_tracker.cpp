@@ -121,8 +121,12 @@ double RegionTracker::region_zncc(const GrayPyramid& prev, const GrayPyramid& ne
   return a.empty() ? 0.0 : zncc(a, c);
 }
 
-RegionTracker::RegionTracker(const Drawing& keyframe, const Image& first, const RegionTrackOptions& options)
+RegionTracker::~RegionTracker() = default;
+
+RegionTracker::RegionTracker(const Drawing& keyframe, const Image& first, const RegionTrackOptions& options,
+                             const gpu::Context* device)
     : options_(options), key_(to_gray(first)), key_curves_(keyframe.curves) {
+  if (options_.align_on_device && device) aligner_ = std::make_unique<gpu::PatchAlignKernel>(*device);
   if (keyframe.width != first.width || keyframe.height != first.height)
     throw std::invalid_argument("RegionTracker: the drawing and the first frame differ in size");
   prev_ = make_pyramid(key_, options_.pyramid_levels);
@@ -133,6 +137,16 @@ RegionTracker::RegionTracker(const Drawing& keyframe, const Image& first, const 
                                  int(std::ceil(b.y1)), options_.features);
   feature_now_ = feature_key_;
   offsets_ = window_offsets(key_curves_, options_.point_radius);
+}
+
+std::vector<PatchFit> RegionTracker::align(const GrayFrame& ref, const std::vector<gpu::PatchRequest>& requests,
+                                           const GrayPyramid& next, const PatchAlignOptions& options) {
+  if (aligner_) return aligner_->run(ref, requests, next, options);
+  std::vector<PatchFit> fits(requests.size());
+  parallel_for(requests.size(), [&](size_t i) {
+    fits[i] = align_patch(ref, requests[i].ref_point, next, requests[i].guess, requests[i].linear_guess, options);
+  });
+  return fits;
 }
 
 bool RegionTracker::track_features(const GrayPyramid& next, Affine2& step_motion) {
@@ -165,18 +179,17 @@ bool RegionTracker::track_features(const GrayPyramid& next, Affine2& step_motion
   const Affine2 predicted = region_.then(step_motion);
   PatchAlignOptions corner = options_.patch;
   corner.translation_only = true;
-  // The windows are aligned apart (on every core), then taken in order.
-  std::vector<glm::dvec2> guess(n);
-  std::vector<PatchFit> fits(n);
-  parallel_for(n, [&](size_t i) {
-    guess[i] = followed[i] ? fwd[i].position : step_motion(feature_now_[i]);
-    fits[i] = align_patch(key_, feature_key_[i], next, guess[i], predicted.linear, corner);
-  });
+  // The windows are aligned in one batch, then taken in order.
+  std::vector<gpu::PatchRequest> requests(n);
+  for (size_t i = 0; i < n; ++i)
+    requests[i] = {feature_key_[i], followed[i] ? fwd[i].position : step_motion(feature_now_[i]), predicted.linear};
+  const std::vector<PatchFit> fits = align(key_, requests, next, corner);
   std::vector<glm::dvec2> key, now;
   std::vector<size_t> index;
   for (size_t i = 0; i < n; ++i) {
     const PatchFit& fit = fits[i];
-    if (fit.aligned && fit.zncc >= options_.keyframe_zncc && glm::length(fit.position - guess[i]) <= options_.max_disagreement) {
+    if (fit.aligned && fit.zncc >= options_.keyframe_zncc &&
+        glm::length(fit.position - requests[i].guess) <= options_.max_disagreement) {
       key.push_back(feature_key_[i]);
       now.push_back(fit.position);
       index.push_back(i);
@@ -219,62 +232,84 @@ void RegionTracker::track_points(const GrayPyramid& next, const Affine2& step_mo
   const Affine2 region_now = region_;
   std::vector<std::vector<glm::dvec2>> measured(frame_.curves.size());
   std::vector<std::vector<double>> weights(frame_.curves.size());
-  // Each point's window is matched apart (on every core), then the points are taken in order.
+  // Each point's window is matched in batches (the same matches as one by one), then the
+  // points are taken in order.
   std::vector<std::pair<size_t, size_t>> at;  // (curve, point) of each k
   for (size_t c = 0; c < frame_.curves.size(); ++c)
     for (size_t i = 0; i < key_curves_[c].points.size(); ++i) at.emplace_back(c, i);
-  std::vector<PatchFit> fits(at.size());
-  std::vector<char> confirmed_at(at.size(), 0);
-  parallel_for(at.size(), [&](size_t k) {
-    const auto [c, i] = at[k];
-    const Curve& key = key_curves_[c];
-    const glm::dvec2 o = offsets_[c][i], key_centre = key.points[i] + o;
-    const glm::dvec2 back = region_now.linear * o;  // from the centre to the point, now
-    const bool followed = fb[k] < options_.max_forward_backward;
-    auto confirm = [&](glm::dvec2 guess, PatchFit& fit) {
-      fit = align_patch(key_, key_centre, next, guess, region_now.linear, point_patch);
-      return fit.aligned && fit.zncc >= options_.keyframe_zncc &&
-             glm::length(fit.position - guess) <= options_.max_disagreement;
-    };
-    // Against the keyframe from where the prepass followed it; failing that, from where the
-    // region puts it, so that a point that drifted while its window was not to be found (a
-    // blink, a fast turn) is found again once it is.
-    PatchFit fit;
-    bool confirmed = followed && confirm(fwd[k].position, fit);
-    if (!confirmed) confirmed = confirm(region_now(key_centre), fit);
-    // Against the other keyframes' appearance of the point too, from where the prepass put it,
-    // each window turned from its keyframe by the region's motion through this pass' keyframe;
-    // the best match of all stands (an eye closed or a mouth open in this keyframe and not in
-    // that one).
-    if (followed) {
-      for (const Reference& r : references_) {
-        const glm::dvec2 ro = r.offsets[c][i], rc = r.curves[c].points[i] + ro;
-        const glm::dmat2 linear = region_now.linear * r.to_key.linear;
-        const glm::dvec2 guess = fwd[k].position - back + linear * ro;
-        const PatchFit other = align_patch(r.frame, rc, next, guess, linear, point_patch);
-        if (other.aligned && other.zncc >= options_.keyframe_zncc && (!confirmed || other.zncc > fit.zncc) &&
-            glm::length(other.position - guess) <= options_.max_disagreement) {
-          // Put back as a window of this keyframe's: the point, then this keyframe's offset.
-          fit = other;
-          fit.position = other.position - other.linear * ro + other.linear * o;
-          confirmed = true;
-        }
+  const size_t n = at.size();
+  auto centre = [&](size_t k) { return key_curves_[at[k].first].points[at[k].second] + offsets_[at[k].first][at[k].second]; };
+  auto followed = [&](size_t k) { return fb[k] < options_.max_forward_backward; };
+  auto accepted = [&](const PatchFit& fit, glm::dvec2 guess) {
+    return fit.aligned && fit.zncc >= options_.keyframe_zncc && glm::length(fit.position - guess) <= options_.max_disagreement;
+  };
+  std::vector<PatchFit> fits(n);
+  std::vector<char> confirmed_at(n, 0);
+  // Against the keyframe from where the prepass followed it; failing that, from where the
+  // region puts it, so that a point that drifted while its window was not to be found (a
+  // blink, a fast turn) is found again once it is.
+  std::vector<gpu::PatchRequest> requests;
+  std::vector<size_t> which;
+  for (size_t k = 0; k < n; ++k)
+    if (followed(k)) {
+      requests.push_back({centre(k), fwd[k].position, region_now.linear});
+      which.push_back(k);
+    }
+  std::vector<PatchFit> got = align(key_, requests, next, point_patch);
+  for (size_t j = 0; j < which.size(); ++j) {
+    fits[which[j]] = got[j];
+    confirmed_at[which[j]] = accepted(got[j], requests[j].guess);
+  }
+  requests.clear();
+  which.clear();
+  for (size_t k = 0; k < n; ++k)
+    if (!confirmed_at[k]) {
+      requests.push_back({centre(k), region_now(centre(k)), region_now.linear});
+      which.push_back(k);
+    }
+  got = align(key_, requests, next, point_patch);
+  for (size_t j = 0; j < which.size(); ++j) {
+    fits[which[j]] = got[j];
+    confirmed_at[which[j]] = accepted(got[j], requests[j].guess);
+  }
+  // Against the other keyframes' appearance of the point too, from where the prepass put it,
+  // each window turned from its keyframe by the region's motion through this pass' keyframe;
+  // the best match of all stands (an eye closed or a mouth open in this keyframe and not in
+  // that one).
+  for (const Reference& r : references_) {
+    const glm::dmat2 linear = region_now.linear * r.to_key.linear;
+    requests.clear();
+    which.clear();
+    for (size_t k = 0; k < n; ++k)
+      if (followed(k)) {
+        const auto [c, i] = at[k];
+        const glm::dvec2 ro = r.offsets[c][i];
+        requests.push_back({r.curves[c].points[i] + ro, fwd[k].position - region_now.linear * offsets_[c][i] + linear * ro, linear});
+        which.push_back(k);
+      }
+    got = align(r.frame, requests, next, point_patch);
+    for (size_t j = 0; j < which.size(); ++j) {
+      const size_t k = which[j];
+      const PatchFit& other = got[j];
+      if (accepted(other, requests[j].guess) && (!confirmed_at[k] || other.zncc > fits[k].zncc)) {
+        // Put back as a window of this keyframe's: the point, then this keyframe's offset.
+        const glm::dvec2 ro = r.offsets[at[k].first][at[k].second], o = offsets_[at[k].first][at[k].second];
+        fits[k] = other;
+        fits[k].position = other.position - other.linear * ro + other.linear * o;
+        confirmed_at[k] = 1;
       }
     }
-    fits[k] = fit;
-    confirmed_at[k] = confirmed;
-  });
-  for (size_t k = 0; k < at.size(); ++k) {
+  }
+  for (size_t k = 0; k < n; ++k) {
     const auto [c, i] = at[k];
     const glm::dvec2 o = offsets_[c][i], back = region_now.linear * o;
-    const bool followed = fb[k] < options_.max_forward_backward, confirmed = confirmed_at[k];
     const PatchFit& fit = fits[k];
-    if (confirmed) {
+    if (confirmed_at[k]) {
       measured[c].push_back(fit.position - fit.linear * o);
       weights[c].push_back(1.0);
       frame_.source[c][i] = PointSource::Keyframe;
       frame_.confidence[c][i] = fit.zncc;
-    } else if (followed) {
+    } else if (followed(k)) {
       measured[c].push_back(fwd[k].position - back);
       weights[c].push_back(options_.followed_weight);
       frame_.source[c][i] = PointSource::FrameToFrame;

@@ -24,11 +24,14 @@
 //    marked lost and the curves are held; on each later frame the corners are looked for again
 //    against the keyframe where they were last seen, and tracking resumes once most are found.
 //
-// Everything is sparse (a few hundred small windows a frame), so it runs on the CPU: the
-// keyframe alignments, its densest part, have a device kernel (gpu/kernels/patch_align.h) that
-// `rotowarp bench track` times beside the CPU's; on lavapipe it is 4× slower.
+// Everything is sparse (a few hundred small windows a frame), shared among the CPU's cores. The
+// keyframe alignments, its densest part, can run on the device instead (align_on_device,
+// gpu/kernels/patch_align.h, align_patch within float rounding): `rotowarp bench track` times
+// both; on lavapipe the device is 4–5× slower, so the CPU is the default.
+#include <memory>
 #include <vector>
 
+#include "gpu/kernels/patch_align.h"
 #include "track/curve_shape.h"
 #include "track/curve_tracker.h"
 #include "track/gray_pyramid.h"
@@ -68,6 +71,9 @@ struct RegionTrackOptions {
   double outlier_zncc = 0.9;
   // Found again: at least this fraction of the corners matched against the keyframe.
   double resume_fraction = 0.5;
+  // The keyframe alignments (corners and points) on the device given to the tracker, in
+  // batches; without one, or off, on the CPU.
+  bool align_on_device = false;
 };
 
 // Where each point's window is centred, from the point, in the keyframe. A curve that bounds a
@@ -83,7 +89,10 @@ std::vector<std::vector<glm::dvec2>> window_offsets(const std::vector<Curve>& cu
 class RegionTracker : public CurveTracker {
  public:
   // `keyframe` is the drawing of `first`, the frame tracking starts from (it may run backwards).
-  RegionTracker(const Drawing& keyframe, const Image& first, const RegionTrackOptions& options);
+  // With options.align_on_device, `device` aligns the windows.
+  RegionTracker(const Drawing& keyframe, const Image& first, const RegionTrackOptions& options,
+                const gpu::Context* device = nullptr);
+  ~RegionTracker() override;
 
   const TrackedFrame& step(const Image& next) override;
   const TrackedFrame& current() const override { return frame_; }
@@ -99,6 +108,9 @@ class RegionTracker : public CurveTracker {
   void track_points(const GrayPyramid& next, const Affine2& step_motion);
   bool find_again(const GrayPyramid& next);
   double region_zncc(const GrayPyramid& prev, const GrayPyramid& next, const Affine2& step) const;
+  // align_patch for each request, against `ref`, in `next`: on the device, or on every core.
+  std::vector<PatchFit> align(const GrayFrame& ref, const std::vector<gpu::PatchRequest>& requests,
+                              const GrayPyramid& next, const PatchAlignOptions& options);
 
   struct Reference {
     GrayFrame frame;
@@ -119,6 +131,7 @@ class RegionTracker : public CurveTracker {
   Affine2 region_, last_step_;
   TrackedFrame frame_;
   TrackTimings timings_;
+  std::unique_ptr<gpu::PatchAlignKernel> aligner_;  // with align_on_device and a device
 };
 
 }  // namespace rw

@@ -183,9 +183,12 @@ TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int
   rep.decode_ms += ms_since(t0);
 
   t0 = Clock::now();
-  // Only the thesis' scheme has device kernels (block matching); the region tracker needs none.
+  // The thesis' scheme block-matches on the device; the region tracker needs one only to align
+  // its windows there (align_on_device).
   std::optional<gpu::Context> own;
-  if (job.on_device && !device && job.options.method == TrackMethod::Thesis) device = &own.emplace();
+  const bool wants_device =
+      job.options.method == TrackMethod::Thesis || job.options.region.align_on_device;
+  if (job.on_device && !device && wants_device) device = &own.emplace();
   rep.device_ms = ms_since(t0);
 
   t0 = Clock::now();

@@ -187,7 +187,7 @@ namespace rw {
 
 std::unique_ptr<CurveTracker> make_tracker(const Drawing& frame0, const Image& first, const TrackOptions& options,
                                            const gpu::Context* device) {
-  if (options.method == TrackMethod::Region) return std::make_unique<RegionTracker>(frame0, first, options.region);
+  if (options.method == TrackMethod::Region) return std::make_unique<RegionTracker>(frame0, first, options.region, device);
   return std::make_unique<Tracker>(frame0, first, options, device);
 }
 

@@ -99,7 +99,8 @@ class Tracker : public CurveTracker {
 };
 
 // The tracker options.method asks for. The region tracker runs on the CPU (its dense work is
-// sparse windows: see region_tracker.h); the thesis' matches on `device` where one is given.
+// sparse windows: see region_tracker.h) unless options.region.align_on_device gives its windows
+// to `device`; the thesis' matches on `device` where one is given.
 std::unique_ptr<CurveTracker> make_tracker(const Drawing& frame0, const Image& first, const TrackOptions& options,
                                            const gpu::Context* device = nullptr);
 
