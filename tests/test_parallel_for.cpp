@@ -12,27 +12,32 @@
 using namespace rw;
 
 TEST_CASE("parallel_for: every index once, as a plain loop computes it", "[cpu]") {
-  for (size_t n : {0u, 1u, 31u, 32u, 1000u, 4097u}) {
-    std::vector<std::atomic<int>> visits(n);
-    std::vector<double> got(n), want(n);
-    parallel_for(n, [&](size_t i) {
-      ++visits[i];
-      got[i] = std::sin(double(i)) * std::sqrt(double(i) + 1);
-    });
-    for (size_t i = 0; i < n; ++i) want[i] = std::sin(double(i)) * std::sqrt(double(i) + 1);
-    INFO("n = " << n);
-    for (size_t i = 0; i < n; ++i) REQUIRE(visits[i] == 1);
-    CHECK(got == want);
-  }
+  // 4 threads whatever the machine has, so that the threaded path runs on one core too.
+  for (unsigned threads : {0u, 1u, 4u})
+    for (size_t n : {0u, 1u, 31u, 32u, 1000u, 4097u}) {
+      std::vector<std::atomic<int>> visits(n);
+      std::vector<double> got(n), want(n);
+      parallel_for(
+          n,
+          [&](size_t i) {
+            ++visits[i];
+            got[i] = std::sin(double(i)) * std::sqrt(double(i) + 1);
+          },
+          32, threads);
+      for (size_t i = 0; i < n; ++i) want[i] = std::sin(double(i)) * std::sqrt(double(i) + 1);
+      INFO("n = " << n << ", threads " << threads);
+      for (size_t i = 0; i < n; ++i) REQUIRE(visits[i] == 1);
+      CHECK(got == want);
+    }
 }
 
 TEST_CASE("parallel_for: an iteration's exception reaches the caller", "[cpu]") {
-  std::atomic<int> ran{0};
-  CHECK_THROWS_AS(parallel_for(1000, [&](size_t i) {
-                    ++ran;
-                    if (i == 500) throw std::runtime_error("iteration 500");
-                  }),
-                  std::runtime_error);
-  CHECK(ran >= 1);
-  CHECK(ran <= 1000);
+  for (unsigned threads : {1u, 4u})
+    CHECK_THROWS_WITH(parallel_for(
+                          1000,
+                          [&](size_t i) {
+                            if (i == 500) throw std::runtime_error("iteration 500");
+                          },
+                          32, threads),
+                      "iteration 500");
 }

@@ -74,15 +74,15 @@ glm::dmat2 similarity(double degrees, double scale) {
 
 // Requests at random reference points over the frame and up to `beyond` px outside it, their
 // guesses the true motion's plus up to `off` px, A's guess the motion's a little wrong.
-std::vector<gpu::PatchRequest> requests_over(int w, int h, int count, const glm::dmat2& m, glm::dvec2 shift,
+std::vector<PatchRequest> requests_over(int w, int h, int count, const glm::dmat2& m, glm::dvec2 shift,
                                              double off, double beyond, uint32_t seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> ux(-beyond, w - 1 + beyond), uy(-beyond, h - 1 + beyond), u(-off, off),
       e(-0.03, 0.03);
   const glm::dvec2 centre(w / 2.0, h / 2.0);
-  std::vector<gpu::PatchRequest> out;
+  std::vector<PatchRequest> out;
   for (int k = 0; k < count; ++k) {
-    gpu::PatchRequest q;
+    PatchRequest q;
     q.ref_point = {ux(rng), uy(rng)};
     q.guess = centre + m * (q.ref_point - centre) + shift + glm::dvec2(u(rng), u(rng));
     q.linear_guess = m + glm::dmat2(e(rng), e(rng), e(rng), e(rng));
@@ -97,7 +97,7 @@ struct Worst {
 };
 
 void compare(const std::vector<PatchFit>& gpu, const std::vector<PatchFit>& cpu,
-             const std::vector<gpu::PatchRequest>& requests, Worst& worst) {
+             const std::vector<PatchRequest>& requests, Worst& worst) {
   REQUIRE(gpu.size() == cpu.size());
   for (size_t i = 0; i < gpu.size(); ++i) {
     INFO("request " << i << ": reference point (" << requests[i].ref_point.x << ", " << requests[i].ref_point.y
@@ -130,8 +130,8 @@ TEST_CASE("patch alignment on the device: align_patch's fits, request by request
     double degrees, scale, sx, sy, noise;
     bool translation_only;
   };
-  // Sizes off any multiple; radii whose windows are not multiples of the workgroup (7: 225
-  // samples over 64 invocations; 10: 441, 7 a piece); one request alone.
+  // Sizes off any multiple; radii whose windows are not multiples of the workgroup (the device's
+  // subgroup, 8 on lavapipe; 7: 225 samples, 10: 441); one request alone.
   const Case cases[] = {
       {160, 120, 7, 200, 0.0, 1.0, 1.3, -0.8, 1.0, true},  {160, 120, 7, 100, 3.0, 1.03, 1.3, -0.8, 1.0, false},
       {131, 97, 5, 150, -4.0, 0.97, -2.2, 1.4, 2.0, false}, {131, 97, 5, 150, 2.0, 1.0, -2.2, 1.4, 2.0, true},
@@ -150,7 +150,7 @@ TEST_CASE("patch alignment on the device: align_patch's fits, request by request
     const GrayFrame now = tex.frame(c.w, c.h, m, {c.sx, c.sy}, 0.8, 20.0, c.noise, seed + 200);
     const GrayPyramid pyramid = make_pyramid(now, 1);
     // Reference points up to 6 px beyond the frame: guesses outside it, windows leaving it.
-    const std::vector<gpu::PatchRequest> requests = requests_over(c.w, c.h, c.count, m, {c.sx, c.sy}, 1.5, 6, seed + 300);
+    const std::vector<PatchRequest> requests = requests_over(c.w, c.h, c.count, m, {c.sx, c.sy}, 1.5, 6, seed + 300);
     PatchAlignOptions o;
     o.radius = c.radius;
     o.translation_only = c.translation_only;
@@ -186,9 +186,9 @@ TEST_CASE("patch alignment on the device: flat references, guesses outside and w
   const glm::dvec2 shift(-3.5, -2.5);
   const GrayFrame now = tex.frame(w, h, a, shift, 1.0, 0.0, 0.5, 8);
   const GrayPyramid pyramid = make_pyramid(now, 1);
-  std::vector<gpu::PatchRequest> requests;
+  std::vector<PatchRequest> requests;
   auto add = [&](glm::dvec2 ref_point, glm::dvec2 guess) {
-    gpu::PatchRequest q;
+    PatchRequest q;
     q.ref_point = ref_point;
     q.guess = guess;
     q.linear_guess = a;
@@ -229,6 +229,8 @@ TEST_CASE("patch alignment on the device: flat references, guesses outside and w
                                                 << " aligned again on the host");
   CHECK(worst.not_aligned > 10);
   CHECK(worst.aligned > 10);
+  // The host's share stays small here too (6 of 206 measured): the kernel decides the edges.
+  CHECK(worst.realigned <= worst.compared / 10);
 }
 
 TEST_CASE("patch alignment on the device: no requests, none to align", "[gpu][patch_align_gpu]") {
@@ -238,8 +240,8 @@ TEST_CASE("patch alignment on the device: no requests, none to align", "[gpu][pa
   const GrayPyramid pyramid = make_pyramid(ref, 1);
   CHECK(kernel.run(ref, {}, pyramid, PatchAlignOptions{}).empty());
   // Every guess outside: nothing goes to the device, every fit the guess, unaligned.
-  std::vector<gpu::PatchRequest> outside(3);
-  for (gpu::PatchRequest& q : outside) q.guess = {-5, 3};
+  std::vector<PatchRequest> outside(3);
+  for (PatchRequest& q : outside) q.guess = {-5, 3};
   for (const PatchFit& f : kernel.run(ref, outside, pyramid, PatchAlignOptions{})) {
     CHECK_FALSE(f.aligned);
     CHECK(f.position == glm::dvec2(-5, 3));
@@ -255,8 +257,8 @@ TEST_CASE("patch alignment on the device: timing against the CPU loop", "[.][gpu
   const glm::dvec2 shift(2.3, -1.7);
   const GrayFrame ref = tex.frame(w, h, glm::dmat2(1.0), {0, 0}, 1.0, 0.0, 1.0, 1);
   const GrayPyramid pyramid = make_pyramid(tex.frame(w, h, m, shift, 0.9, 10.0, 1.0, 2), 1);
-  std::vector<gpu::PatchRequest> corners = requests_over(w, h, 200, m, shift, 1.0, 0, 3);
-  std::vector<gpu::PatchRequest> points = requests_over(w, h, 100, m, shift, 1.0, 0, 4);
+  std::vector<PatchRequest> corners = requests_over(w, h, 200, m, shift, 1.0, 0, 3);
+  std::vector<PatchRequest> points = requests_over(w, h, 100, m, shift, 1.0, 0, 4);
   PatchAlignOptions o;
   o.translation_only = true;
   const gpu::PatchAlignTiming tc = gpu::time_patch_align(test::gpu_context(), ref, corners, pyramid, o);

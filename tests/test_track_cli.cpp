@@ -128,7 +128,10 @@ TEST_CASE("track command: --align-on-device gives the CPU's motion", "[gpu][cli]
     for (size_t c = 0; c < a.frames[k].curves.size(); ++c)
       for (size_t i = 0; i < a.frames[k].curves[c].points.size(); ++i)
         worst = std::max(worst, glm::length(a.frames[k].curves[c].points[i] - b.frames[k].curves[c].points[i]));
+  // Not 0 either: the device's float sums differ from the CPU's doubles (1.6e-5 px measured),
+  // which says the device did align them.
   INFO("largest difference " << worst << " px");
+  CHECK(worst > 0);
   CHECK(worst <= 1e-3);
   for (const std::string bad : {" --align-on-device --cpu", " --align-on-device --method thesis"}) {
     const Run r = run_rotowarp(box, args + bad);

@@ -170,6 +170,33 @@ TEST_CASE("tracker: the region tracker with its alignments on the device, the CP
   }
   // Measured: 8.3e-6 px at most.
   INFO("largest difference " << worst << " px; sources differ at " << sources_differ << " of " << points);
+  CHECK(gpu.device_windows() > 0);
+  CHECK(cpu.device_windows() == 0);
   CHECK(sources_differ == 0);
   CHECK(worst <= 1e-4);
+}
+
+// The region tracker's windows shared among threads: the same motion to the bit on one thread
+// and on four (whatever the machine has), every point's measurement its own.
+TEST_CASE("tracker: the region tracker gives the same bits on one thread and on four", "[cpu][track]") {
+  const Image first = load_image(ROTOWARP_ASSETS "/astronaut.png");
+  const Drawing frame0 = read_drawing(ROTOWARP_ASSETS "/astronaut.drawing.json");
+  RegionTrackOptions one, four;
+  one.threads = 1;
+  four.threads = 4;
+  RegionTracker a(frame0, first, one), b(frame0, first, four);
+  SyntheticDrive drive;
+  drive.turn_degrees = 15;
+  drive.scale = 0.15;
+  drive.shift_x = 40;
+  std::mt19937 rng(9);
+  for (int k = 1; k <= 6; ++k) {
+    const Image frame = drive.frame(first, k, rng);
+    const TrackedFrame &fa = a.step(frame), &fb = b.step(frame);
+    INFO("frame " << k);
+    for (size_t c = 0; c < fa.curves.size(); ++c) {
+      CHECK(fa.curves[c].points == fb.curves[c].points);
+      CHECK(fa.confidence[c] == fb.confidence[c]);
+    }
+  }
 }

@@ -10,7 +10,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <thread>
 #include <unistd.h>
 
 #include "app/bench_timing.h"
@@ -20,6 +19,7 @@
 #include "snap/edge_image.h"
 #include "snap/snap_job.h"
 #include "track/tracker.h"
+#include "io/parallel_for.h"
 #include "io/user_error.h"
 #include "gpu/context.h"
 #include "gpu/kernels/patch_align.h"
@@ -100,7 +100,7 @@ gpu::PatchAlignTiming time_keyframe_alignment(const gpu::Context& ctx, const Dra
       x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
     }
   const double m = o.region_margin * std::max(x1 - x0, y1 - y0);
-  std::vector<gpu::PatchRequest> corner, point;
+  std::vector<PatchRequest> corner, point;
   for (const glm::dvec2& p : good_features(key, int(std::floor(x0 - m)), int(std::floor(y0 - m)), int(std::ceil(x1 + m)),
                                            int(std::ceil(y1 + m)), o.features))
     corner.push_back({p, p, glm::dmat2(1.0)});
@@ -205,8 +205,7 @@ void add_bench_track_command(CLI::App& bench) {
     region_device.region.align_on_device = true;
     const TrackRun regs[2] = {track(first, sequence, region, nullptr), track(first, sequence, region_device, &ctx)};
     const double m = double(regs[0].t.steps);
-    std::printf("  the region tracker (track's default), its windows on %u threads: ms a frame\n",
-                std::max(1u, std::min(8u, std::thread::hardware_concurrency())));
+    std::printf("  the region tracker (track's default), its windows on %u threads: ms a frame\n", parallel_threads());
     std::printf("                           all on the CPU   alignments on the device\n");
     const auto region_row = [&](const char* label, auto value) {
       std::printf("  %-24s %8.2f         %8.2f\n", label, value(regs[0]), value(regs[1]));

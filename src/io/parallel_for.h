@@ -4,7 +4,8 @@
 // frame), so that the answer is the same to the bit on any number of threads. Iterations are
 // handed out in blocks from a shared counter, as they vary in cost (a window that converges at
 // once, one that takes every step). Under `min_parallel` iterations, or with one core, it runs
-// on the calling thread alone: starting a thread costs tens of microseconds.
+// on the calling thread alone: starting a thread costs tens of microseconds. `threads` 0 is the
+// machine's cores (at most 8); the tests set it to compare one thread with several.
 #include <algorithm>
 #include <atomic>
 #include <cstddef>
@@ -15,9 +16,12 @@
 
 namespace rw {
 
+// The threads parallel_for(…, threads = 0) uses.
+inline unsigned parallel_threads() { return std::max(1u, std::min(8u, std::thread::hardware_concurrency())); }
+
 template <class F>
-void parallel_for(size_t n, F&& f, size_t min_parallel = 32) {
-  const unsigned cores = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
+void parallel_for(size_t n, F&& f, size_t min_parallel = 32, unsigned threads = 0) {
+  const unsigned cores = threads > 0 ? threads : parallel_threads();
   if (n < min_parallel || cores == 1) {
     for (size_t i = 0; i < n; ++i) f(i);
     return;
@@ -40,7 +44,7 @@ void parallel_for(size_t n, F&& f, size_t min_parallel = 32) {
   pool.reserve(cores - 1);
   try {
     for (unsigned t = 1; t < cores; ++t) pool.emplace_back(work);
-  } catch (const std::system_error&) {
+  } catch (...) {
     // The system refused a thread: the ones started and this one share the blocks.
   }
   work();

@@ -72,4 +72,22 @@ std::vector<TrackedFrame> track_between(const std::vector<Image>& frames, int a,
   return out;
 }
 
+std::vector<int> mend_outliers(std::vector<TrackedFrame>& frames) {
+  std::vector<int> mended;
+  for (size_t k = 1; k + 1 < frames.size(); ++k) {
+    TrackedFrame& f = frames[k];
+    const TrackedFrame &a = frames[k - 1], &b = frames[k + 1];
+    if (!f.outlier || a.outlier || b.outlier) continue;
+    for (size_t c = 0; c < f.curves.size(); ++c)
+      for (size_t i = 0; i < f.curves[c].points.size(); ++i) {
+        f.curves[c].points[i] = 0.5 * (a.curves[c].points[i] + b.curves[c].points[i]);
+        f.confidence[c][i] = 0.0;
+        f.source[c][i] = PointSource::CurveModel;
+      }
+    f.lost = false;
+    mended.push_back(int(k));
+  }
+  return mended;
+}
+
 }  // namespace rw

@@ -29,4 +29,9 @@ std::vector<TrackedFrame> track_between(const std::vector<Image>& frames, int a,
                                         const std::function<void()>& tick = {},
                                         const std::vector<KeyframeRef>& all = {});
 
+// Every frame of `frames` flagged as an outlier whose neighbours are not becomes their mean, with
+// no confidence (a frame of a damaged run has no trustworthy neighbour and stays as tracked);
+// returns the positions mended, in order. `track --keyframe` and the preview's edits.
+std::vector<int> mend_outliers(std::vector<TrackedFrame>& frames);
+
 }  // namespace rw

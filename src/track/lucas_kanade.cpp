@@ -81,7 +81,7 @@ std::vector<FlowPoint> lucas_kanade(const GrayPyramid& a, const GrayPyramid& b, 
     out[i].position = p + v;
     out[i].found = ok && inside(b.levels[0], out[i].position);
     out[i].residual = residual;
-  });
+  }, 32, o.threads);
   return out;
 }
 

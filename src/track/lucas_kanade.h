@@ -28,6 +28,8 @@ struct LucasKanadeOptions {
   // px²: below it the window has no pattern to follow (a flat patch, or an edge along one axis
   // only where even that direction is faint) and the point is reported lost.
   double min_eigen = 1.0;
+  // The points are followed on this many threads (0: the machine's cores), the same answer on any.
+  unsigned threads = 0;
 };
 
 struct FlowPoint {

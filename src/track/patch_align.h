@@ -43,6 +43,13 @@ struct PatchFit {
 PatchFit align_patch(const GrayFrame& ref, glm::dvec2 ref_point, const GrayPyramid& frame, glm::dvec2 guess,
                      const glm::dmat2& linear_guess, const PatchAlignOptions& options);
 
+// One call of align_patch against a batch's reference and frame (the region tracker aligns its
+// windows in batches: on every core, or on the device, gpu/kernels/patch_align.h).
+struct PatchRequest {
+  glm::dvec2 ref_point{0.0}, guess{0.0};
+  glm::dmat2 linear_guess{1.0};
+};
+
 // A window's mean and standard deviation (two passes, in double), as align_patch normalises it,
 // and whether it takes a position as inside the frame (pixel centres at integers, half a pixel
 // beyond them): the device kernel's host side makes the same checks (gpu/kernels/patch_align.h).

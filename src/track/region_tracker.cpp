@@ -7,6 +7,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "gpu/kernels/patch_align.h"
 #include "image/gray_frame.h"
 #include "io/elapsed.h"
 #include "io/parallel_for.h"
@@ -126,9 +127,10 @@ RegionTracker::~RegionTracker() = default;
 RegionTracker::RegionTracker(const Drawing& keyframe, const Image& first, const RegionTrackOptions& options,
                              const gpu::Context* device)
     : options_(options), key_(to_gray(first)), key_curves_(keyframe.curves) {
-  if (options_.align_on_device && device) aligner_ = std::make_unique<gpu::PatchAlignKernel>(*device);
+  options_.flow.threads = options_.threads;
   if (keyframe.width != first.width || keyframe.height != first.height)
     throw std::invalid_argument("RegionTracker: the drawing and the first frame differ in size");
+  if (options_.align_on_device && device) aligner_ = std::make_unique<gpu::PatchAlignKernel>(*device);
   prev_ = make_pyramid(key_, options_.pyramid_levels);
   frame_ = keyframe_frame(keyframe.curves);
   const Box b = region_box(key_curves_, options_.region_margin);
@@ -139,13 +141,19 @@ RegionTracker::RegionTracker(const Drawing& keyframe, const Image& first, const 
   offsets_ = window_offsets(key_curves_, options_.point_radius);
 }
 
-std::vector<PatchFit> RegionTracker::align(const GrayFrame& ref, const std::vector<gpu::PatchRequest>& requests,
+std::vector<PatchFit> RegionTracker::align(const GrayFrame& ref, const std::vector<PatchRequest>& requests,
                                            const GrayPyramid& next, const PatchAlignOptions& options) {
-  if (aligner_) return aligner_->run(ref, requests, next, options);
+  if (aligner_) {
+    device_windows_ += requests.size();
+    return aligner_->run(ref, requests, next, options);
+  }
   std::vector<PatchFit> fits(requests.size());
-  parallel_for(requests.size(), [&](size_t i) {
-    fits[i] = align_patch(ref, requests[i].ref_point, next, requests[i].guess, requests[i].linear_guess, options);
-  });
+  parallel_for(
+      requests.size(),
+      [&](size_t i) {
+        fits[i] = align_patch(ref, requests[i].ref_point, next, requests[i].guess, requests[i].linear_guess, options);
+      },
+      32, options_.threads);
   return fits;
 }
 
@@ -180,7 +188,7 @@ bool RegionTracker::track_features(const GrayPyramid& next, Affine2& step_motion
   PatchAlignOptions corner = options_.patch;
   corner.translation_only = true;
   // The windows are aligned in one batch, then taken in order.
-  std::vector<gpu::PatchRequest> requests(n);
+  std::vector<PatchRequest> requests(n);
   for (size_t i = 0; i < n; ++i)
     requests[i] = {feature_key_[i], followed[i] ? fwd[i].position : step_motion(feature_now_[i]), predicted.linear};
   const std::vector<PatchFit> fits = align(key_, requests, next, corner);
@@ -248,7 +256,7 @@ void RegionTracker::track_points(const GrayPyramid& next, const Affine2& step_mo
   // Against the keyframe from where the prepass followed it; failing that, from where the
   // region puts it, so that a point that drifted while its window was not to be found (a
   // blink, a fast turn) is found again once it is.
-  std::vector<gpu::PatchRequest> requests;
+  std::vector<PatchRequest> requests;
   std::vector<size_t> which;
   for (size_t k = 0; k < n; ++k)
     if (followed(k)) {

@@ -31,7 +31,6 @@
 #include <memory>
 #include <vector>
 
-#include "gpu/kernels/patch_align.h"
 #include "track/curve_shape.h"
 #include "track/curve_tracker.h"
 #include "track/gray_pyramid.h"
@@ -40,6 +39,11 @@
 #include "track/robust_fit.h"
 
 namespace rw {
+
+namespace gpu {
+class Context;
+class PatchAlignKernel;
+}  // namespace gpu
 
 struct RegionTrackOptions {
   LucasKanadeOptions flow;
@@ -74,6 +78,9 @@ struct RegionTrackOptions {
   // The keyframe alignments (corners and points) on the device given to the tracker, in
   // batches; without one, or off, on the CPU.
   bool align_on_device = false;
+  // The windows on the CPU on this many threads (0: the machine's cores; flow.threads too), the
+  // same motion on any.
+  unsigned threads = 0;
 };
 
 // Where each point's window is centred, from the point, in the keyframe. A curve that bounds a
@@ -97,6 +104,8 @@ class RegionTracker : public CurveTracker {
   const TrackedFrame& step(const Image& next) override;
   const TrackedFrame& current() const override { return frame_; }
   const TrackTimings& timings() const override { return timings_; }
+  // Windows aligned on the device so far (0 without align_on_device).
+  size_t device_windows() const { return device_windows_; }
 
   // Another keyframe's drawing and frame (of the same curves): where a point is not confirmed
   // against this tracker's keyframe, it is looked for with that one's appearance too
@@ -109,7 +118,7 @@ class RegionTracker : public CurveTracker {
   bool find_again(const GrayPyramid& next);
   double region_zncc(const GrayPyramid& prev, const GrayPyramid& next, const Affine2& step) const;
   // align_patch for each request, against `ref`, in `next`: on the device, or on every core.
-  std::vector<PatchFit> align(const GrayFrame& ref, const std::vector<gpu::PatchRequest>& requests,
+  std::vector<PatchFit> align(const GrayFrame& ref, const std::vector<PatchRequest>& requests,
                               const GrayPyramid& next, const PatchAlignOptions& options);
 
   struct Reference {
@@ -132,6 +141,7 @@ class RegionTracker : public CurveTracker {
   TrackedFrame frame_;
   TrackTimings timings_;
   std::unique_ptr<gpu::PatchAlignKernel> aligner_;  // with align_on_device and a device
+  size_t device_windows_ = 0;
 };
 
 }  // namespace rw

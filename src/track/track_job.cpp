@@ -279,25 +279,16 @@ TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int
     rep.track_ms += ms_since(t0);
     // Damaged frames, as in the streaming pass: the mean of the neighbours, no confidence (both
     // neighbours are tracked frames or keyframes here, as the passes run both ways).
-    for (int k = 1; k + 1 < n; ++k) {
-      TrackedFrame& f = tracked[size_t(k)];
-      if (!f.outlier || tracked[size_t(k - 1)].outlier || tracked[size_t(k + 1)].outlier) continue;
-      for (size_t c = 0; c < f.curves.size(); ++c)
-        for (size_t i = 0; i < f.curves[c].points.size(); ++i) {
-          f.curves[c].points[i] =
-              0.5 * (tracked[size_t(k - 1)].curves[c].points[i] + tracked[size_t(k + 1)].curves[c].points[i]);
-          f.confidence[c][i] = 0.0;
-          f.source[c][i] = PointSource::CurveModel;
-        }
-      f.lost = false;
-      rep.outliers.push_back(indices[size_t(k)]);
-    }
+    std::vector<int> mended = mend_outliers(tracked);
     for (int k = 0; k < n; ++k) {
       if (note_loss(tracked[size_t(k)], indices[size_t(k)])) break;
       motion.frames.push_back(motion_frame(tracked[size_t(k)], indices[size_t(k)], region));
       overlay.add(images[size_t(k)], tracked[size_t(k)], indices[size_t(k)]);
       ++rep.frames;
     }
+    // Named only where they are in the motion (--stop-at-loss may end it before them).
+    for (int k : mended)
+      if (k < rep.frames) rep.outliers.push_back(indices[size_t(k)]);
   }
   if (region) rep.low_confidence = low_confidence_runs(motion, opt.min_confidence);
 

@@ -193,14 +193,15 @@ void retrack_around(const gpu::Context& ctx, PreviewState& s, int k) {
   std::vector<KeyframeRef> all;
   for (int f : s.keyframes) all.push_back({f, &(drawings[f] = driver_drawing(s, s.motion.frames[size_t(f)].curves))});
   const Drawing& here = drawings.at(k);
-  s.tracked[size_t(k)] = keyframe_frame(here.curves);
-  s.motion.frames[size_t(k)] = motion_frame(s.tracked[size_t(k)], s.motion.frames[size_t(k)].index, true);
   // With the tracker's confidence, as `track` writes it: a motion saved here keeps it.
+  const bool confidence = opt.method == TrackMethod::Region;
+  s.tracked[size_t(k)] = keyframe_frame(here.curves);
+  s.motion.frames[size_t(k)] = motion_frame(s.tracked[size_t(k)], s.motion.frames[size_t(k)].index, confidence);
   auto store = [&](int a, const std::vector<TrackedFrame>& between) {
     for (size_t j = 0; j < between.size(); ++j) {
       const size_t f = size_t(a) + 1 + j;
       s.tracked[f] = between[j];
-      s.motion.frames[f] = motion_frame(between[j], s.motion.frames[f].index, opt.method == TrackMethod::Region);
+      s.motion.frames[f] = motion_frame(between[j], s.motion.frames[f].index, confidence);
     }
   };
   const auto after = s.keyframes.upper_bound(k);
@@ -212,6 +213,9 @@ void retrack_around(const gpu::Context& ctx, PreviewState& s, int k) {
     store(k, track_between(s.frames, k, here, int(s.frames.size()), nullptr, opt, &ctx, {}, all));
   else
     store(k, track_between(s.frames, k, here, *after, &drawings.at(*after), opt, &ctx, {}, all));
+  // Damaged frames mended as `track` mends them.
+  for (int f : mend_outliers(s.tracked))
+    s.motion.frames[size_t(f)] = motion_frame(s.tracked[size_t(f)], s.motion.frames[size_t(f)].index, confidence);
 }
 
 void track_video(const gpu::Context& ctx, PreviewState& s, const std::string& video, const std::string& drawing) {

@@ -10,6 +10,7 @@
 
 #include "gpu/commands.h"
 #include "gpu/context.h"
+#include "io/user_error.h"
 #include "patch_align.spv.h"
 #include "patch_align_params.h"
 
@@ -159,6 +160,12 @@ std::vector<PatchFit> PatchAlignKernel::run(const GrayFrame& ref, const std::vec
   const size_t plane = f.v.size();
   if (fdx.v.size() != plane || fdy.v.size() != plane)
     throw std::invalid_argument("patch alignment: the frame's derivatives are not its size");
+  // Each buffer is bound whole: the frame's planes and the templates must each fit in one.
+  const uint64_t limit = ctx_.properties().limits.maxStorageBufferRange;
+  if (3 * plane * sizeof(float) > limit || tpl.size() * sizeof(float) > limit)
+    throw UserError("patch alignment on the device: a " + std::to_string(f.width) + "x" + std::to_string(f.height) +
+                    " frame's planes or " + std::to_string(todo.size()) + " windows exceed the device's " +
+                    std::to_string(limit >> 20) + " MiB storage buffers; align on the CPU (without --align-on-device)");
   reserve(frame_, 3 * plane * sizeof(float), BufferRole::Upload);
   reserve(templates_, tpl.size() * sizeof(float), BufferRole::Upload);
   reserve(requests_, gpu_requests.size() * sizeof(glsl::PatchAlignRequest), BufferRole::Upload);
@@ -209,10 +216,14 @@ std::vector<PatchFit> PatchAlignKernel::run(const GrayFrame& ref, const std::vec
     const glsl::PatchAlignRequest& rq = gpu_requests[j];
     PatchFit& fit = out[q];
     fit.position = glm::dvec2(rq.origin_x + double(g.x), rq.origin_y + double(g.y));
-    fit.linear[0][0] = g.a11;
-    fit.linear[1][0] = g.a12;
-    fit.linear[0][1] = g.a21;
-    fit.linear[1][1] = g.a22;
+    if (o.translation_only) {
+      fit.linear = requests[q].linear_guess;  // held, as align_patch holds it: not rounded through float
+    } else {
+      fit.linear[0][0] = g.a11;
+      fit.linear[1][0] = g.a12;
+      fit.linear[0][1] = g.a21;
+      fit.linear[1][1] = g.a22;
+    }
     fit.zncc = g.zncc;
     fit.aligned = (g.status & RW_PATCH_ALIGNED) != 0;
   }

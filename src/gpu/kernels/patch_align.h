@@ -31,12 +31,6 @@ namespace rw::gpu {
 
 class Context;
 
-// One call of align_patch against the batch's reference and frame.
-struct PatchRequest {
-  glm::dvec2 ref_point{0.0}, guess{0.0};
-  glm::dmat2 linear_guess{1.0};
-};
-
 // The CPU reference: align_patch for each request in turn.
 std::vector<PatchFit> align_patch_ref(const GrayFrame& ref, const std::vector<PatchRequest>& requests,
                                       const GrayPyramid& frame, const PatchAlignOptions& options);
