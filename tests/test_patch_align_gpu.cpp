@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <random>
 
 #include "gpu/kernels/patch_align.h"
@@ -124,7 +125,11 @@ void compare(const std::vector<PatchFit>& gpu, const std::vector<PatchFit>& cpu,
 }  // namespace
 
 TEST_CASE("patch alignment on the device: align_patch's fits, request by request", "[gpu][patch_align_gpu]") {
-  gpu::PatchAlignKernel kernel(test::gpu_context());
+  // A workgroup of the device's subgroup (8 on lavapipe: no barrier), and of several subgroups
+  // (24, 64), whose sums go through shared memory as on devices with smaller subgroups.
+  const uint32_t local = GENERATE(0u, 24u, 64u);
+  INFO("workgroup " << (local ? std::to_string(local) : std::string("the subgroup")));
+  gpu::PatchAlignKernel kernel(test::gpu_context(), local);
   struct Case {
     int w, h, radius, count;
     double degrees, scale, sx, sy, noise;

@@ -76,12 +76,12 @@ std::vector<PatchFit> align_patch_ref(const GrayFrame& ref, const std::vector<Pa
   return out;
 }
 
-PatchAlignKernel::PatchAlignKernel(const Context& ctx) : ctx_(ctx) {
+PatchAlignKernel::PatchAlignKernel(const Context& ctx, uint32_t local) : ctx_(ctx) {
   const VkPhysicalDeviceSubgroupProperties sub = subgroups(ctx);
   if (!(sub.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) || !(sub.supportedOperations & VK_SUBGROUP_FEATURE_ARITHMETIC_BIT))
     throw std::runtime_error("patch alignment: " + ctx.device_name() +
                              " has no subgroup arithmetic in compute shaders");
-  local_ = std::clamp<uint32_t>(sub.subgroupSize, 8, 64);
+  local_ = std::clamp<uint32_t>(local ? local : sub.subgroupSize, 8, 64);
 }
 
 PatchAlignKernel::~PatchAlignKernel() = default;

@@ -39,7 +39,10 @@ class PatchAlignKernel {
  public:
   // Throws std::runtime_error where the device has no subgroup arithmetic in compute shaders
   // (the kernel's sums); Vulkan 1.1 devices in practice all have it, lavapipe included.
-  explicit PatchAlignKernel(const Context& ctx);
+  // `local`: invocations a workgroup, 8 to 64; 0 is the device's subgroup size (one subgroup a
+  // request, no barrier). The tests also run 64, where several subgroups add up through shared
+  // memory, the path devices whose subgroups are smaller than reported take.
+  explicit PatchAlignKernel(const Context& ctx, uint32_t local = 0);
   ~PatchAlignKernel();
 
   // As align_patch_ref(ref, requests, frame, options), within float precision.
