@@ -145,7 +145,7 @@ std::vector<PatchFit> RegionTracker::align(const GrayFrame& ref, const std::vect
                                            const GrayPyramid& next, const PatchAlignOptions& options) {
   if (aligner_) {
     device_windows_ += requests.size();
-    return aligner_->run(ref, requests, next, options);
+    return aligner_->run(ref, requests, options);  // in `next`, set by step()
   }
   std::vector<PatchFit> fits(requests.size());
   parallel_for(
@@ -378,6 +378,7 @@ const TrackedFrame& RegionTracker::step(const Image& next_image) {
     throw std::invalid_argument("RegionTracker: a frame of another size");
   auto t0 = Clock::now();
   const GrayPyramid next = make_pyramid(to_gray(next_image), options_.pyramid_levels);
+  if (aligner_) aligner_->set_frame(next);  // once a frame, for every batch of this step
   timings_.pyramid_ms += ms_since(t0);
   ++frame_.index;
   ++timings_.steps;

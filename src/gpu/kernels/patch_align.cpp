@@ -105,9 +105,35 @@ void PatchAlignKernel::reserve(Buffer& b, uint64_t bytes, BufferRole role) {
 
 std::vector<PatchFit> PatchAlignKernel::run(const GrayFrame& ref, const std::vector<PatchRequest>& requests,
                                             const GrayPyramid& pyramid, const PatchAlignOptions& o) {
+  set_frame(pyramid);
+  return run(ref, requests, o);
+}
+
+void PatchAlignKernel::set_frame(const GrayPyramid& pyramid) {
+  const GrayFrame &f = pyramid.levels.at(0), &fdx = pyramid.dx.at(0), &fdy = pyramid.dy.at(0);
+  // The frame's three planes, one after the other, in one buffer bound whole.
+  const size_t plane = f.v.size();
+  if (fdx.v.size() != plane || fdy.v.size() != plane)
+    throw std::invalid_argument("patch alignment: the frame's derivatives are not its size");
+  const uint64_t bytes = 3 * plane * sizeof(float), limit = ctx_.properties().limits.maxStorageBufferRange;
+  if (bytes > limit)
+    throw UserError("patch alignment on the device: a " + std::to_string(f.width) + "x" + std::to_string(f.height) +
+                    " frame's planes exceed the device's " + std::to_string(limit >> 20) +
+                    " MiB storage buffers; align on the CPU (without --align-on-device)");
+  reserve(frame_, bytes, BufferRole::DeviceLocal);
+  frame_.upload(ctx_, f.v.data(), plane * sizeof(float), 0);
+  frame_.upload(ctx_, fdx.v.data(), plane * sizeof(float), plane * sizeof(float));
+  frame_.upload(ctx_, fdy.v.data(), plane * sizeof(float), 2 * plane * sizeof(float));
+  frame_set_ = &pyramid;
+}
+
+std::vector<PatchFit> PatchAlignKernel::run(const GrayFrame& ref, const std::vector<PatchRequest>& requests,
+                                            const PatchAlignOptions& o) {
   realigned_ = 0;
   if (o.radius < 0) throw std::invalid_argument("patch alignment: negative radius");
-  const GrayFrame &f = pyramid.levels.at(0), &fdx = pyramid.dx.at(0), &fdy = pyramid.dy.at(0);
+  if (!frame_set_) throw std::logic_error("patch alignment: run() before set_frame()");
+  const GrayPyramid& pyramid = *frame_set_;
+  const GrayFrame& f = pyramid.levels.at(0);
   const int r = o.radius, side = 2 * r + 1;
   const size_t n = size_t(side) * size_t(side);
 
@@ -156,17 +182,11 @@ std::vector<PatchFit> PatchAlignKernel::run(const GrayFrame& ref, const std::vec
   }
   if (todo.empty()) return out;
 
-  // The frame's three planes, one after the other.
-  const size_t plane = f.v.size();
-  if (fdx.v.size() != plane || fdy.v.size() != plane)
-    throw std::invalid_argument("patch alignment: the frame's derivatives are not its size");
-  // Each buffer is bound whole: the frame's planes and the templates must each fit in one.
+  // The templates' buffer is bound whole too.
   const uint64_t limit = ctx_.properties().limits.maxStorageBufferRange;
-  if (3 * plane * sizeof(float) > limit || tpl.size() * sizeof(float) > limit)
-    throw UserError("patch alignment on the device: a " + std::to_string(f.width) + "x" + std::to_string(f.height) +
-                    " frame's planes or " + std::to_string(todo.size()) + " windows exceed the device's " +
+  if (tpl.size() * sizeof(float) > limit)
+    throw UserError("patch alignment on the device: " + std::to_string(todo.size()) + " windows exceed the device's " +
                     std::to_string(limit >> 20) + " MiB storage buffers; align on the CPU (without --align-on-device)");
-  reserve(frame_, 3 * plane * sizeof(float), BufferRole::Upload);
   reserve(templates_, tpl.size() * sizeof(float), BufferRole::Upload);
   reserve(requests_, gpu_requests.size() * sizeof(glsl::PatchAlignRequest), BufferRole::Upload);
   reserve(results_, todo.size() * sizeof(glsl::PatchAlignResult), BufferRole::Readback);
@@ -176,10 +196,6 @@ std::vector<PatchFit> PatchAlignKernel::run(const GrayFrame& ref, const std::vec
     set_pipeline_ = &pipe;
   }
   // Upload buffers are host-visible and coherent: written in place.
-  float* fdst = static_cast<float*>(frame_.mapped());
-  std::memcpy(fdst, f.v.data(), plane * sizeof(float));
-  std::memcpy(fdst + plane, fdx.v.data(), plane * sizeof(float));
-  std::memcpy(fdst + 2 * plane, fdy.v.data(), plane * sizeof(float));
   std::memcpy(templates_.mapped(), tpl.data(), tpl.size() * sizeof(float));
   std::memcpy(requests_.mapped(), gpu_requests.data(), gpu_requests.size() * sizeof(glsl::PatchAlignRequest));
 

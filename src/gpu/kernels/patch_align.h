@@ -45,8 +45,18 @@ class PatchAlignKernel {
   explicit PatchAlignKernel(const Context& ctx, uint32_t local = 0);
   ~PatchAlignKernel();
 
-  // As align_patch_ref(ref, requests, frame, options), within float precision.
+  // As align_patch_ref(ref, requests, frame, options), within float precision: set_frame(frame),
+  // then the run below.
   std::vector<PatchFit> run(const GrayFrame& ref, const std::vector<PatchRequest>& requests, const GrayPyramid& frame,
+                            const PatchAlignOptions& options);
+
+  // The frame later runs align in: its level 0 and derivatives, copied once into device memory
+  // (the region tracker aligns several batches a frame, all in the same frame). Throws
+  // UserError for a frame whose planes exceed one storage buffer.
+  void set_frame(const GrayPyramid& frame);
+  // A batch in the frame of the last set_frame, which must still exist (the host reads it for
+  // its checks and the windows it aligns again).
+  std::vector<PatchFit> run(const GrayFrame& ref, const std::vector<PatchRequest>& requests,
                             const PatchAlignOptions& options);
 
   // Requests of the last run that the host aligned again (RW_PATCH_UNSURE).
@@ -71,6 +81,7 @@ class PatchAlignKernel {
   const Pipeline* set_pipeline_ = nullptr;  // the pipeline set_ was made for
   uint32_t local_ = 64;  // invocations a workgroup
   int realigned_ = 0;
+  const GrayPyramid* frame_set_ = nullptr;  // the last set_frame's
 };
 
 // Median milliseconds of align_patch_ref and of PatchAlignKernel::run (upload and readback
