@@ -24,7 +24,6 @@
 #include "gpu/context.h"
 #include "gpu/kernels/patch_align.h"
 #include "image/gray_frame.h"
-#include "track/lucas_kanade.h"
 #include "track/region_tracker.h"
 #include "video/frame_source.h"
 #include "video/video_writer.h"
@@ -84,26 +83,17 @@ TrackRun track(const Drawing& first, const std::vector<Image>& frames, const Tra
   return r;
 }
 
-// The region tracker's keyframe alignments of one frame, as it asks for them: its corners
-// (found as it finds them, in the drawing's box grown by half its size a side), translation
-// only, and every curve point's window, affine; each looked for in frame 2 where it was in the
-// keyframe. Timed on the CPU (what the tracker runs) and on the device, interleaved.
+// The region tracker's keyframe alignments of one frame, as it asks for them: its corners,
+// translation only, and every curve point's window, affine; each looked for in frame 2 where it
+// was in the keyframe. Timed on one CPU thread and on the device, interleaved.
 gpu::PatchAlignTiming time_keyframe_alignment(const gpu::Context& ctx, const Drawing& first,
                                               const std::vector<Image>& frames, size_t& corners, size_t& points) {
   const RegionTrackOptions o;
+  const RegionTracker tracker(first, frames.front(), o);
   const GrayFrame key = to_gray(frames.front());
   const GrayPyramid next = make_pyramid(to_gray(frames[2]), o.pyramid_levels);
-  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
-  for (const Curve& c : first.curves)
-    for (const glm::dvec2& p : c.points) {
-      x0 = std::min(x0, p.x), y0 = std::min(y0, p.y);
-      x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
-    }
-  const double m = o.region_margin * std::max(x1 - x0, y1 - y0);
   std::vector<PatchRequest> corner, point;
-  for (const glm::dvec2& p : good_features(key, int(std::floor(x0 - m)), int(std::floor(y0 - m)), int(std::ceil(x1 + m)),
-                                           int(std::ceil(y1 + m)), o.features))
-    corner.push_back({p, p, glm::dmat2(1.0)});
+  for (const glm::dvec2& p : tracker.corners()) corner.push_back({p, p, glm::dmat2(1.0)});
   const auto offsets = window_offsets(first.curves, o.point_radius);
   for (size_t c = 0; c < first.curves.size(); ++c)
     for (size_t i = 0; i < first.curves[c].points.size(); ++i) {

@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 
+#include "io/parallel_for.h"
 #include "track/gray_pyramid.h"
 
 namespace rw {
@@ -184,6 +185,18 @@ PatchFit align_patch(const GrayFrame& ref, glm::dvec2 ref_point, const GrayPyram
   fit.zncc = zncc(t, final_window);
   fit.aligned = true;
   return fit;
+}
+
+std::vector<PatchFit> align_patches(const GrayFrame& ref, const std::vector<PatchRequest>& requests,
+                                    const GrayPyramid& frame, const PatchAlignOptions& options, unsigned threads) {
+  std::vector<PatchFit> fits(requests.size());
+  parallel_for(
+      requests.size(),
+      [&](size_t i) {
+        fits[i] = align_patch(ref, requests[i].ref_point, frame, requests[i].guess, requests[i].linear_guess, options);
+      },
+      32, threads);
+  return fits;
 }
 
 }  // namespace rw

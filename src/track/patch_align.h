@@ -50,6 +50,12 @@ struct PatchRequest {
   glm::dmat2 linear_guess{1.0};
 };
 
+// align_patch for each request in turn, shared among `threads` threads (0: the machine's cores;
+// the same fits on any): the region tracker's batches on the CPU, and the device kernel's
+// reference (gpu/kernels/patch_align.h) on one.
+std::vector<PatchFit> align_patches(const GrayFrame& ref, const std::vector<PatchRequest>& requests,
+                                    const GrayPyramid& frame, const PatchAlignOptions& options, unsigned threads = 0);
+
 // A window's mean and standard deviation (two passes, in double), as align_patch normalises it,
 // and whether it takes a position as inside the frame (pixel centres at integers, half a pixel
 // beyond them): the device kernel's host side makes the same checks (gpu/kernels/patch_align.h).

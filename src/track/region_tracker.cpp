@@ -10,7 +10,6 @@
 #include "gpu/kernels/patch_align.h"
 #include "image/gray_frame.h"
 #include "io/elapsed.h"
-#include "io/parallel_for.h"
 #include "track/patch_align.h"
 
 namespace rw {
@@ -147,14 +146,7 @@ std::vector<PatchFit> RegionTracker::align(const GrayFrame& ref, const std::vect
     device_windows_ += requests.size();
     return aligner_->run(ref, requests, options);  // in `next`, set by step()
   }
-  std::vector<PatchFit> fits(requests.size());
-  parallel_for(
-      requests.size(),
-      [&](size_t i) {
-        fits[i] = align_patch(ref, requests[i].ref_point, next, requests[i].guess, requests[i].linear_guess, options);
-      },
-      32, options_.threads);
-  return fits;
+  return align_patches(ref, requests, next, options, options_.threads);
 }
 
 bool RegionTracker::track_features(const GrayPyramid& next, Affine2& step_motion) {

@@ -104,6 +104,8 @@ class RegionTracker : public CurveTracker {
   const TrackedFrame& step(const Image& next) override;
   const TrackedFrame& current() const override { return frame_; }
   const TrackTimings& timings() const override { return timings_; }
+  // The corners that carry the region's motion, found in the keyframe (for the bench's batches).
+  const std::vector<glm::dvec2>& corners() const { return feature_key_; }
   // Windows aligned on the device so far (0 without align_on_device).
   size_t device_windows() const { return device_windows_; }
 

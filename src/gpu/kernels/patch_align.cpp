@@ -67,15 +67,6 @@ double median(std::vector<double> v) {
 
 }  // namespace
 
-std::vector<PatchFit> align_patch_ref(const GrayFrame& ref, const std::vector<PatchRequest>& requests,
-                                      const GrayPyramid& frame, const PatchAlignOptions& options) {
-  std::vector<PatchFit> out;
-  out.reserve(requests.size());
-  for (const PatchRequest& q : requests)
-    out.push_back(align_patch(ref, q.ref_point, frame, q.guess, q.linear_guess, options));
-  return out;
-}
-
 PatchAlignKernel::PatchAlignKernel(const Context& ctx, uint32_t local) : ctx_(ctx) {
   const VkPhysicalDeviceSubgroupProperties sub = subgroups(ctx);
   if (!(sub.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) || !(sub.supportedOperations & VK_SUBGROUP_FEATURE_ARITHMETIC_BIT))

@@ -31,9 +31,11 @@ namespace rw::gpu {
 
 class Context;
 
-// The CPU reference: align_patch for each request in turn.
-std::vector<PatchFit> align_patch_ref(const GrayFrame& ref, const std::vector<PatchRequest>& requests,
-                                      const GrayPyramid& frame, const PatchAlignOptions& options);
+// The CPU reference: align_patch for each request in turn, on one thread.
+inline std::vector<PatchFit> align_patch_ref(const GrayFrame& ref, const std::vector<PatchRequest>& requests,
+                                             const GrayPyramid& frame, const PatchAlignOptions& options) {
+  return align_patches(ref, requests, frame, options, 1);
+}
 
 class PatchAlignKernel {
  public:
