@@ -72,19 +72,21 @@ std::vector<TrackedFrame> track_between(const std::vector<Image>& frames, int a,
   return out;
 }
 
+void mend_from_neighbours(TrackedFrame& bad, const TrackedFrame& a, const TrackedFrame& b) {
+  for (size_t c = 0; c < bad.curves.size(); ++c)
+    for (size_t i = 0; i < bad.curves[c].points.size(); ++i) {
+      bad.curves[c].points[i] = 0.5 * (a.curves[c].points[i] + b.curves[c].points[i]);
+      bad.confidence[c][i] = 0.0;
+      bad.source[c][i] = PointSource::CurveModel;
+    }
+  bad.lost = false;
+}
+
 std::vector<int> mend_outliers(std::vector<TrackedFrame>& frames) {
   std::vector<int> mended;
   for (size_t k = 1; k + 1 < frames.size(); ++k) {
-    TrackedFrame& f = frames[k];
-    const TrackedFrame &a = frames[k - 1], &b = frames[k + 1];
-    if (!f.outlier || a.outlier || b.outlier) continue;
-    for (size_t c = 0; c < f.curves.size(); ++c)
-      for (size_t i = 0; i < f.curves[c].points.size(); ++i) {
-        f.curves[c].points[i] = 0.5 * (a.curves[c].points[i] + b.curves[c].points[i]);
-        f.confidence[c][i] = 0.0;
-        f.source[c][i] = PointSource::CurveModel;
-      }
-    f.lost = false;
+    if (!frames[k].outlier || frames[k - 1].outlier || frames[k + 1].outlier) continue;
+    mend_from_neighbours(frames[k], frames[k - 1], frames[k + 1]);
     mended.push_back(int(k));
   }
   return mended;

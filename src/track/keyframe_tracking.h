@@ -29,6 +29,9 @@ std::vector<TrackedFrame> track_between(const std::vector<Image>& frames, int a,
                                         const std::function<void()>& tick = {},
                                         const std::vector<KeyframeRef>& all = {});
 
+// A damaged frame's curves become the mean of its neighbours' a and b, with no confidence.
+void mend_from_neighbours(TrackedFrame& bad, const TrackedFrame& a, const TrackedFrame& b);
+
 // Every frame of `frames` flagged as an outlier whose neighbours are not becomes their mean, with
 // no confidence (a frame of a damaged run has no trustworthy neighbour and stays as tracked);
 // returns the positions mended, in order. `track --keyframe` and the preview's edits.

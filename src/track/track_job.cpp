@@ -111,21 +111,6 @@ Drawing read_keyframe(const Keyframe& k, const Drawing& first, const std::string
   return d;
 }
 
-// The frame before f was unlike both its neighbours (a damaged or misplaced frame): its curves
-// become the mean of its neighbours', with no confidence, and it is reported.
-void mend_outlier(Motion& m, const TrackedFrame& f, TrackReport& rep) {
-  MotionFrame& bad = m.frames.back();
-  const MotionFrame& before = m.frames[m.frames.size() - 2];
-  for (size_t c = 0; c < bad.curves.size(); ++c) {
-    for (size_t i = 0; i < bad.curves[c].points.size(); ++i)
-      bad.curves[c].points[i] = 0.5 * (before.curves[c].points[i] + f.curves[c].points[i]);
-    if (c < bad.confidence.size()) std::fill(bad.confidence[c].begin(), bad.confidence[c].end(), 0.0);
-  }
-  bad.lost = false;
-  if (rep.lost_at == bad.index) rep.lost_at = -1, rep.found_again_at = -1;
-  rep.outliers.push_back(bad.index);
-}
-
 // The frames where some curve's mean confidence is under `threshold`, in runs.
 std::vector<LowConfidence> low_confidence_runs(const Motion& m, double threshold) {
   std::vector<LowConfidence> runs;
@@ -215,6 +200,8 @@ TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int
     t0 = Clock::now();
     const std::unique_ptr<CurveTracker> tracker = make_tracker(first, frame.image, opt, match_device);
     motion.frames.push_back(motion_frame(tracker->current(), frame.index, region));
+    // The last two frames pushed, as tracked: a damaged one is mended from its neighbours.
+    TrackedFrame before, previous = tracker->current();
     rep.track_ms += ms_since(t0);
     overlay.add(frame.image, tracker->current(), frame.index);
     rep.frames = 1;
@@ -227,8 +214,18 @@ TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int
       t0 = Clock::now();
       const TrackedFrame& f = tracker->step(frame.image);
       rep.track_ms += ms_since(t0);
-      if (f.previous_is_outlier && motion.frames.size() >= 2) mend_outlier(motion, f, rep);
+      if (f.previous_is_outlier && motion.frames.size() >= 2) {
+        // The frame before was unlike both its neighbours (damaged or misplaced): mended as
+        // the keyframe passes mend theirs, and reported.
+        MotionFrame& bad = motion.frames.back();
+        mend_from_neighbours(previous, before, f);
+        bad = motion_frame(previous, bad.index, region);
+        if (rep.lost_at == bad.index) rep.lost_at = -1, rep.found_again_at = -1;
+        rep.outliers.push_back(bad.index);
+      }
       if (note_loss(f, frame.index)) break;
+      before = std::move(previous);
+      previous = f;
       motion.frames.push_back(motion_frame(f, frame.index, region));
       overlay.add(frame.image, f, frame.index);
       ++rep.frames;
