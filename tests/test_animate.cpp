@@ -16,6 +16,7 @@
 #include "animate/synthetic_drive.h"
 #include "animate_fixtures.h"
 #include "cli_sandbox.h"
+#include "shifted_frames.h"
 #include "drawing/drawing_io.h"
 #include "image/image_io.h"
 #include "video/frame_source.h"
@@ -85,6 +86,44 @@ TEST_CASE("animate: every frame is the single-frame warp of its retargeted drawi
     moved += max_difference(animated, load_image(kFace)) > 40;
   }
   CHECK(moved >= 2);  // the motion is there to see: frames 1–3 part from the target
+}
+
+// `animate --video --keyframe`: the driver's motion is the one `track --keyframe` makes of the
+// same video, drawings and keyframe, so that its frames are those of `animate --motion` of it.
+TEST_CASE("animate: --keyframe renders the motion track --keyframe makes", "[gpu][cli][animate][track][slow]") {
+  Sandbox box;
+  test::write_shifted_frames(box, 6, 2);
+  Drawing key = read_drawing(kFaceDrawing);
+  for (Curve& c : key.curves)
+    for (glm::dvec2& p : c.points) p += glm::dvec2(8.5, c.name == "jaw" ? 6.0 : 0.25);  // frame 4, the jaw dropped
+  write_drawing(box.path("key.drawing.json"), key);
+  const std::string keyframe = " --keyframe 4=" + box.path("key.drawing.json") + " --no-snap";
+  const Run t = run_rotowarp(box, "track --video " + box.path("frames") + " --drawing " + kFaceDrawing + " -o " +
+                                      box.path("m.motion.json") + keyframe);
+  INFO(t.err);
+  REQUIRE(t.status == 0);
+  const Motion m = read_motion(box.path("m.motion.json"));
+  REQUIRE(m.frames.size() == 6);
+  for (size_t c = 0; c < key.curves.size(); ++c) REQUIRE(m.frames[4].curves[c].points == key.curves[c].points);
+  const Run by_motion = run_rotowarp(box, animate_args(box, "by_motion"));
+  INFO(by_motion.err);
+  REQUIRE(by_motion.status == 0);
+  const std::string video_args = "animate --video " + box.path("frames") + " --source-drawing " + kFaceDrawing +
+                                 " --target " + kFace + " --target-drawing " + kFaceDrawing + " -o ";
+  const Run by_video = run_rotowarp(box, video_args + box.path("by_video") + keyframe);
+  INFO(by_video.err);
+  REQUIRE(by_video.status == 0);
+  const Run plain = run_rotowarp(box, video_args + box.path("plain") + " --no-snap");
+  REQUIRE(plain.status == 0);
+  for (int k = 0; k < 6; ++k) {
+    INFO("frame " << k);
+    const Image a = load_image(box.path("by_video/" + frame_name(k)));
+    CHECK(max_difference(a, load_image(box.path("by_motion/" + frame_name(k)))) == 0);
+    // Without the keyframe the jaw does not drop at frame 4: the keyframe is what moved it.
+    if (k == 4) CHECK(max_difference(a, load_image(box.path("plain/" + frame_name(k)))) > 40);
+  }
+  test::check_refused(box, run_rotowarp(box, animate_args(box, "refused", keyframe)), "--keyframe", "--motion",
+                      {"refused"});
 }
 
 TEST_CASE("animate: a render killed and resumed is the bytes of an uninterrupted one", "[gpu][cli][animate][slow]") {

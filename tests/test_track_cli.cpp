@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 
 #include "cli_sandbox.h"
+#include "shifted_frames.h"
 #include "drawing/drawing_io.h"
 #include "image/image_io.h"
 #include "video/frame_source.h"
@@ -18,23 +19,6 @@ using test::run_rotowarp;
 
 namespace {
 
-// The astronaut moved right by `dx` px per frame (edge pixels repeated), as frames/0000.png ...
-void write_frames(const Sandbox& box, int count, int dx) {
-  const Image first = load_image(ROTOWARP_ASSETS "/astronaut.png");
-  test::fs::create_directories(box.path("frames"));
-  for (int k = 0; k < count; ++k) {
-    Image f = Image::blank(first.width, first.height);
-    for (int y = 0; y < f.height; ++y)
-      for (int x = 0; x < f.width; ++x) {
-        const uint8_t* s = first.pixel(std::max(0, x - k * dx), y);
-        std::copy(s, s + 4, f.pixel(x, y));
-      }
-    char name[32];
-    std::snprintf(name, sizeof name, "frames/%04d.png", k);
-    save_png(box.path(name), f);
-  }
-}
-
 std::string track_args(const Sandbox& box, const std::string& video, const std::string& drawing,
                        const std::string& out = "out.motion.json") {
   return "track --video " + box.path(video) + " --drawing " + drawing + " -o " + box.path(out);
@@ -44,7 +28,7 @@ std::string track_args(const Sandbox& box, const std::string& video, const std::
 
 TEST_CASE("track command: a folder of frames becomes a motion that follows them", "[cpu][cli][track]") {
   Sandbox box;
-  write_frames(box, 5, 1);
+  test::write_shifted_frames(box, 5, 1);
   const Run r = run_rotowarp(box, track_args(box, "frames", ROTOWARP_ASSETS "/astronaut.drawing.json") + " --overlay " +
                                       box.path("overlay"));
   INFO(r.err);
@@ -79,7 +63,7 @@ TEST_CASE("track command: a folder of frames becomes a motion that follows them"
 // one gray level.
 TEST_CASE("track command: the device's motion is the CPU's", "[gpu][cli][track]") {
   Sandbox box;
-  write_frames(box, 5, 2);
+  test::write_shifted_frames(box, 5, 2);
   // The thesis' scheme: the region tracker (the default) runs on the CPU alone.
   for (const std::string extra : {" --method thesis", " --method thesis --refine"}) {
     INFO("track" << extra);
@@ -112,7 +96,7 @@ TEST_CASE("track command: the device's motion is the CPU's", "[gpu][cli][track]"
 // rounding; and the flag refused with --cpu or the thesis' scheme, in one line.
 TEST_CASE("track command: --align-on-device gives the CPU's motion", "[gpu][cli][track]") {
   Sandbox box;
-  write_frames(box, 5, 2);
+  test::write_shifted_frames(box, 5, 2);
   const std::string args = track_args(box, "frames", ROTOWARP_ASSETS "/astronaut.drawing.json");
   const Run device = run_rotowarp(box, args + " --align-on-device");
   INFO(device.err);
@@ -144,7 +128,7 @@ TEST_CASE("track command: --align-on-device gives the CPU's motion", "[gpu][cli]
 
 TEST_CASE("track command: the overlay can be a video", "[cpu][cli][track][video]") {
   Sandbox box;
-  write_frames(box, 4, 1);
+  test::write_shifted_frames(box, 4, 1);
   const Run r = run_rotowarp(box, track_args(box, "frames", ROTOWARP_ASSETS "/astronaut.drawing.json") + " --overlay " +
                                       box.path("overlay.mp4"));
   INFO(r.err);
@@ -160,7 +144,7 @@ TEST_CASE("track command: the overlay can be a video", "[cpu][cli][track][video]
 
 TEST_CASE("track command: bad input is refused with one line and no motion", "[cpu][cli][track]") {
   Sandbox box;
-  write_frames(box, 3, 1);
+  test::write_shifted_frames(box, 3, 1);
   const auto refused = [&](const Run& r, const std::string& file, const std::string& what) {
     test::check_refused(box, r, file, what, {"out.motion.json"});
   };
@@ -181,7 +165,7 @@ TEST_CASE("track command: bad input is refused with one line and no motion", "[c
 // tracked, with one line naming it.
 TEST_CASE("track command: --keyframe is met exactly, and a bad one is refused", "[cpu][cli][track]") {
   Sandbox box;
-  write_frames(box, 6, 2);
+  test::write_shifted_frames(box, 6, 2);
   Drawing key = read_drawing(ROTOWARP_ASSETS "/astronaut.drawing.json");
   for (Curve& c : key.curves)
     for (glm::dvec2& p : c.points) p += glm::dvec2(8.5, 0.25);  // frame 4: moved 8 px, and a little more

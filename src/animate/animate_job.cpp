@@ -109,6 +109,51 @@ class VideoDriver : public Driver {
   bool started_ = false;
 };
 
+// A video tracked with keyframes (`animate --keyframe`): the passes between keyframes run both
+// ways, so the range is tracked whole first (track_motion, as `track --keyframe`), then rendered
+// frame by frame with the video decoded again beside it for the contact sheet's pictures.
+class KeyframedVideoDriver : public Driver {
+ public:
+  KeyframedVideoDriver(const gpu::Context& ctx, const AnimateJob& job, int last,
+                       const std::function<void(int, int)>& progress) {
+    TrackJob t;
+    t.video = job.video;
+    t.drawing = job.source_drawing;
+    t.keyframes = job.keyframes;
+    t.range = FrameRange{0, last};
+    t.snap_first = job.snap_first;
+    t.options = job.track;
+    const auto t0 = Clock::now();
+    TrackedMotion tracked = track_motion(t, progress, &ctx);
+    decode_ms += tracked.report.decode_ms;
+    track_ms += ms_since(t0) - tracked.report.decode_ms;
+    motion_ = std::move(tracked.motion);
+    frame0 = std::move(tracked.first);
+    frame0_path = job.source_drawing;
+    first_index = motion_.frames.front().index;
+    last_index = motion_.frames.back().index;
+    fps = motion_.fps;
+    source_.emplace(FrameSource::open(job.video, FrameRange{0, last}));
+  }
+  bool next(int& index, std::vector<Curve>& curves, const Image*& picture) override {
+    if (at_ >= motion_.frames.size()) return false;
+    const auto t0 = Clock::now();
+    if (!source_->next(frame_)) return false;
+    decode_ms += ms_since(t0);
+    index = motion_.frames[at_].index;
+    curves = motion_.frames[at_].curves;
+    picture = &frame_.image;
+    ++at_;
+    return true;
+  }
+
+ private:
+  Motion motion_;
+  size_t at_ = 0;
+  std::optional<FrameSource> source_;
+  Frame frame_;
+};
+
 // The "A:B" range against what the driver holds.
 void check_range(const AnimateJob& job, const Driver& d, const std::string& driver_path) {
   if (job.first < 0) throw UserError("--frames: the first frame must be 0 or more");
@@ -154,7 +199,8 @@ void add_drawing(RecipeHash& h, const Drawing& d) {
 }  // namespace
 
 AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
-                              const std::function<void(int, int)>& progress) {
+                              const std::function<void(int, int)>& progress,
+                              const std::function<void(int, int)>& track_progress) {
   const auto start = Clock::now();
   // The arguments, before any file is read.
   const bool from_motion = !job.motion.empty();
@@ -162,6 +208,9 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
     throw UserError("--motion replaces --video and --source-drawing: give one or the other");
   if (!from_motion && (job.video.empty() || job.source_drawing.empty()))
     throw UserError("give --video with --source-drawing, or --motion");
+  if (from_motion && !job.keyframes.empty())
+    throw UserError("--keyframe corrects the tracking of --video; a --motion is tracked already (track it again with "
+                    "`rotowarp track --keyframe`)");
   const bool to_video = lower_extension(job.output) == ".mp4";
   if (to_video) {
     check_output_path(job.output, ".mp4", "the output video");
@@ -187,6 +236,8 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
   std::unique_ptr<Driver> driver;
   if (from_motion)
     driver = std::make_unique<MotionDriver>(job.motion, target);
+  else if (!job.keyframes.empty())
+    driver = std::make_unique<KeyframedVideoDriver>(ctx, job, job.last, track_progress);
   else
     driver = std::make_unique<VideoDriver>(ctx, job, job.last);
   const std::string driver_path = from_motion ? job.motion : job.video;

@@ -17,6 +17,7 @@
 #include "animate/curve_controls.h"
 #include "retarget/cross_map.h"
 #include "solve/thin_plate.h"
+#include "track/track_job.h"
 #include "track/tracker.h"
 
 namespace rw {
@@ -39,6 +40,9 @@ struct AnimateJob {
   bool resume = false;         // skip frames already rendered from the same recipe (folders only)
   bool snap_first = true;      // snap the source drawing onto the video's first frame
   bool ignore_unmatched = false;
+  // The user's drawings of later frames of the video (`track --keyframe`): the driver's motion
+  // passes through each, the range then tracked whole before the first frame is rendered.
+  std::vector<Keyframe> keyframes;
   TrackOptions track;
   CrossMapOptions cross;
   // As `warp` takes it; the output's border held still (`warp --pin-border`): a driver's head
@@ -55,10 +59,12 @@ struct AnimateReport {
   std::vector<std::string> dropped;  // curves left out (ignore_unmatched)
 };
 
-// progress(frames done, frames to do, −1 when unknown) after every frame of the range.
+// progress(frames done, frames to do, −1 when unknown) after every frame of the range; with
+// keyframes, track_progress(frames tracked, frames to track) first, as the range is tracked.
 // Every input is checked, and the map fitted, before the first frame is rendered; problems are
 // UserErrors of one line naming the file. Outputs are written under temporary names and renamed.
 AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
-                              const std::function<void(int, int)>& progress = {});
+                              const std::function<void(int, int)>& progress = {},
+                              const std::function<void(int, int)>& track_progress = {});
 
 }  // namespace rw

@@ -1,4 +1,5 @@
 #include <cstdio>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -55,7 +56,7 @@ void add_animate_command(CLI::App& app) {
       "animate", "Animate a target image with the expressions of a driving video (or a stored motion)");
   static AnimateJob job;
   static std::string frames, size;
-  static std::vector<std::string> gains, locks;
+  static std::vector<std::string> gains, locks, keyframes;
   static bool quiet = false, no_snap = false, free_border = false;
   cmd->add_option("--video", job.video, "Driving video (mp4, avi, mov, mkv), frames/%04d.png, or a folder of images");
   cmd->add_option("--source-drawing", job.source_drawing, "Drawing of the driving video's first frame");
@@ -72,6 +73,11 @@ void add_animate_command(CLI::App& app) {
   cmd->add_option("--sheet-frames", job.sheet_frames, "Frames on the contact sheet (default: 6 evenly spaced)")
       ->delimiter(',');
   cmd->add_flag("--resume", job.resume, "Skip frames of the output folder already rendered from the same inputs");
+  cmd->add_option("--keyframe", keyframes,
+                  "N=FILE.drawing.json: your drawing of the video's frame N (repeatable), as track --keyframe: the "
+                  "driver's motion passes through it and the correction reaches the frames on both sides (the range is "
+                  "then tracked whole before rendering)")
+      ->type_name("N=FILE");
   cmd->add_flag("--no-snap", no_snap, "Take the source drawing as already on the first frame's edges");
   cmd->add_flag("--ignore-unmatched", job.ignore_unmatched, "Leave out curves that only one drawing has");
   cmd->add_option("--grid", job.solve.grid, "Solve grid: at most N nodes along the long side (0: default, 129)")
@@ -85,17 +91,30 @@ void add_animate_command(CLI::App& app) {
     if (!size.empty()) parse_size(size, job.out_width, job.out_height);
     for (const std::string& g : gains) job.controls.gain.insert(parse_gain(g));
     for (const std::string& l : locks) job.controls.lock.insert(l);
+    job.keyframes.clear();
+    for (const std::string& k : keyframes) job.keyframes.push_back(parse_keyframe(k));
     job.snap_first = !no_snap;
     job.solve.pin_border = !free_border;
     gpu::Context ctx;
-    ProgressBar bar("animating", "frames", quiet);
+    std::optional<ProgressBar> tracking;
+    if (!job.keyframes.empty()) tracking.emplace("tracking", "frames", quiet);
+    std::optional<ProgressBar> bar;  // made at the first frame rendered, so that its rate is the rendering's
     int finished = 0;
     AnimateReport r;
     try {
-      r = run_animate_job(ctx, job, [&](int done, int total) {
-        finished = done;
-        bar.update(done, total);
-      });
+      r = run_animate_job(
+          ctx, job,
+          [&](int done, int total) {
+            if (!bar) {
+              tracking.reset();  // its line ends as rendering starts
+              bar.emplace("animating", "frames", quiet);
+            }
+            finished = done;
+            bar->update(done, total);
+          },
+          [&](int done, int total) {
+            if (tracking) tracking->update(done, total);
+          });
     } catch (const gpu::VkError& e) {
       // A device lost or out of memory mid-render: the frames written before it are whole and
       // recorded, so the user need not start again.
@@ -104,7 +123,7 @@ void add_animate_command(CLI::App& app) {
                                std::to_string(finished) + ") are kept in " + job.output +
                                ": --resume renders the rest");
     }
-    bar.finish();
+    if (bar) bar->finish();
     if (quiet) return;
     for (const std::string& name : r.dropped) std::fprintf(stderr, "rotowarp animate: left out the curve %s\n", name.c_str());
     const int n = r.rendered + r.skipped;

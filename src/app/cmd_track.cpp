@@ -9,6 +9,20 @@
 
 namespace rw::app {
 
+Keyframe parse_keyframe(const std::string& k) {
+  const size_t eq = k.find('=');
+  int index = -1;
+  try {
+    size_t used = 0;
+    if (eq != std::string::npos) index = std::stoi(k.substr(0, eq), &used);
+    if (used != eq) index = -1;
+  } catch (const std::exception&) {
+    index = -1;
+  }
+  if (index < 0 || eq + 1 >= k.size()) throw UserError("--keyframe " + k + ": expected N=FILE.drawing.json, N a frame index");
+  return Keyframe{index, k.substr(eq + 1)};
+}
+
 void add_track_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("track", "Track the curves of a drawing through a driving video into a motion file");
   static TrackJob job;
@@ -47,20 +61,7 @@ void add_track_command(CLI::App& app) {
   cmd->add_flag("-q,--quiet", quiet, "Print nothing on success");
   cmd->callback([] {
     job.keyframes.clear();
-    for (const std::string& k : keyframes) {
-      const size_t eq = k.find('=');
-      int index = -1;
-      try {
-        size_t used = 0;
-        if (eq != std::string::npos) index = std::stoi(k.substr(0, eq), &used);
-        if (used != eq) index = -1;
-      } catch (const std::exception&) {
-        index = -1;
-      }
-      if (index < 0 || eq + 1 >= k.size())
-        throw UserError("--keyframe " + k + ": expected N=FILE.drawing.json, N a frame index");
-      job.keyframes.push_back(Keyframe{index, k.substr(eq + 1)});
-    }
+    for (const std::string& k : keyframes) job.keyframes.push_back(parse_keyframe(k));
     job.options.method = method == "thesis" ? TrackMethod::Thesis : TrackMethod::Region;
     if (refine && job.options.method != TrackMethod::Thesis)
       throw UserError("--refine runs the thesis' snake on every frame: use it with --method thesis");

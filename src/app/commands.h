@@ -1,7 +1,14 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
+#include <string>
+
+#include "track/track_job.h"
+
 namespace rw::app {
+// `--keyframe N=FILE.drawing.json` of track and animate; a UserError naming the option if not.
+Keyframe parse_keyframe(const std::string& text);
+
 // Each adds one subcommand whose callback does the work.
 void add_info_command(CLI::App& app);
 void add_warp_command(CLI::App& app);

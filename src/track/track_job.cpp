@@ -137,12 +137,13 @@ std::vector<LowConfidence> low_confidence_runs(const Motion& m, double threshold
 
 }  // namespace
 
-TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int)>& progress,
-                          const gpu::Context* device) {
-  check_output_path(job.output, ".json", "the output motion");
+TrackedMotion track_motion(const TrackJob& job, const std::function<void(int, int)>& progress,
+                           const gpu::Context* device) {
   if (job.range.first < 0) throw UserError("--first must be 0 or more");
   if (job.range.last >= 0 && job.range.last < job.range.first) throw UserError("--last comes before --first");
-  TrackReport rep;
+  TrackedMotion result;
+  TrackReport& rep = result.report;
+  Motion& motion = result.motion;
   auto t0 = Clock::now();
   const Drawing rough = read_drawing(job.drawing);
   FrameSource source = FrameSource::open(job.video, job.range);
@@ -178,10 +179,10 @@ TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int
 
   t0 = Clock::now();
   TrackOptions opt = job.options;
-  const Drawing first = first_frame_drawing(rough, frame.image, job.snap_first, opt);
+  result.first = first_frame_drawing(rough, frame.image, job.snap_first, opt);
+  const Drawing& first = result.first;
   const bool region = opt.method == TrackMethod::Region;
   const gpu::Context* match_device = job.on_device ? device : nullptr;
-  Motion motion;
   motion.width = rep.width;
   motion.height = rep.height;
   motion.fps = rep.fps;
@@ -288,12 +289,20 @@ TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int
       if (k < rep.frames) rep.outliers.push_back(indices[size_t(k)]);
   }
   if (region) rep.low_confidence = low_confidence_runs(motion, opt.min_confidence);
-
   t0 = Clock::now();
   overlay.close();
-  write_motion(job.output, motion);
   rep.write_ms = ms_since(t0);
-  return rep;
+  return result;
+}
+
+TrackReport run_track_job(const TrackJob& job, const std::function<void(int, int)>& progress,
+                          const gpu::Context* device) {
+  check_output_path(job.output, ".json", "the output motion");
+  TrackedMotion t = track_motion(job, progress, device);
+  const auto t0 = Clock::now();
+  write_motion(job.output, t.motion);
+  t.report.write_ms += ms_since(t0);
+  return t.report;
 }
 
 }  // namespace rw

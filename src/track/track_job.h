@@ -63,6 +63,17 @@ Drawing first_frame_drawing(const Drawing& rough, const Image& first, bool snap,
 // are written with it too, so that a motion saved there keeps its confidence.
 MotionFrame motion_frame(const TrackedFrame& f, int index, bool confidence);
 
+// The tracking of run_track_job without the motion file (job.output is not used): the motion,
+// the drawing of the first frame it was tracked from (snapped unless job.snap_first is false),
+// and the report. `animate --keyframe` renders from it.
+struct TrackedMotion {
+  Motion motion;
+  Drawing first;
+  TrackReport report;
+};
+TrackedMotion track_motion(const TrackJob& job, const std::function<void(int, int)>& progress = {},
+                           const gpu::Context* device = nullptr);
+
 // progress(frames done, frames expected or −1) is called after every frame. With on_device, the
 // matching runs on `device`, or on a context of its own made once the inputs are checked (on
 // lavapipe that takes ~0.5 s, which a refused input should not wait for).
