@@ -2,8 +2,14 @@
 // (frames 98–153, a man with glasses in three-quarter view, talking) and shot 4 (200–269, the same
 // man close, turning, blinking, with strong expressions), from drawings of their first frames
 // made from the landmarks there (tests/data/megamind_shot*.drawing.json). The outside truth is
-// dlib's 68 landmarks (tools/landmarks), with the frames where dlib is visibly wrong marked
-// untrusted in the data and left out.
+// dlib's 68 landmarks (tools/landmarks), with what is visibly wrong left out: whole frames
+// ("untrusted": dlib put the face elsewhere) and, per frame, the landmarks that are off their
+// feature ("untrusted_landmarks": on this cartoon dlib puts the brows at a human height above the
+// eyes, on the glasses' rim, and the eyes' corners at the edges of the irises, far inside the
+// large eyes), each listed with what it looks like. They were marked from sheets of dlib's points
+// alone, without the tracker's (tools/landmarks/review_sheets.py). A landmark is compared on a
+// frame only where it is trusted there and on the first frame (drift is measured from the first
+// frame's offset); the mouth opening only on frames where 62 and 66 are trusted.
 //
 // Issue 16's targets: drift from dlib median ≤ 0.05 and 95th percentile ≤ 0.12 inter-ocular
 // distances; the mouth opening correlating with dlib's at r ≥ 0.85; no new self-crossing; every
@@ -35,7 +41,11 @@ struct Landmarks {
   int first = 0, last = 0;
   std::map<std::string, std::vector<int>> drawing;  // curve → the landmark of each point
   std::set<int> untrusted;
+  std::set<std::pair<int, int>> untrusted_landmarks;  // (frame, landmark)
   std::map<int, std::vector<glm::dvec2>> frames;
+  bool trusted(int frame, int landmark) const {
+    return !untrusted_landmarks.count({frame, landmark}) && !untrusted_landmarks.count({first, landmark});
+  }
 };
 
 Landmarks read_landmarks(const std::string& path) {
@@ -46,6 +56,10 @@ Landmarks read_landmarks(const std::string& path) {
   l.last = j["last"];
   for (const auto& [name, ids] : j["drawing"].items()) l.drawing[name] = ids.get<std::vector<int>>();
   for (int k : j["untrusted"]) l.untrusted.insert(k);
+  if (j.contains("untrusted_landmarks"))
+    for (const auto& u : j["untrusted_landmarks"])
+      for (int k : u["frames"])
+        for (int i : u["landmarks"]) l.untrusted_landmarks.insert({k, i});
   for (const auto& f : j["frames"]) {
     std::vector<glm::dvec2> p;
     for (const auto& q : f["points"]) p.emplace_back(q[0].get<double>(), q[1].get<double>());
@@ -78,7 +92,8 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-Figures measure(const Motion& m, const Landmarks& l, const Drawing& frame0) {
+// `reviewed`: without the landmarks marked untrusted on a frame (all of them otherwise).
+Figures measure(const Motion& m, const Landmarks& l, const Drawing& frame0, bool reviewed = true) {
   Figures out;
   std::map<int, glm::dvec2> offset0;
   for (int i : kCompared) offset0[i] = where(m.frames.front(), l, i) - l.frames.at(l.first)[size_t(i)];
@@ -99,9 +114,11 @@ Figures measure(const Motion& m, const Landmarks& l, const Drawing& frame0) {
     const auto& lm = l.frames.at(f.index);
     const double iod = glm::length(lm[36] - lm[45]);
     std::vector<double> here;
-    for (int i : kCompared) here.push_back(glm::length(where(f, l, i) - lm[size_t(i)] - offset0[i]) / iod);
+    for (int i : kCompared)
+      if (!reviewed || l.trusted(f.index, i)) here.push_back(glm::length(where(f, l, i) - lm[size_t(i)] - offset0[i]) / iod);
     drift.insert(drift.end(), here.begin(), here.end());
-    out.frame_median[f.index] = median(here);
+    if (!here.empty()) out.frame_median[f.index] = median(here);
+    if (reviewed && !(l.trusted(f.index, 62) && l.trusted(f.index, 66))) continue;
     ours.push_back(glm::length(where(f, l, 62) - where(f, l, 66)) / iod);
     theirs.push_back(glm::length(lm[62] - lm[66]) / iod);
   }
@@ -151,28 +168,30 @@ TEST_CASE("track on Megamind: shots 2 and 4 followed from their first frames", "
     const Drawing frame0 = read_drawing(ROTOWARP_TEST_DATA "/megamind_" + shot + ".drawing.json");
     const std::string out = dir.file("motion.json");
     const TrackReport r = run_track_job(shot_job(shot, l, out), {});
-    const Figures f = measure(read_motion(out), l, frame0);
+    const Motion m = read_motion(out);
+    const Figures f = measure(m, l, frame0), all = measure(m, l, frame0, false);
     // Printed on every run (the closing notes quote them): ./build/rotowarp_tests "[real]"
     WARN(shot << ": " << f.frames << " frames; drift median " << f.drift_median << ", 95th percentile " << f.drift_p95
               << " inter-ocular distances; mouth opening r = " << f.mouth_r << "; new crossings " << f.new_crossings
-              << ", gaps outside 0.4–2.5× " << f.gaps_outside);
+              << ", gaps outside 0.4–2.5× " << f.gaps_outside << ". Against every landmark: " << all.drift_median
+              << ", " << all.drift_p95 << ", r = " << all.mouth_r);
     CHECK(f.frames == l.last - l.first + 1);
     CHECK(r.lost_at == -1);
     CHECK(f.new_crossings == 0);
     CHECK(f.gaps_outside == 0);
     // The issue's targets are median ≤ 0.05, 95th percentile ≤ 0.12 and r ≥ 0.85. What is
-    // reached depends on the RANSAC samples (seeded, so a run repeats; measured over seeds 1–8):
-    // shot 2 median 0.047–0.050, 95th percentile 0.131–0.143, r 0.61–0.75; shot 4 median
-    // 0.030–0.037, 95th percentile 0.113–0.175, r from −0.18 to 0.63 (its fast turn with a blink at
-    // frames 227–231 is followed well or badly by chance, and the mouth after it). The checks
-    // hold what every seed reached, so that they fail on a regression and not on a seed.
+    // reached depends on the RANSAC samples (seeded, so a run repeats; measured over seeds 1–8,
+    // against the trusted landmarks): shot 2 median 0.037–0.040, 95th percentile 0.094–0.109,
+    // r 0.59–0.82; shot 4 median 0.022–0.025, 95th percentile 0.090–0.143, r from −0.18 to 0.67
+    // (its fast turn with a blink at frames 227–231 is followed well or badly by chance, and the
+    // mouth after it). The checks hold the targets where every seed reached them, and otherwise
+    // what every seed reached, so that they fail on a regression and not on a seed.
+    CHECK(f.drift_median <= 0.05);
     if (shot == "shot2") {
-      CHECK(f.drift_median <= 0.052);
-      CHECK(f.drift_p95 <= 0.15);
+      CHECK(f.drift_p95 <= 0.12);
       CHECK(f.mouth_r >= 0.55);
     } else {
-      CHECK(f.drift_median <= 0.04);
-      CHECK(f.drift_p95 <= 0.19);
+      CHECK(f.drift_p95 <= 0.15);
       CHECK(std::isfinite(f.mouth_r));
     }
   }

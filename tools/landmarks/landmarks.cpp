@@ -3,7 +3,8 @@
 // libdlib-data) on every frame of a range of a video, written as JSON. Not part of rotowarp
 // and not a dependency of it: built only when asked for (ROTOWARP_LANDMARKS, CMakeLists.txt),
 // run once, and its output committed under tests/data/, with the frames where dlib is visibly
-// wrong listed as "untrusted" by the person who looked at the sheets.
+// wrong listed as "untrusted" by the person who looked at the sheets (whole frames), and the
+// landmarks off their feature per frame as "untrusted_landmarks" (sheets: review_sheets.py).
 //
 //   cmake -S . -B build-landmarks -DROTOWARP_LANDMARKS=ON -DROTOWARP_TESTS=OFF && cmake --build build-landmarks --target rotowarp_landmarks
 //   build-landmarks/rotowarp_landmarks VIDEO FIRST LAST OUT.json [SHEET_DIR]
