@@ -119,8 +119,9 @@ TEST_CASE("tracker: on the device, the CPU's curves", "[gpu][track]") {
 TEST_CASE("tracker: the region tracker follows the known deformation", "[cpu][track][slow]") {
   const auto errors = track_errors(TrackOptions{}, 2 * kFrames);
   const ErrorStats one = stats(errors, 1, kFrames), two = stats(errors, kFrames + 1, 2 * kFrames);
-  INFO("frames 1–30: mean " << one.mean << " px, 95th percentile " << one.p95 << " px, max " << one.max
-                            << "; frames 31–60: mean " << two.mean << ", 95th percentile " << two.p95);
+  WARN("known deformation, frames 1–30: mean " << one.mean << " px, 95th percentile " << one.p95 << " px, max "
+                                               << one.max << "; frames 31–60: mean " << two.mean << ", 95th percentile "
+                                               << two.p95);
   CHECK(one.mean <= 0.25);
   CHECK(two.mean <= 0.25);
   CHECK(two.mean <= one.mean * 1.1);
@@ -136,7 +137,7 @@ TEST_CASE("tracker: the region tracker follows a large head motion", "[cpu][trac
   drive.shift_y = 20;  // (1 − cos): 0 to 40 px
   const auto errors = track_errors(TrackOptions{}, kFrames, drive);
   const ErrorStats s = stats(errors, 1, kFrames);
-  INFO("mean " << s.mean << " px, 95th percentile " << s.p95 << " px, max " << s.max);
+  WARN("large head motion: mean " << s.mean << " px, 95th percentile " << s.p95 << " px, max " << s.max);
   CHECK(s.mean <= 0.5);
   CHECK(s.p95 <= 1.5);
 }

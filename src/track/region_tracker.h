@@ -57,7 +57,12 @@ struct RegionTrackOptions {
   CurveShapeOptions shape;
   double region_margin = 0.5;         // the corners' region: the drawing's box grown by this much of its size a side
   double max_forward_backward = 1.0;  // px
-  double ransac_threshold = 2.0;      // px
+  // px. A head is no plane: as it nods or turns, its corners at other depths (the nose, the
+  // glasses, the cheeks) part from one similarity by more than 2 px, and with 2 px the region's
+  // motion in Megamind shot 4's nod (frames 227–231) rested on a third of its corners and on the
+  // samples drawn (95th percentile of drift 0.090–0.143 over RANSAC seeds 1–8, 4 of 8 within
+  // 0.12); with 3 px, 0.091–0.116, all 8 (shot 2: 0.094–0.109 and 0.093–0.108).
+  double ransac_threshold = 3.0;
   // A keyframe match with a ZNCC at least this is the point's position (if it is within
   // max_disagreement px of the prepass'); under it, the point is followed but not confirmed.
   double keyframe_zncc = 0.75;
