@@ -40,11 +40,6 @@ struct RansacFit {
 RansacFit ransac_similarity(const std::vector<glm::dvec2>& src, const std::vector<glm::dvec2>& dst, double threshold,
                             int iterations = 200, std::uint32_t seed = 1);
 
-// The same for an affine map (three-point samples): the region's motion where the head turns in
-// depth, which foreshortens it (a nod squeezes the face's height, a turn its width).
-RansacFit ransac_affine(const std::vector<glm::dvec2>& src, const std::vector<glm::dvec2>& dst, double threshold,
-                        int iterations = 200, std::uint32_t seed = 1);
-
 // The affine map taking src to dst in the weighted least squares, plus ridge·‖linear − prior‖²
 // (ridge in px², so that it counts as much as that many unit-weight points one px from the
 // centre; 0 for a plain fit where the points determine it).
