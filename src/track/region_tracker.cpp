@@ -204,9 +204,36 @@ bool RegionTracker::track_features(const GrayPyramid& next, Affine2& step_motion
   // Every corner where the region puts it unless it was measured and agrees: a lost corner is
   // found again from there on the next frame.
   feature_now_ = moved(region_, feature_key_);
+  inlier_key_.clear();
+  inlier_now_.clear();
   for (size_t k = 0; k < key.size(); ++k)
-    if (region.inlier[k]) feature_now_[index[k]] = now[k];
+    if (region.inlier[k]) {
+      feature_now_[index[k]] = now[k];
+      inlier_key_.push_back(key[k]);
+      inlier_now_.push_back(now[k]);
+    }
   return false;
+}
+
+std::vector<Affine2> RegionTracker::curve_motions() const {
+  std::vector<Affine2> out(key_curves_.size(), region_);
+  // Below a handful of corners a weighted fit is the few nearest corners' alone: the region's.
+  if (options_.local_motion <= 0 || inlier_key_.size() < 8) return out;
+  const Box b = region_box(key_curves_, 0.0);
+  const double sigma = options_.local_motion * std::max(b.x1 - b.x0, b.y1 - b.y0);
+  std::vector<double> w(inlier_key_.size());
+  for (size_t c = 0; c < key_curves_.size(); ++c) {
+    if (key_curves_[c].points.empty()) continue;
+    glm::dvec2 mid(0.0);
+    for (const glm::dvec2& p : key_curves_[c].points) mid += p;
+    mid /= double(key_curves_[c].points.size());
+    for (size_t j = 0; j < w.size(); ++j) {
+      const glm::dvec2 d = inlier_key_[j] - mid;
+      w[j] = std::exp(-glm::dot(d, d) / (2 * sigma * sigma));
+    }
+    out[c] = fit_similarity(inlier_key_, inlier_now_, w);
+  }
+  return out;
 }
 
 void RegionTracker::track_points(const GrayPyramid& next, const Affine2& step_motion) {
@@ -229,7 +256,7 @@ void RegionTracker::track_points(const GrayPyramid& next, const Affine2& step_mo
   const std::vector<double> fb = forward_backward_error(prev_, next, prev_centres, fwd, flow);
   timings_.prepass_ms += ms_since(t0);
   t0 = Clock::now();
-  const Affine2 region_now = region_;
+  const std::vector<Affine2> motion = curve_motions();
   std::vector<std::vector<glm::dvec2>> measured(frame_.curves.size());
   std::vector<std::vector<double>> weights(frame_.curves.size());
   // Each point's window is matched in batches (the same matches as one by one), then the
@@ -252,7 +279,7 @@ void RegionTracker::track_points(const GrayPyramid& next, const Affine2& step_mo
   std::vector<size_t> which;
   for (size_t k = 0; k < n; ++k)
     if (followed(k)) {
-      requests.push_back({centre(k), fwd[k].position, region_now.linear});
+      requests.push_back({centre(k), fwd[k].position, motion[at[k].first].linear});
       which.push_back(k);
     }
   std::vector<PatchFit> got = align(key_, requests, next, point_patch);
@@ -264,7 +291,7 @@ void RegionTracker::track_points(const GrayPyramid& next, const Affine2& step_mo
   which.clear();
   for (size_t k = 0; k < n; ++k)
     if (!confirmed_at[k]) {
-      requests.push_back({centre(k), region_now(centre(k)), region_now.linear});
+      requests.push_back({centre(k), motion[at[k].first](centre(k)), motion[at[k].first].linear});
       which.push_back(k);
     }
   got = align(key_, requests, next, point_patch);
@@ -273,18 +300,18 @@ void RegionTracker::track_points(const GrayPyramid& next, const Affine2& step_mo
     confirmed_at[which[j]] = accepted(got[j], requests[j].guess);
   }
   // Against the other keyframes' appearance of the point too, from where the prepass put it,
-  // each window turned from its keyframe by the region's motion through this pass' keyframe;
+  // each window turned from its keyframe by its curve's motion through this pass' keyframe;
   // the best match of all stands (an eye closed or a mouth open in this keyframe and not in
   // that one).
   for (const Reference& r : references_) {
-    const glm::dmat2 linear = region_now.linear * r.to_key.linear;
     requests.clear();
     which.clear();
     for (size_t k = 0; k < n; ++k)
       if (followed(k)) {
         const auto [c, i] = at[k];
         const glm::dvec2 ro = r.offsets[c][i];
-        requests.push_back({r.curves[c].points[i] + ro, fwd[k].position - region_now.linear * offsets_[c][i] + linear * ro, linear});
+        const glm::dmat2 linear = motion[c].linear * r.to_key.linear;
+        requests.push_back({r.curves[c].points[i] + ro, fwd[k].position - motion[c].linear * offsets_[c][i] + linear * ro, linear});
         which.push_back(k);
       }
     got = align(r.frame, requests, next, point_patch);
@@ -302,7 +329,7 @@ void RegionTracker::track_points(const GrayPyramid& next, const Affine2& step_mo
   }
   for (size_t k = 0; k < n; ++k) {
     const auto [c, i] = at[k];
-    const glm::dvec2 o = offsets_[c][i], back = region_now.linear * o;
+    const glm::dvec2 o = offsets_[c][i], back = motion[c].linear * o;
     const PatchFit& fit = fits[k];
     if (confirmed_at[k]) {
       measured[c].push_back(fit.position - fit.linear * o);
@@ -315,7 +342,7 @@ void RegionTracker::track_points(const GrayPyramid& next, const Affine2& step_mo
       frame_.source[c][i] = PointSource::FrameToFrame;
       frame_.confidence[c][i] = options_.followed_weight * std::max(0.0, 1.0 - fb[k] / options_.max_forward_backward);
     } else {
-      measured[c].push_back(region_now(key_curves_[c].points[i]));
+      measured[c].push_back(motion[c](key_curves_[c].points[i]));
       weights[c].push_back(0.0);
       frame_.source[c][i] = PointSource::CurveModel;
       frame_.confidence[c][i] = 0.0;
@@ -326,7 +353,7 @@ void RegionTracker::track_points(const GrayPyramid& next, const Affine2& step_mo
   for (size_t c = 0; c < frame_.curves.size(); ++c) {
     const Curve& key = key_curves_[c];
     frame_.curves[c].points =
-        fit_curve_shape(key.points, measured[c], weights[c], key.closed, region_now, options_.shape).points;
+        fit_curve_shape(key.points, measured[c], weights[c], key.closed, motion[c], options_.shape).points;
   }
   timings_.shape_ms += ms_since(t0);
 }
@@ -362,6 +389,13 @@ bool RegionTracker::find_again(const GrayPyramid& next) {
   const RansacFit region = ransac_similarity(key, now, options_.ransac_threshold);
   region_ = region.motion;
   feature_now_ = moved(region_, feature_key_);
+  inlier_key_.clear();
+  inlier_now_.clear();
+  for (size_t k = 0; k < key.size(); ++k)
+    if (region.inlier[k]) {
+      inlier_key_.push_back(key[k]);
+      inlier_now_.push_back(now[k]);
+    }
   return true;
 }
 

@@ -12,13 +12,16 @@
 //    corners by RANSAC is the region's motion from frame k−1 (and the guess for the next frame).
 // 2. Refine. Each corner and point is found again against its keyframe's appearance
 //    (patch_align.h: an affine window, brightness-normalised), starting where the prepass put it
-//    with the region's rotation and scale: measured against the keyframe, no error is carried
+//    with its curve's rotation and scale: measured against the keyframe, no error is carried
 //    from frame to frame. Where that match is weak (the mouth opened, an eye closed: the
 //    keyframe's window is not there to find) the prepass' position stands, followed but not
 //    confirmed; where both fail, the point has no measurement. The region's motion from the
-//    keyframe is the RANSAC similarity of the corners' keyframe positions to their positions now.
-// 3. Shape (curve_shape.h). Each curve is its keyframe shape moved by its own affine map plus a
-//    smooth residual through its measured points, weighted by how each was measured; no curve
+//    keyframe is the RANSAC similarity of the corners' keyframe positions to their positions now;
+//    each curve's, the similarity of those corners weighted by their nearness to it
+//    (local_motion: a head is no plane).
+// 3. Shape (curve_shape.h). Each curve is its keyframe shape moved by its own affine map (held
+//    towards the curve's motion) plus a smooth residual through its measured points, weighted by
+//    how each was measured; no curve
 //    gains a self-crossing or a gap outside 0.4–2.5× its keyframe length.
 // 4. Loss. Where too few corners follow the region (a shot cut, the face gone), the frame is
 //    marked lost and the curves are held; on each later frame the corners are looked for again
@@ -63,6 +66,13 @@ struct RegionTrackOptions {
   // samples drawn (95th percentile of drift 0.090–0.143 over RANSAC seeds 1–8, 4 of 8 within
   // 0.12); with 3 px, 0.091–0.116, all 8 (shot 2: 0.094–0.109 and 0.093–0.108).
   double ransac_threshold = 3.0;
+  // The motion each curve starts from (the guess for its windows, and its points' where they are
+  // not measured) is the similarity of the region's corners weighted by their nearness to the
+  // curve: Gaussian, σ this fraction of the drawing's larger side (0: the region's one motion for
+  // every curve). A head that nods moves its mouth farther than its brow; one motion for both
+  // left shot 4's mouth 15–25 px from where its windows could be found again. Measured over
+  // RANSAC seeds 1–8 on Megamind shots 2 and 4 (README).
+  double local_motion = 0.3;
   // A keyframe match with a ZNCC at least this is the point's position (if it is within
   // max_disagreement px of the prepass'); under it, the point is followed but not confirmed.
   double keyframe_zncc = 0.75;
@@ -122,6 +132,8 @@ class RegionTracker : public CurveTracker {
  private:
   bool track_features(const GrayPyramid& next, Affine2& step_motion);
   void track_points(const GrayPyramid& next, const Affine2& step_motion);
+  // Each curve's motion from the keyframe (local_motion), from the region's corners now.
+  std::vector<Affine2> curve_motions() const;
   bool find_again(const GrayPyramid& next);
   double region_zncc(const GrayPyramid& prev, const GrayPyramid& next, const Affine2& step) const;
   // align_patch for each request, against `ref`, in `next`: on the device, or on every core.
@@ -145,6 +157,7 @@ class RegionTracker : public CurveTracker {
   std::vector<glm::dvec2> feature_key_, feature_now_;
   std::vector<std::vector<glm::dvec2>> offsets_;  // window_offsets of the keyframe's curves
   Affine2 region_, last_step_;
+  std::vector<glm::dvec2> inlier_key_, inlier_now_;  // the corners that agree with region_, then and now
   TrackedFrame frame_;
   TrackTimings timings_;
   std::unique_ptr<gpu::PatchAlignKernel> aligner_;  // with align_on_device and a device
