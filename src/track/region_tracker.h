@@ -21,8 +21,8 @@
 //    (local_motion: a head is no plane).
 // 3. Shape (curve_shape.h). Each curve is its keyframe shape moved by its own affine map (held
 //    towards the curve's motion) plus a smooth residual through its measured points, weighted by
-//    how each was measured; no curve
-//    gains a self-crossing or a gap outside 0.4–2.5× its keyframe length.
+//    how each was measured; no curve gains a self-crossing or a gap outside 0.4–2.5× its
+//    keyframe length.
 // 4. Loss. Where too few corners follow the region (a shot cut, the face gone), the frame is
 //    marked lost and the curves are held; on each later frame the corners are looked for again
 //    against the keyframe where they were last seen, and tracking resumes once most are found.
