@@ -5,6 +5,8 @@
 #include <cmath>
 #include <random>
 
+#include <glm/geometric.hpp>
+
 #include "track/robust_fit.h"
 
 using namespace rw;
@@ -27,6 +29,31 @@ TEST_CASE("ransac_similarity: the motion of 70 % of the points, whatever the res
   }
   // The plain fit is pulled away by the outliers.
   CHECK(std::abs(fit_similarity(src, dst).shift.x - truth.shift.x) > 1.0);
+}
+
+// With noise on the inliers, two good samples count nearly the same pairs as inliers and a refit
+// on each one's inliers parts by a fraction of a pixel, which a tracker amplifies after a fast
+// nod; the biweight refinement ends at the same motion from whichever samples are drawn.
+TEST_CASE("ransac_similarity: the same motion whatever the samples", "[cpu][track]") {
+  const double a = -0.2, s = 1.1;
+  const Affine2 truth{glm::dmat2(s * std::cos(a), s * std::sin(a), -s * std::sin(a), s * std::cos(a)), {-4.0, 9.5}};
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0, 300);
+  std::normal_distribution<double> noise(0, 1.0);  // px, as tracked corners are
+  std::vector<glm::dvec2> src, dst;
+  for (int i = 0; i < 150; ++i) {
+    src.emplace_back(u(rng), u(rng));
+    dst.push_back(i % 10 < 6 ? truth(src.back()) + glm::dvec2(noise(rng), noise(rng)) : glm::dvec2(u(rng), u(rng)));
+  }
+  const RansacFit first = ransac_similarity(src, dst, 3.0, 200, 1);
+  for (std::uint32_t seed = 2; seed <= 12; ++seed) {
+    INFO("seed " << seed);
+    const RansacFit other = ransac_similarity(src, dst, 3.0, 200, seed);
+    CHECK(glm::length(other.motion.shift - first.motion.shift) < 1e-6);
+    CHECK(glm::length(other.motion.linear[0] - first.motion.linear[0]) < 1e-9);
+    CHECK(glm::length(other.motion.linear[1] - first.motion.linear[1]) < 1e-9);
+  }
+  CHECK(glm::length(first.motion.shift - truth.shift) < 1.0);
 }
 
 TEST_CASE("fit_affine_towards: points on a line take the prior across it", "[cpu][track]") {

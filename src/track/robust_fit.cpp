@@ -78,12 +78,29 @@ RansacFit ransac_similarity(const std::vector<glm::dvec2>& src, const std::vecto
       best.motion = m;
     }
   }
-  // Refitted on its inliers, twice (the second on the refit's own inliers).
-  for (int round = 0; round < 2; ++round) {
-    score(best.motion, best.inlier);
-    std::vector<double> w(n);
-    for (size_t i = 0; i < n; ++i) w[i] = best.inlier[i] ? 1.0 : 0.0;
-    if (std::count(best.inlier.begin(), best.inlier.end(), true) >= 2) best.motion = fit_similarity(src, dst, w);
+  // Refined by iteratively reweighted least squares with Tukey's biweight, to convergence: a
+  // refit on the best sample's inliers depended on which sample that was (two samples that
+  // count nearly the same pairs as inliers gave motions a pixel apart, which the tracking after
+  // a fast nod then amplified), where the weighted fit's fixed point is the same from any good
+  // start. The biweight's constant is 1.5 × the threshold: Tukey's 4.685 σ for σ ≈ 1 px at the
+  // tracker's 3 px.
+  const double c2 = 2.25 * t2;
+  std::vector<double> w(n);
+  for (int round = 0; round < 50; ++round) {
+    int used = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const glm::dvec2 d = best.motion(src[i]) - dst[i];
+      const double u = (d.x * d.x + d.y * d.y) / c2;
+      w[i] = u < 1 ? (1 - u) * (1 - u) : 0.0;
+      used += w[i] > 0;
+    }
+    if (used < 2) break;
+    const Affine2 m = fit_similarity(src, dst, w);
+    // Converged once the motion moves no point of a 1000 px frame by more than a nanopixel.
+    const double change = glm::length(m.shift - best.motion.shift) +
+                          1000 * (glm::length(m.linear[0] - best.motion.linear[0]) + glm::length(m.linear[1] - best.motion.linear[1]));
+    best.motion = m;
+    if (change < 1e-9) break;
   }
   best.inliers = score(best.motion, best.inlier).second;
   return best;

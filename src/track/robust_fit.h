@@ -35,7 +35,8 @@ struct RansacFit {
   int inliers = 0;
 };
 
-// The similarity that most pairs agree with within `threshold` px, refitted on them. Samples
+// The similarity that most pairs agree with within `threshold` px, refined on them by Tukey's
+// biweight (iterated to convergence, so that any good sample ends at the same motion). Samples
 // are drawn from a generator seeded with `seed`, so that a run repeats exactly.
 RansacFit ransac_similarity(const std::vector<glm::dvec2>& src, const std::vector<glm::dvec2>& dst, double threshold,
                             int iterations = 200, std::uint32_t seed = 1);
