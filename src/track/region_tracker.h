@@ -64,14 +64,17 @@ struct RegionTrackOptions {
   // glasses, the cheeks) part from one similarity by more than 2 px, and with 2 px the region's
   // motion in Megamind shot 4's nod (frames 227–231) rested on a third of its corners and on the
   // samples drawn (95th percentile of drift 0.090–0.143 over RANSAC seeds 1–8, 4 of 8 within
-  // 0.12); with 3 px, 0.091–0.116, all 8 (shot 2: 0.094–0.109 and 0.093–0.108).
+  // 0.12); with 3 px, 0.091–0.116, all 8 (shot 2: 0.094–0.109 and 0.093–0.108; both measured
+  // before local_motion and ransac_similarity's biweight refinement).
   double ransac_threshold = 3.0;
   // The motion each curve starts from (the guess for its windows, and its points' where they are
   // not measured) is the similarity of the region's corners weighted by their nearness to the
   // curve: Gaussian, σ this fraction of the drawing's larger side (0: the region's one motion for
   // every curve). A head that nods moves its mouth farther than its brow; one motion for both
-  // left shot 4's mouth 15–25 px from where its windows could be found again. Measured over
-  // RANSAC seeds 1–8 on Megamind shots 2 and 4 (README).
+  // left shot 4's mouth 15–25 px from where its windows could be found again. Over RANSAC seeds
+  // 1–8 (before the biweight refinement), shot 4's mouth r went from 0.04–0.52 to 0.43–0.63 and
+  // shot 2's from 0.60–0.81 to 0.50–0.80; σ 0.2–0.6 all raised shot 4's mean r, and only 0.3
+  // kept every seed's 95th percentile of drift within 0.12 on both shots.
   double local_motion = 0.3;
   // A keyframe match with a ZNCC at least this is the point's position (if it is within
   // max_disagreement px of the prepass'); under it, the point is followed but not confirmed.
