@@ -204,15 +204,21 @@ bool RegionTracker::track_features(const GrayPyramid& next, Affine2& step_motion
   // Every corner where the region puts it unless it was measured and agrees: a lost corner is
   // found again from there on the next frame.
   feature_now_ = moved(region_, feature_key_);
+  for (size_t k = 0; k < key.size(); ++k)
+    if (region.inlier[k]) feature_now_[index[k]] = now[k];
+  keep_inliers(key, now, region);
+  return false;
+}
+
+void RegionTracker::keep_inliers(const std::vector<glm::dvec2>& key, const std::vector<glm::dvec2>& now,
+                                 const RansacFit& fit) {
   inlier_key_.clear();
   inlier_now_.clear();
   for (size_t k = 0; k < key.size(); ++k)
-    if (region.inlier[k]) {
-      feature_now_[index[k]] = now[k];
+    if (fit.inlier[k]) {
       inlier_key_.push_back(key[k]);
       inlier_now_.push_back(now[k]);
     }
-  return false;
 }
 
 std::vector<Affine2> RegionTracker::curve_motions() const {
@@ -389,13 +395,7 @@ bool RegionTracker::find_again(const GrayPyramid& next) {
   const RansacFit region = ransac_similarity(key, now, options_.ransac_threshold);
   region_ = region.motion;
   feature_now_ = moved(region_, feature_key_);
-  inlier_key_.clear();
-  inlier_now_.clear();
-  for (size_t k = 0; k < key.size(); ++k)
-    if (region.inlier[k]) {
-      inlier_key_.push_back(key[k]);
-      inlier_now_.push_back(now[k]);
-    }
+  keep_inliers(key, now, region);
   return true;
 }
 
