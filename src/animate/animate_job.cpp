@@ -48,9 +48,7 @@ class MotionDriver : public Driver {
     if (motion_.frames.empty()) throw file_error(path, "no frames");
     frame0 = motion_frame_drawing(motion_, motion_.frames.front(), target);
     frame0_path = path;
-    first_index = motion_.frames.front().index;
-    last_index = motion_.frames.back().index;
-    fps = motion_.fps;
+    take_range();
   }
   bool next(int& index, std::vector<Curve>& curves, const Image*& picture) override {
     if (at_ >= motion_.frames.size()) return false;
@@ -61,8 +59,16 @@ class MotionDriver : public Driver {
     return true;
   }
 
- private:
+ protected:
+  MotionDriver() = default;  // for a motion tracked here (KeyframedVideoDriver)
+  void take_range() {
+    first_index = motion_.frames.front().index;
+    last_index = motion_.frames.back().index;
+    fps = motion_.fps;
+  }
   Motion motion_;
+
+ private:
   size_t at_ = 0;
 };
 
@@ -112,7 +118,7 @@ class VideoDriver : public Driver {
 // A video tracked with keyframes (`animate --keyframe`): the passes between keyframes run both
 // ways, so the range is tracked whole first (track_motion, as `track --keyframe`), then rendered
 // frame by frame with the video decoded again beside it for the contact sheet's pictures.
-class KeyframedVideoDriver : public Driver {
+class KeyframedVideoDriver : public MotionDriver {
  public:
   KeyframedVideoDriver(const gpu::Context& ctx, const AnimateJob& job, int last,
                        const std::function<void(int, int)>& progress) {
@@ -130,26 +136,19 @@ class KeyframedVideoDriver : public Driver {
     motion_ = std::move(tracked.motion);
     frame0 = std::move(tracked.first);
     frame0_path = job.source_drawing;
-    first_index = motion_.frames.front().index;
-    last_index = motion_.frames.back().index;
-    fps = motion_.fps;
+    take_range();
     source_.emplace(FrameSource::open(job.video, FrameRange{0, last}));
   }
   bool next(int& index, std::vector<Curve>& curves, const Image*& picture) override {
-    if (at_ >= motion_.frames.size()) return false;
+    if (!MotionDriver::next(index, curves, picture)) return false;
     const auto t0 = Clock::now();
     if (!source_->next(frame_)) return false;
     decode_ms += ms_since(t0);
-    index = motion_.frames[at_].index;
-    curves = motion_.frames[at_].curves;
     picture = &frame_.image;
-    ++at_;
     return true;
   }
 
  private:
-  Motion motion_;
-  size_t at_ = 0;
   std::optional<FrameSource> source_;
   Frame frame_;
 };
