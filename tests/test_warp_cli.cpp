@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <sstream>
 
 #include "drawing/drawing_io.h"
@@ -132,25 +133,27 @@ TEST_CASE("commands: --help works for each", "[cpu][cli]") {
   }
 }
 
-// The benchmark of the preview's interactive solve runs through, both solvers and both ways of
-// making the coarsest level ready (its timings are for reading, not for checking here).
-TEST_CASE("commands: bench preview solves a short drive", "[gpu][cli]") {
+namespace {
+// A bench run through, printing each of `lines` (its timings are for reading, not for checking).
+void check_bench_prints(const std::string& args, std::initializer_list<const char*> lines) {
   Sandbox box;
-  const Run r = run_rotowarp(box, "bench preview --frames 2 --rounds 1");
+  const Run r = run_rotowarp(box, args);
   INFO(r.out + r.err);
   REQUIRE(r.status == 0);
-  for (const char* line : {"on the host (the prefetch, one thread):", "on the device (", "factored (the host's)",
-                           "inverted (the device's)"})
-    CHECK(r.out.find(line) != std::string::npos);
+  for (const char* line : lines) CHECK(r.out.find(line) != std::string::npos);
+}
+}  // namespace
+
+// The benchmark of the preview's interactive solve runs through, both solvers and both ways of
+// making the coarsest level ready.
+TEST_CASE("commands: bench preview solves a short drive", "[gpu][cli]") {
+  check_bench_prints("bench preview --frames 2 --rounds 1", {"on the host (the prefetch, one thread):", "on the device (",
+                                                             "factored (the host's)", "inverted (the device's)"});
 }
 
 TEST_CASE("commands: bench track times both trackers and the keyframe alignment on both sides", "[gpu][cli][track]") {
-  Sandbox box;
-  const Run r = run_rotowarp(box, "bench track --frames 3");
-  INFO(r.out + r.err);
-  REQUIRE(r.status == 0);
-  for (const char* line : {"all on the CPU", "the region tracker (track's default)", "prepass (LK, RANSAC):",
-                           "refine (keyframe):", "keyframe alignment of one frame (", "on the CPU, one thread:",
-                           "on the device:"})
-    CHECK(r.out.find(line) != std::string::npos);
+  check_bench_prints("bench track --frames 3",
+                     {"all on the CPU", "the region tracker (track's default)", "prepass (LK, RANSAC):",
+                      "refine (keyframe):", "keyframe alignment of one frame (", "on the CPU, one thread:",
+                      "on the device:"});
 }
