@@ -3,13 +3,13 @@
 #include <vulkan/vulkan.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
 
 #include "gpu/commands.h"
 #include "gpu/context.h"
+#include "io/elapsed.h"
 #include "io/user_error.h"
 #include "patch_align.spv.h"
 #include "patch_align_params.h"
@@ -54,10 +54,6 @@ VkPhysicalDeviceSubgroupProperties subgroups(const Context& ctx) {
   props.pNext = &sub;
   vkGetPhysicalDeviceProperties2(ctx.physical_device(), &props);
   return sub;
-}
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 double median(std::vector<double> v) {
@@ -243,10 +239,10 @@ PatchAlignTiming time_patch_align(const Context& ctx, const GrayFrame& ref, cons
   kernel.run(ref, requests, frame, options);  // the pipeline made, the buffers grown
   std::vector<double> cpu, device;
   for (int k = 0; k < runs; ++k) {
-    auto t0 = std::chrono::steady_clock::now();
+    auto t0 = Clock::now();
     const std::vector<PatchFit> a = align_patch_ref(ref, requests, frame, options);
     cpu.push_back(ms_since(t0));
-    t0 = std::chrono::steady_clock::now();
+    t0 = Clock::now();
     const std::vector<PatchFit> b = kernel.run(ref, requests, frame, options);
     device.push_back(ms_since(t0));
   }
