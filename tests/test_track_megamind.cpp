@@ -29,6 +29,7 @@
 #include "drawing/drawing_io.h"
 #include "temp_dir.h"
 #include "track/curve_shape.h"
+#include "track/curve_ties.h"
 #include "track/track_job.h"
 
 using namespace rw;
@@ -74,6 +75,8 @@ const std::vector<int> kCompared = {36, 39, 42, 45, 48, 54, 51, 57, 62, 66, 17, 
 struct Figures {
   double drift_median = 0, drift_p95 = 0, mouth_r = 0;
   int new_crossings = 0, gaps_outside = 0, frames = 0;
+  int ends_apart = 0;       // frames × shared ends (a mouth's corners) parted by over 3 px
+  double ends_max = 0;      // px, the farthest
   std::map<int, double> frame_median;  // per trusted frame, the median drift of its points
 };
 
@@ -98,8 +101,15 @@ Figures measure(const Motion& m, const Landmarks& l, const Drawing& frame0, bool
   std::map<int, glm::dvec2> offset0;
   for (int i : kCompared) offset0[i] = where(m.frames.front(), l, i) - l.frames.at(l.first)[size_t(i)];
   std::vector<double> drift, ours, theirs;
+  const auto ends = shared_ends(frame0.curves);
   for (const MotionFrame& f : m.frames) {
     ++out.frames;
+    for (const auto& group : ends)
+      for (const CurvePoint& e : group) {
+        const double d = glm::length(f.curves[e.curve].points[e.point] - f.curves[group[0].curve].points[group[0].point]);
+        out.ends_apart += d > 3.0;
+        out.ends_max = std::max(out.ends_max, d);
+      }
     for (size_t c = 0; c < f.curves.size(); ++c) {
       const Curve& key = frame0.curves[c];
       out.new_crossings += self_crossings(f.curves[c].points, key.closed) > self_crossings(key.points, key.closed);
@@ -173,22 +183,26 @@ TEST_CASE("track on Megamind: shots 2 and 4 followed from their first frames", "
     // Printed on every run (the closing notes quote them): ./build/rotowarp_tests "[real]"
     WARN(shot << ": " << f.frames << " frames; drift median " << f.drift_median << ", 95th percentile " << f.drift_p95
               << " inter-ocular distances; mouth opening r = " << f.mouth_r << "; new crossings " << f.new_crossings
-              << ", gaps outside 0.4–2.5× " << f.gaps_outside << ". Against every landmark: " << all.drift_median
+              << ", gaps outside 0.4–2.5× " << f.gaps_outside << ", shared ends at most " << f.ends_max
+              << " px apart. Against every landmark: " << all.drift_median
               << ", " << all.drift_p95 << ", r = " << all.mouth_r);
     CHECK(f.frames == l.last - l.first + 1);
     CHECK(r.lost_at == -1);
     CHECK(f.new_crossings == 0);
     CHECK(f.gaps_outside == 0);
+    // The curves drawn to meet (the mouth's corners) meet: fitted apart, they parted by up to
+    // 25 px, in 109 frame-corners of shot 2's 224 and 101 of shot 4's 280.
+    CHECK(f.ends_apart == 0);
     // The issue's targets are median ≤ 0.05, 95th percentile ≤ 0.12 and r ≥ 0.85. Measured over
     // RANSAC seeds 1–8 (each run repeats; against the trusted landmarks): shot 2 the same on
-    // every seed, median 0.040, 95th percentile 0.100, r 0.71; shot 4 median 0.022–0.024, 95th
-    // percentile 0.092–0.105, r 0.38–0.66 (the mouth after its fast nod with a blink at frames
+    // every seed, median 0.036, 95th percentile 0.086, r 0.73; shot 4 median 0.023–0.024, 95th
+    // percentile 0.088–0.095, r 0.57–0.79 (the mouth after its fast nod with a blink at frames
     // 227–231 is followed well or badly by chance). The checks hold the targets where every seed
     // reached them, and otherwise what every seed reached, so that they fail on a regression and
     // not on a seed.
     CHECK(f.drift_median <= 0.05);
     CHECK(f.drift_p95 <= 0.12);
-    CHECK(f.mouth_r >= (shot == "shot2" ? 0.65 : 0.35));
+    CHECK(f.mouth_r >= (shot == "shot2" ? 0.70 : 0.55));
   }
 }
 

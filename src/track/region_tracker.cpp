@@ -10,6 +10,7 @@
 #include "gpu/kernels/patch_align.h"
 #include "image/gray_frame.h"
 #include "io/elapsed.h"
+#include "track/curve_ties.h"
 #include "track/patch_align.h"
 
 namespace rw {
@@ -61,15 +62,14 @@ std::vector<std::vector<glm::dvec2>> window_offsets(const std::vector<Curve>& cu
   std::vector<std::pair<std::vector<size_t>, std::vector<glm::dvec2>>> loops;  // curves, polygon
   for (size_t c = 0; c < curves.size(); ++c)
     if (curves[c].closed && curves[c].points.size() >= 3) loops.push_back({{c}, curves[c].points});
-  auto near = [](glm::dvec2 a, glm::dvec2 b) { return glm::length(a - b) <= 1.5; };
   for (size_t a = 0; a < curves.size(); ++a)
     for (size_t b = a + 1; b < curves.size(); ++b) {
       const auto &p = curves[a].points, &q = curves[b].points;
       if (curves[a].closed || curves[b].closed || p.size() < 2 || q.size() < 2) continue;
       std::vector<glm::dvec2> poly = p;
-      if (near(p.back(), q.front()) && near(p.front(), q.back()))
+      if (ends_meet(p.back(), q.front()) && ends_meet(p.front(), q.back()))
         poly.insert(poly.end(), q.begin() + 1, q.end() - 1);
-      else if (near(p.back(), q.back()) && near(p.front(), q.front()))
+      else if (ends_meet(p.back(), q.back()) && ends_meet(p.front(), q.front()))
         poly.insert(poly.end(), q.rbegin() + 1, q.rend() - 1);
       else
         continue;
@@ -138,6 +138,9 @@ RegionTracker::RegionTracker(const Drawing& keyframe, const Image& first, const 
                                  int(std::ceil(b.y1)), options_.features);
   feature_now_ = feature_key_;
   offsets_ = window_offsets(key_curves_, options_.point_radius);
+  shared_ends_ = shared_ends(key_curves_);
+  const Box k = region_box(key_curves_, 0.0);
+  if (!k.empty()) follow_sigma_ = options_.follow_beyond * std::max(k.x1 - k.x0, k.y1 - k.y0);
 }
 
 std::vector<PatchFit> RegionTracker::align(const GrayFrame& ref, const std::vector<PatchRequest>& requests,
@@ -263,8 +266,9 @@ void RegionTracker::track_points(const GrayPyramid& next, const Affine2& step_mo
   timings_.prepass_ms += ms_since(t0);
   t0 = Clock::now();
   const std::vector<Affine2> motion = curve_motions();
-  std::vector<std::vector<glm::dvec2>> measured(frame_.curves.size());
-  std::vector<std::vector<double>> weights(frame_.curves.size());
+  CurveMeasurements m;
+  m.at.resize(frame_.curves.size());
+  m.weight.resize(frame_.curves.size());
   // Each point's window is matched in batches (the same matches as one by one), then the
   // points are taken in order.
   std::vector<std::pair<size_t, size_t>> at;  // (curve, point) of each k
@@ -338,30 +342,76 @@ void RegionTracker::track_points(const GrayPyramid& next, const Affine2& step_mo
     const glm::dvec2 o = offsets_[c][i], back = motion[c].linear * o;
     const PatchFit& fit = fits[k];
     if (confirmed_at[k]) {
-      measured[c].push_back(fit.position - fit.linear * o);
-      weights[c].push_back(1.0);
+      m.at[c].push_back(fit.position - fit.linear * o);
+      m.weight[c].push_back(1.0);
       frame_.source[c][i] = PointSource::Keyframe;
       frame_.confidence[c][i] = fit.zncc;
     } else if (followed(k)) {
-      measured[c].push_back(fwd[k].position - back);
-      weights[c].push_back(options_.followed_weight);
+      m.at[c].push_back(fwd[k].position - back);
+      m.weight[c].push_back(options_.followed_weight);
       frame_.source[c][i] = PointSource::FrameToFrame;
       frame_.confidence[c][i] = options_.followed_weight * std::max(0.0, 1.0 - fb[k] / options_.max_forward_backward);
     } else {
-      measured[c].push_back(motion[c](key_curves_[c].points[i]));
-      weights[c].push_back(0.0);
+      m.at[c].push_back(motion[c](key_curves_[c].points[i]));
+      m.weight[c].push_back(0.0);
       frame_.source[c][i] = PointSource::CurveModel;
       frame_.confidence[c][i] = 0.0;
     }
   }
   timings_.refine_ms += ms_since(t0);
   t0 = Clock::now();
-  for (size_t c = 0; c < frame_.curves.size(); ++c) {
-    const Curve& key = key_curves_[c];
-    frame_.curves[c].points =
-        fit_curve_shape(key.points, measured[c], weights[c], key.closed, motion[c], options_.shape).points;
-  }
+  fit_shapes(m, motion, std::vector<char>(frame_.curves.size(), 1));
+  // Then what ties the curves to each other (curve_ties.h): the unconfirmed loop points follow
+  // the confirmed ones beyond them, and the ends the curves share are joined.
+  std::vector<std::vector<char>> confirmed(frame_.curves.size());
+  for (size_t c = 0; c < frame_.curves.size(); ++c)
+    for (PointSource s : frame_.source[c]) confirmed[c].push_back(s == PointSource::Keyframe);
+  fit_shapes(m, motion,
+             follow_points_beyond(key_curves_, offsets_, frame_.curves, confirmed, motion, follow_sigma_,
+                                  options_.follow_weight, m));
+  if (options_.join_shared_ends) join_shared_ends(m, motion);
   timings_.shape_ms += ms_since(t0);
+}
+
+void RegionTracker::fit_shapes(const CurveMeasurements& m, const std::vector<Affine2>& motion, const std::vector<char>& which) {
+  for (size_t c = 0; c < frame_.curves.size(); ++c) {
+    if (!which[c]) continue;
+    const Curve& key = key_curves_[c];
+    frame_.curves[c].points = fit_curve_shape(key.points, m.at[c], m.weight[c], key.closed, motion[c], options_.shape).points;
+  }
+}
+
+// Each group of shared ends moves as one point (joined_ends), as heavy as the curves'
+// measurements of it together, and the curves are fitted to it.
+void RegionTracker::join_shared_ends(CurveMeasurements& m, const std::vector<Affine2>& motion) {
+  if (shared_ends_.empty()) return;
+  const std::vector<std::vector<glm::dvec2>> joined = joined_ends(shared_ends_, key_curves_, frame_.curves, m, motion);
+  std::vector<char> touched(frame_.curves.size(), 0);
+  for (size_t g = 0; g < shared_ends_.size(); ++g)
+    for (size_t j = 0; j < shared_ends_[g].size(); ++j) {
+      const CurvePoint& e = shared_ends_[g][j];
+      m.at[e.curve][e.point] = joined[g][j];
+      m.weight[e.curve][e.point] = double(shared_ends_[g].size());
+      touched[e.curve] = 1;
+    }
+  fit_shapes(m, motion, touched);
+  // The fits pass close to the joined ends, not through them: the ends are put there, where that
+  // leaves every curve of the group within curve_shape.h's guard.
+  for (size_t g = 0; g < shared_ends_.size(); ++g) {
+    std::vector<Curve> put;
+    bool fine = true;
+    for (size_t j = 0; j < shared_ends_[g].size(); ++j) {
+      const CurvePoint& e = shared_ends_[g][j];
+      Curve c = frame_.curves[e.curve];
+      c.points[e.point] = joined[g][j];
+      const Curve& key = key_curves_[e.curve];
+      fine = fine && self_crossings(c.points, c.closed) <= self_crossings(key.points, key.closed) &&
+             gaps_within(key.points, c.points, c.closed, options_.shape.min_gap, options_.shape.max_gap);
+      put.push_back(std::move(c));
+    }
+    if (fine)
+      for (size_t j = 0; j < put.size(); ++j) frame_.curves[shared_ends_[g][j].curve] = std::move(put[j]);
+  }
 }
 
 void RegionTracker::add_reference(const Drawing& keyframe, const Image& frame) {

@@ -22,7 +22,8 @@
 // 3. Shape (curve_shape.h). Each curve is its keyframe shape moved by its own affine map (held
 //    towards the curve's motion) plus a smooth residual through its measured points, weighted by
 //    how each was measured; no curve gains a self-crossing or a gap outside 0.4–2.5× its
-//    keyframe length.
+//    keyframe length. Then the curves are tied to each other (curve_ties.h): an unconfirmed
+//    inner lip follows its lip's confirmed outer edge, and ends drawn to meet are one point.
 // 4. Loss. Where too few corners follow the region (a shot cut, the face gone), the frame is
 //    marked lost and the curves are held; on each later frame the corners are looked for again
 //    against the keyframe where they were last seen, and tracking resumes once most are found.
@@ -35,6 +36,7 @@
 #include <vector>
 
 #include "track/curve_shape.h"
+#include "track/curve_ties.h"
 #include "track/curve_tracker.h"
 #include "track/gray_pyramid.h"
 #include "track/lucas_kanade.h"
@@ -82,6 +84,21 @@ struct RegionTrackOptions {
   double max_disagreement = 3.0;  // px
   // The weight of a point followed but not confirmed, against a confirmed one's 1.
   double followed_weight = 0.5;
+  // An unconfirmed loop point follows the confirmed loop points beyond it (curve_ties.h): σ this
+  // fraction of the drawing's larger side (about a lip's thickness; 0: off), at most this weight
+  // (a confirmed measurement's). Measured on Megamind shots 2 and 4 over RANSAC seeds 1–8 (against
+  // the trusted landmarks; mouth r of shot 2, mean r of shot 4): neither tie 0.71, 0.56; shared
+  // ends joined alone 0.46, 0.40 (the lower inner lip, pinned at the corners, kept its wrong
+  // windows); points followed alone 0.74, 0.62; both 0.73, 0.68, with the 95th percentile of
+  // drift 0.100 → 0.086 (shot 2) and 0.092–0.105 → 0.088–0.095 (shot 4). σ 0.035–0.1 changed
+  // the r by 0.05 at most, weight 2 by 0.02. Taking every confirmed point beyond (the nose over
+  // the upper lip, the brows over the lids), not only loop points, gave shot 4 0.79 and shot 2
+  // 0.64: this cartoon's upper lip rises to show the teeth, and its nose does not.
+  double follow_beyond = 0.05;
+  double follow_weight = 1.0;
+  // The ends two curves share move as one point (curve_ties.h): fitted apart, a mouth's corners
+  // parted by up to 25 px on Megamind shots 2 and 4.
+  bool join_shared_ends = true;
   // The region's motion from the frame before is the corners' where at least this fraction of
   // them agree on it, else the frame before's motion again.
   double min_inlier_fraction = 0.3;
@@ -136,6 +153,9 @@ class RegionTracker : public CurveTracker {
   bool track_features(const GrayPyramid& next, Affine2& step_motion);
   void track_points(const GrayPyramid& next, const Affine2& step_motion);
   // The corners that agree with the region's motion just fitted (for curve_motions).
+  // Each curve in `which` fitted to its measurements (curve_shape.h).
+  void fit_shapes(const CurveMeasurements& m, const std::vector<Affine2>& motion, const std::vector<char>& which);
+  void join_shared_ends(CurveMeasurements& m, const std::vector<Affine2>& motion);
   void keep_inliers(const std::vector<glm::dvec2>& key, const std::vector<glm::dvec2>& now, const RansacFit& fit);
   // Each curve's motion from the keyframe (local_motion), from the region's corners now.
   std::vector<Affine2> curve_motions() const;
@@ -161,6 +181,8 @@ class RegionTracker : public CurveTracker {
   std::vector<Curve> key_curves_;
   std::vector<glm::dvec2> feature_key_, feature_now_;
   std::vector<std::vector<glm::dvec2>> offsets_;  // window_offsets of the keyframe's curves
+  std::vector<std::vector<CurvePoint>> shared_ends_;
+  double follow_sigma_ = 0;  // px: follow_beyond of the keyframe drawing's size
   Affine2 region_, last_step_;
   std::vector<glm::dvec2> inlier_key_, inlier_now_;  // the corners that agree with region_, then and now
   TrackedFrame frame_;

@@ -1,0 +1,97 @@
+#include "track/curve_ties.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+#include <glm/geometric.hpp>
+
+namespace rw {
+
+bool ends_meet(glm::dvec2 a, glm::dvec2 b) { return glm::length(a - b) <= 1.5; }
+
+std::vector<std::vector<CurvePoint>> shared_ends(const std::vector<Curve>& curves) {
+  std::vector<std::vector<CurvePoint>> groups;
+  auto open = [&](size_t c) { return !curves[c].closed && curves[c].points.size() >= 2; };
+  auto ends = [&](size_t c) { return std::vector<size_t>{0, curves[c].points.size() - 1}; };
+  for (size_t a = 0; a < curves.size(); ++a) {
+    if (!open(a)) continue;
+    for (size_t ea : ends(a)) {
+      std::vector<CurvePoint> group{{a, ea}};
+      bool first = true;  // the group is kept once: from its lowest curve
+      for (size_t b = 0; b < curves.size(); ++b) {
+        if (b == a || !open(b)) continue;
+        for (size_t eb : ends(b))
+          if (ends_meet(curves[a].points[ea], curves[b].points[eb])) {
+            first = first && b > a;
+            group.push_back({b, eb});
+          }
+      }
+      if (group.size() > 1 && first) groups.push_back(std::move(group));
+    }
+  }
+  return groups;
+}
+
+std::vector<char> follow_points_beyond(const std::vector<Curve>& key, const std::vector<std::vector<glm::dvec2>>& offsets,
+                                       const std::vector<Curve>& now, const std::vector<std::vector<char>>& confirmed,
+                                       const std::vector<Affine2>& motion, double sigma, double weight,
+                                       CurveMeasurements& m) {
+  std::vector<char> changed(key.size(), 0);
+  if (sigma <= 0 || weight <= 0) return changed;
+  auto on_loop = [&](size_t c, size_t i) { return glm::length(offsets[c][i]) > 1e-9; };
+  for (size_t c = 0; c < key.size(); ++c)
+    for (size_t i = 0; i < key[c].points.size(); ++i) {
+      if (!on_loop(c, i) || confirmed[c][i]) continue;
+      const glm::dvec2 out = glm::normalize(offsets[c][i]), p = key[c].points[i];
+      double sum = 0;
+      glm::dvec2 moved(0.0);
+      for (size_t c2 = 0; c2 < key.size(); ++c2) {
+        if (c2 == c) continue;
+        for (size_t j = 0; j < key[c2].points.size(); ++j) {
+          if (!confirmed[c2][j] || !on_loop(c2, j)) continue;
+          const glm::dvec2 d = key[c2].points[j] - p;
+          if (glm::dot(d, out) <= 0.5) continue;  // not beyond it (a shared corner is beside it)
+          const double g = std::exp(-glm::dot(d, d) / (2 * sigma * sigma));
+          moved += g * (now[c2].points[j] - motion[c](key[c2].points[j]));
+          sum += g;
+        }
+      }
+      if (sum < 1e-3) continue;
+      const glm::dvec2 target = motion[c](p) + moved / sum;
+      const double w = m.weight[c][i], wt = weight * std::min(1.0, sum);
+      m.at[c][i] = (w * m.at[c][i] + wt * target) / (w + wt);
+      m.weight[c][i] = w + wt;
+      changed[c] = 1;
+    }
+  return changed;
+}
+
+std::vector<std::vector<glm::dvec2>> joined_ends(const std::vector<std::vector<CurvePoint>>& groups,
+                                                 const std::vector<Curve>& key, const std::vector<Curve>& now,
+                                                 const CurveMeasurements& m, const std::vector<Affine2>& motion) {
+  std::vector<std::vector<glm::dvec2>> out;
+  for (const auto& group : groups) {
+    glm::dvec2 key_centre(0.0);
+    for (const CurvePoint& e : group) key_centre += key[e.curve].points[e.point];
+    key_centre /= double(group.size());
+    // Each end's offset from the group's centre in the keyframe (up to ends_meet's 1.5 px, as
+    // drawn or snapped), moved with its curve.
+    auto offset = [&](const CurvePoint& e) { return motion[e.curve].linear * (key[e.curve].points[e.point] - key_centre); };
+    glm::dvec2 measured(0.0), fitted(0.0);
+    double sw = 0;
+    for (const CurvePoint& e : group) {
+      const double w = m.weight[e.curve][e.point];
+      measured += w * (m.at[e.curve][e.point] - offset(e));
+      sw += w;
+      fitted += now[e.curve].points[e.point] - offset(e);
+    }
+    const glm::dvec2 centre = sw > 1e-9 ? measured / sw : fitted / double(group.size());
+    std::vector<glm::dvec2> ends;
+    for (const CurvePoint& e : group) ends.push_back(centre + offset(e));
+    out.push_back(std::move(ends));
+  }
+  return out;
+}
+
+}  // namespace rw
