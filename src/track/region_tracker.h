@@ -152,10 +152,10 @@ class RegionTracker : public CurveTracker {
  private:
   bool track_features(const GrayPyramid& next, Affine2& step_motion);
   void track_points(const GrayPyramid& next, const Affine2& step_motion);
-  // The corners that agree with the region's motion just fitted (for curve_motions).
   // Each curve in `which` fitted to its measurements (curve_shape.h).
   void fit_shapes(const CurveMeasurements& m, const std::vector<Affine2>& motion, const std::vector<char>& which);
   void join_shared_ends(CurveMeasurements& m, const std::vector<Affine2>& motion);
+  // The corners that agree with the region's motion just fitted (for curve_motions).
   void keep_inliers(const std::vector<glm::dvec2>& key, const std::vector<glm::dvec2>& now, const RansacFit& fit);
   // Each curve's motion from the keyframe (local_motion), from the region's corners now.
   std::vector<Affine2> curve_motions() const;
