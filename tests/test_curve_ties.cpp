@@ -54,6 +54,17 @@ TEST_CASE("shared_ends: each corner where curves meet, once; a closed curve and 
   CHECK(three == 1);
 }
 
+TEST_CASE("shared_ends: ends in a chain, each within 1.5 px of the next, are one group", "[cpu][track]") {
+  // 0 and 2.8 px apart do not meet; each meets the end 1.4 px between them.
+  const std::vector<Curve> curves = {open_curve("a", {{0, 0}, {-20, 0}}), open_curve("b", {{2.8, 0}, {20, 5}}),
+                                     open_curve("c", {{1.4, 0}, {0, 20}})};
+  const auto groups = shared_ends(curves);
+  REQUIRE(groups.size() == 1);
+  CHECK(groups[0].size() == 3);
+  // A curve whose two ends meet (a closed curve drawn open) makes no group alone.
+  CHECK(shared_ends({open_curve("loop", {{0, 0}, {10, 10}, {1, 0}})}).empty());
+}
+
 TEST_CASE("follow_points_beyond: an inner lip follows its own lip's outer edge, not the other lip",
           "[cpu][track]") {
   const std::vector<Curve> key = mouth();

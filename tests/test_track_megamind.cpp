@@ -227,6 +227,7 @@ TEST_CASE("track on Megamind: a keyframe in the middle is met exactly", "[cpu][t
   CHECK(b.drift_median <= a.drift_median);
   CHECK(b.drift_p95 <= a.drift_p95);
   CHECK(b.new_crossings == 0);
+  CHECK(b.ends_apart == 0);  // the two passes blended alike at the mouth's corners
 }
 
 TEST_CASE("track on Megamind: the cut after shot 2 is found, and --stop-at-loss ends there", "[cpu][track][slow][real]") {

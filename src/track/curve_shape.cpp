@@ -53,6 +53,11 @@ bool gaps_within(const std::vector<glm::dvec2>& key, const std::vector<glm::dvec
   return true;
 }
 
+bool shape_acceptable(const std::vector<glm::dvec2>& key, const std::vector<glm::dvec2>& p, bool closed,
+                      const CurveShapeOptions& o) {
+  return self_crossings(p, closed) <= self_crossings(key, closed) && gaps_within(key, p, closed, o.min_gap, o.max_gap);
+}
+
 CurveShape fit_curve_shape(const std::vector<glm::dvec2>& key, const std::vector<glm::dvec2>& measured,
                            const std::vector<double>& weights, bool closed, const Affine2& region,
                            const CurveShapeOptions& o) {
@@ -102,10 +107,7 @@ CurveShape fit_curve_shape(const std::vector<glm::dvec2>& key, const std::vector
     if (closed ? n >= 3 : (i >= 1 && i + 1 < n)) add_difference({{(i + n - 1) % n, 1.0}, {i, -2.0}, {(i + 1) % n, 1.0}}, o.bend);
   }
   const Eigen::MatrixXd x = A.ldlt().solve(rhs);
-  const int crossings0 = self_crossings(key, closed);
-  auto acceptable = [&](const std::vector<glm::dvec2>& p) {
-    return n < 2 || (self_crossings(p, closed) <= crossings0 && gaps_within(key, p, closed, o.min_gap, o.max_gap));
-  };
+  auto acceptable = [&](const std::vector<glm::dvec2>& p) { return n < 2 || shape_acceptable(key, p, closed, o); };
   for (double s : {1.0, 0.5, 0.25, 0.0}) {
     out.points.assign(size_t(n), glm::dvec2(0.0));
     for (int i = 0; i < n; ++i) out.points[size_t(i)] = base[size_t(i)] + s * glm::dvec2(x(i, 0), x(i, 1));

@@ -34,8 +34,8 @@ struct CurveShape {
   double residual_scale = 1;  // 1: as measured; less where the guard scaled it back
 };
 
-// `key` the curve in its keyframe, `measured` its points now with weights in [0, 1] (0: no
-// measurement), `region` the region's motion from the keyframe (the map's prior, and the whole
+// `key` the curve in its keyframe, `measured` its points now with weights ≥ 0 (1: a point
+// confirmed against its keyframe; 0: no measurement), `region` the region's motion from the keyframe (the map's prior, and the whole
 // motion of a curve with no measurement at all).
 CurveShape fit_curve_shape(const std::vector<glm::dvec2>& key, const std::vector<glm::dvec2>& measured,
                            const std::vector<double>& weights, bool closed, const Affine2& region,
@@ -47,5 +47,10 @@ int self_crossings(const std::vector<glm::dvec2>& points, bool closed);
 // Whether every gap between neighbours is within [min_gap, max_gap] × its length in `key`.
 bool gaps_within(const std::vector<glm::dvec2>& key, const std::vector<glm::dvec2>& points, bool closed,
                  double min_gap, double max_gap);
+
+// The guard fit_curve_shape keeps: no self-crossing that `key` does not have, every gap within
+// options' range.
+bool shape_acceptable(const std::vector<glm::dvec2>& key, const std::vector<glm::dvec2>& points, bool closed,
+                      const CurveShapeOptions& options);
 
 }  // namespace rw

@@ -11,25 +11,35 @@ namespace rw {
 bool ends_meet(glm::dvec2 a, glm::dvec2 b) { return glm::length(a - b) <= 1.5; }
 
 std::vector<std::vector<CurvePoint>> shared_ends(const std::vector<Curve>& curves) {
-  std::vector<std::vector<CurvePoint>> groups;
-  auto open = [&](size_t c) { return !curves[c].closed && curves[c].points.size() >= 2; };
-  auto ends = [&](size_t c) { return std::vector<size_t>{0, curves[c].points.size() - 1}; };
-  for (size_t a = 0; a < curves.size(); ++a) {
-    if (!open(a)) continue;
-    for (size_t ea : ends(a)) {
-      std::vector<CurvePoint> group{{a, ea}};
-      bool first = true;  // the group is kept once: from its lowest curve
-      for (size_t b = 0; b < curves.size(); ++b) {
-        if (b == a || !open(b)) continue;
-        for (size_t eb : ends(b))
-          if (ends_meet(curves[a].points[ea], curves[b].points[eb])) {
-            first = first && b > a;
-            group.push_back({b, eb});
-          }
-      }
-      if (group.size() > 1 && first) groups.push_back(std::move(group));
+  // Every open curve's two ends, grouped by ends_meet, transitively (ends in a chain each within
+  // 1.5 px of the next are one group): each end in one group at most.
+  std::vector<CurvePoint> ends;
+  for (size_t c = 0; c < curves.size(); ++c)
+    if (!curves[c].closed && curves[c].points.size() >= 2) {
+      ends.push_back({c, 0});
+      ends.push_back({c, curves[c].points.size() - 1});
     }
+  std::vector<size_t> root(ends.size());
+  for (size_t i = 0; i < ends.size(); ++i) root[i] = i;
+  auto find = [&](size_t i) {
+    while (root[i] != i) i = root[i] = root[root[i]];
+    return i;
+  };
+  auto at = [&](const CurvePoint& e) { return curves[e.curve].points[e.point]; };
+  for (size_t i = 0; i < ends.size(); ++i)
+    for (size_t j = i + 1; j < ends.size(); ++j)
+      if (ends[i].curve != ends[j].curve && ends_meet(at(ends[i]), at(ends[j]))) root[find(j)] = find(i);
+  std::vector<std::vector<CurvePoint>> groups;
+  std::vector<size_t> group_of(ends.size(), size_t(-1));
+  for (size_t i = 0; i < ends.size(); ++i) {
+    const size_t r = find(i);
+    if (group_of[r] == size_t(-1)) {
+      group_of[r] = groups.size();
+      groups.emplace_back();
+    }
+    groups[group_of[r]].push_back(ends[i]);
   }
+  groups.erase(std::remove_if(groups.begin(), groups.end(), [](const auto& g) { return g.size() < 2; }), groups.end());
   return groups;
 }
 
@@ -51,7 +61,7 @@ std::vector<char> follow_points_beyond(const std::vector<Curve>& key, const std:
         for (size_t j = 0; j < key[c2].points.size(); ++j) {
           if (!confirmed[c2][j] || !on_loop(c2, j)) continue;
           const glm::dvec2 d = key[c2].points[j] - p;
-          if (glm::dot(d, out) <= 0.5) continue;  // not beyond it (a shared corner is beside it)
+          if (glm::dot(d, out) <= 0.5) continue;  // not beyond it: beside it, or the same corner
           const double g = std::exp(-glm::dot(d, d) / (2 * sigma * sigma));
           moved += g * (now[c2].points[j] - motion[c](key[c2].points[j]));
           sum += g;

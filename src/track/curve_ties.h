@@ -28,7 +28,8 @@ struct CurvePoint {
 // Whether two curve ends are one point of the drawing (within 1.5 px).
 bool ends_meet(glm::dvec2 a, glm::dvec2 b);
 
-// Each group of open-curve ends that meet in `curves` (two or more), once.
+// The groups of open-curve ends that meet in `curves` (two or more each; ends of one curve never
+// alone make a group), each end in one group at most: ends that meet, and ends that meet those.
 std::vector<std::vector<CurvePoint>> shared_ends(const std::vector<Curve>& curves);
 
 // Per point of the curves: the positions and weights the shape fit takes (curve_shape.h).
@@ -39,9 +40,11 @@ struct CurveMeasurements {
 
 // Adds to each unconfirmed loop point (a non-zero window offset, region_tracker.h's
 // window_offsets) a measurement from the confirmed loop points of other curves on its offset's
-// side: the point where its curve's motion puts it, moved as they moved beyond that motion
-// (their Gaussian-weighted mean, σ `sigma` px in the keyframe), of weight `weight` × the sum of
-// their Gaussian weights, at most `weight`. `now` the curves as fitted this frame. Returns which
+// side (more than 0.5 px along its offset: shot 2's upper lip is 2 px thick, and with 1.5 px its
+// mouth r fell 0.73 → 0.65): the point where its curve's motion puts
+// it, moved as they moved beyond that motion (their Gaussian-weighted mean, σ `sigma` px in the
+// keyframe), of weight `weight` × the sum of their Gaussian weights, at most `weight`, added to
+// its own (so that a weight may exceed 1). `now` the curves as fitted this frame. Returns which
 // curves were given one.
 std::vector<char> follow_points_beyond(const std::vector<Curve>& key, const std::vector<std::vector<glm::dvec2>>& offsets,
                                        const std::vector<Curve>& now, const std::vector<std::vector<char>>& confirmed,

@@ -381,8 +381,12 @@ void RegionTracker::fit_shapes(const CurveMeasurements& m, const std::vector<Aff
   }
 }
 
-// Each group of shared ends moves as one point (joined_ends), as heavy as the curves'
-// measurements of it together, and the curves are fitted to it.
+// Each group of shared ends moves as one point (joined_ends), which the curves are fitted to at
+// the weight of one confirmed measurement per curve, however its ends were measured: at the sum
+// of their weights instead, a corner nothing measured was left to drift with its curves' fits
+// (shot 4's mouth r 0.70 → 0.61). The ends then share the best
+// of their confidences (and its source), so that where two passes are blended between keyframes
+// (keyframe_tracking.h), both ends are blended alike and stay joined.
 void RegionTracker::join_shared_ends(CurveMeasurements& m, const std::vector<Affine2>& motion) {
   if (shared_ends_.empty()) return;
   const std::vector<std::vector<glm::dvec2>> joined = joined_ends(shared_ends_, key_curves_, frame_.curves, m, motion);
@@ -398,19 +402,25 @@ void RegionTracker::join_shared_ends(CurveMeasurements& m, const std::vector<Aff
   // The fits pass close to the joined ends, not through them: the ends are put there, where that
   // leaves every curve of the group within curve_shape.h's guard.
   for (size_t g = 0; g < shared_ends_.size(); ++g) {
+    const auto& group = shared_ends_[g];
     std::vector<Curve> put;
     bool fine = true;
-    for (size_t j = 0; j < shared_ends_[g].size(); ++j) {
-      const CurvePoint& e = shared_ends_[g][j];
+    for (size_t j = 0; j < group.size(); ++j) {
+      const CurvePoint& e = group[j];
       Curve c = frame_.curves[e.curve];
       c.points[e.point] = joined[g][j];
-      const Curve& key = key_curves_[e.curve];
-      fine = fine && self_crossings(c.points, c.closed) <= self_crossings(key.points, key.closed) &&
-             gaps_within(key.points, c.points, c.closed, options_.shape.min_gap, options_.shape.max_gap);
+      fine = fine && shape_acceptable(key_curves_[e.curve].points, c.points, c.closed, options_.shape);
       put.push_back(std::move(c));
     }
-    if (fine)
-      for (size_t j = 0; j < put.size(); ++j) frame_.curves[shared_ends_[g][j].curve] = std::move(put[j]);
+    if (!fine) continue;
+    for (size_t j = 0; j < put.size(); ++j) frame_.curves[group[j].curve] = std::move(put[j]);
+    const CurvePoint best = *std::max_element(group.begin(), group.end(), [&](const CurvePoint& a, const CurvePoint& b) {
+      return frame_.confidence[a.curve][a.point] < frame_.confidence[b.curve][b.point];
+    });
+    for (const CurvePoint& e : group) {
+      frame_.confidence[e.curve][e.point] = frame_.confidence[best.curve][best.point];
+      frame_.source[e.curve][e.point] = frame_.source[best.curve][best.point];
+    }
   }
 }
 
