@@ -4,22 +4,18 @@
 #include <memory>
 
 #include "track/curve_shape.h"
+#include "track/curve_ties.h"
 #include "track/region_tracker.h"
 
 namespace rw {
 
-namespace {
-
-// Between keyframes a and b, frame k's points from the pass forward from a (weight w, the
-// nearer a is, the more) and the pass backward from b, each also weighted by its confidence, so
-// that a pass that lost a point or the region leaves it to the other (Agarwala et al. 2004
-// solve the two jointly; a blend of two independent passes carries a correction at a keyframe to
-// both sides in the same way and needs no solver). A curve that would gain a self-crossing takes
-// the nearer pass' shape.
-TrackedFrame blend(const TrackedFrame& fwd, const TrackedFrame& bwd, double w, const std::vector<Curve>& key) {
+// Agarwala et al. 2004 solve the two passes jointly; a blend of two independent passes carries
+// a correction at a keyframe to both sides in the same way and needs no solver.
+TrackedFrame blend_passes(const TrackedFrame& fwd, const TrackedFrame& bwd, double w, const std::vector<Curve>& key) {
   TrackedFrame out = fwd;
   out.lost = fwd.lost && bwd.lost;
   out.outlier = fwd.outlier || bwd.outlier;
+  std::vector<char> nearer(out.curves.size(), 0);  // the curves that take the nearer pass' shape
   for (size_t c = 0; c < out.curves.size(); ++c) {
     for (size_t i = 0; i < out.curves[c].points.size(); ++i) {
       // Floored: two passes both unsure of a point still give a position between them.
@@ -28,11 +24,25 @@ TrackedFrame blend(const TrackedFrame& fwd, const TrackedFrame& bwd, double w, c
       out.confidence[c][i] = w * fwd.confidence[c][i] + (1 - w) * bwd.confidence[c][i];
       out.source[c][i] = a >= b ? fwd.source[c][i] : bwd.source[c][i];
     }
-    if (self_crossings(out.curves[c].points, key[c].closed) > self_crossings(key[c].points, key[c].closed))
-      out.curves[c].points = (w >= 0.5 ? fwd : bwd).curves[c].points;
+    nearer[c] = self_crossings(out.curves[c].points, key[c].closed) > self_crossings(key[c].points, key[c].closed);
   }
+  // So do the curves that share an end with one that does, and theirs: the pass joined them
+  // (curve_ties.h), and a blend beside the pass' shape would part them.
+  const auto groups = shared_ends(key);
+  for (bool spread = true; spread;) {
+    spread = false;
+    for (const auto& g : groups) {
+      const bool any = std::any_of(g.begin(), g.end(), [&](const CurvePoint& e) { return nearer[e.curve] != 0; });
+      for (const CurvePoint& e : g)
+        if (any && !nearer[e.curve]) nearer[e.curve] = spread = true;
+    }
+  }
+  for (size_t c = 0; c < out.curves.size(); ++c)
+    if (nearer[c]) out.curves[c].points = (w >= 0.5 ? fwd : bwd).curves[c].points;
   return out;
 }
+
+namespace {
 
 // The frames lo..hi of `frames` (positions in the range) tracked from frame `from` with drawing d,
 // forwards (from < lo) or backwards (from > hi); out[k − lo].
@@ -67,7 +77,7 @@ std::vector<TrackedFrame> track_between(const std::vector<Image>& frames, int a,
   std::vector<TrackedFrame> out(fwd.size());
   for (int k = a + 1; k < b; ++k) {
     const double w = double(b - k) / double(b - a);
-    out[size_t(k - a - 1)] = blend(fwd[size_t(k - a - 1)], bwd[size_t(k - a - 1)], w, (w >= 0.5 ? da : *db).curves);
+    out[size_t(k - a - 1)] = blend_passes(fwd[size_t(k - a - 1)], bwd[size_t(k - a - 1)], w, (w >= 0.5 ? da : *db).curves);
   }
   return out;
 }

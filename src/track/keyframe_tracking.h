@@ -29,6 +29,13 @@ std::vector<TrackedFrame> track_between(const std::vector<Image>& frames, int a,
                                         const std::function<void()>& tick = {},
                                         const std::vector<KeyframeRef>& all = {});
 
+// Between keyframes a and b, frame k's points from the pass forward from a (weight w, the
+// nearer a is, the more) and the pass backward from b, each also weighted by its confidence, so
+// that a pass that lost a point or the region leaves it to the other. A curve that would gain a
+// self-crossing takes the nearer pass' shape, and so does every curve that shares an end with it
+// (`key`: the nearer keyframe's curves).
+TrackedFrame blend_passes(const TrackedFrame& fwd, const TrackedFrame& bwd, double w, const std::vector<Curve>& key);
+
 // A damaged frame's curves become the mean of its neighbours' a and b, with no confidence.
 void mend_from_neighbours(TrackedFrame& bad, const TrackedFrame& a, const TrackedFrame& b);
 
