@@ -75,8 +75,8 @@ const std::vector<int> kCompared = {36, 39, 42, 45, 48, 54, 51, 57, 62, 66, 17, 
 struct Figures {
   double drift_median = 0, drift_p95 = 0, mouth_r = 0;
   int new_crossings = 0, gaps_outside = 0, frames = 0;
-  int ends_apart = 0;       // frames × shared ends (a mouth's corners) parted by over 3 px
-  double ends_max = 0;      // px, the farthest
+  int ends_apart = 0;  // frames × shared ends (a mouth's corners) over 3 px from where they were drawn to each other
+  double ends_max = 0;  // px, the farthest
   std::map<int, double> frame_median;  // per trusted frame, the median drift of its points
 };
 
@@ -106,7 +106,8 @@ Figures measure(const Motion& m, const Landmarks& l, const Drawing& frame0, bool
     ++out.frames;
     for (const auto& group : ends)
       for (const CurvePoint& e : group) {
-        const double d = glm::length(f.curves[e.curve].points[e.point] - f.curves[group[0].curve].points[group[0].point]);
+        const auto at = [&](const std::vector<Curve>& curves, const CurvePoint& p) { return curves[p.curve].points[p.point]; };
+        const double d = glm::length(at(f.curves, e) - at(f.curves, group[0]) - (at(frame0.curves, e) - at(frame0.curves, group[0])));
         out.ends_apart += d > 3.0;
         out.ends_max = std::max(out.ends_max, d);
       }

@@ -35,8 +35,8 @@ struct CurveShape {
 };
 
 // `key` the curve in its keyframe, `measured` its points now with weights ≥ 0 (1: a point
-// confirmed against its keyframe; 0: no measurement), `region` the region's motion from the keyframe (the map's prior, and the whole
-// motion of a curve with no measurement at all).
+// confirmed against its keyframe; 0: no measurement), `region` the region's motion from the
+// keyframe (the map's prior, and the whole motion of a curve with no measurement at all).
 CurveShape fit_curve_shape(const std::vector<glm::dvec2>& key, const std::vector<glm::dvec2>& measured,
                            const std::vector<double>& weights, bool closed, const Affine2& region,
                            const CurveShapeOptions& options);

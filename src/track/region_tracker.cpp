@@ -140,7 +140,7 @@ RegionTracker::RegionTracker(const Drawing& keyframe, const Image& first, const 
   offsets_ = window_offsets(key_curves_, options_.point_radius);
   shared_ends_ = shared_ends(key_curves_);
   const Box k = region_box(key_curves_, 0.0);
-  if (!k.empty()) follow_sigma_ = options_.follow_beyond * std::max(k.x1 - k.x0, k.y1 - k.y0);
+  if (!k.empty()) key_size_ = std::max(k.x1 - k.x0, k.y1 - k.y0);
 }
 
 std::vector<PatchFit> RegionTracker::align(const GrayFrame& ref, const std::vector<PatchRequest>& requests,
@@ -228,8 +228,7 @@ std::vector<Affine2> RegionTracker::curve_motions() const {
   std::vector<Affine2> out(key_curves_.size(), region_);
   // Below a handful of corners a weighted fit is the few nearest corners' alone: the region's.
   if (options_.local_motion <= 0 || inlier_key_.size() < 8) return out;
-  const Box b = region_box(key_curves_, 0.0);
-  const double sigma = options_.local_motion * std::max(b.x1 - b.x0, b.y1 - b.y0);
+  const double sigma = options_.local_motion * key_size_;
   std::vector<double> w(inlier_key_.size());
   for (size_t c = 0; c < key_curves_.size(); ++c) {
     if (key_curves_[c].points.empty()) continue;
@@ -367,8 +366,8 @@ void RegionTracker::track_points(const GrayPyramid& next, const Affine2& step_mo
   for (size_t c = 0; c < frame_.curves.size(); ++c)
     for (PointSource s : frame_.source[c]) confirmed[c].push_back(s == PointSource::Keyframe);
   fit_shapes(m, motion,
-             follow_points_beyond(key_curves_, offsets_, frame_.curves, confirmed, motion, follow_sigma_,
-                                  options_.follow_weight, m));
+             follow_points_beyond(key_curves_, offsets_, frame_.curves, confirmed, motion,
+                                  options_.follow_beyond * key_size_, options_.follow_weight, m));
   if (options_.join_shared_ends) join_shared_ends(m, motion);
   timings_.shape_ms += ms_since(t0);
 }
@@ -384,9 +383,9 @@ void RegionTracker::fit_shapes(const CurveMeasurements& m, const std::vector<Aff
 // Each group of shared ends moves as one point (joined_ends), which the curves are fitted to at
 // the weight of one confirmed measurement per curve, however its ends were measured: at the sum
 // of their weights instead, a corner nothing measured was left to drift with its curves' fits
-// (shot 4's mouth r 0.70 → 0.61). The ends then share the best
-// of their confidences (and its source), so that where two passes are blended between keyframes
-// (keyframe_tracking.h), both ends are blended alike and stay joined.
+// (shot 4's mouth r 0.70 → 0.61). The ends then share the best of their confidences (and its
+// source), so that where two passes are blended between keyframes (keyframe_tracking.h), both
+// ends are blended alike and stay joined.
 void RegionTracker::join_shared_ends(CurveMeasurements& m, const std::vector<Affine2>& motion) {
   if (shared_ends_.empty()) return;
   const std::vector<std::vector<glm::dvec2>> joined = joined_ends(shared_ends_, key_curves_, frame_.curves, m, motion);

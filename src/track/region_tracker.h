@@ -182,7 +182,7 @@ class RegionTracker : public CurveTracker {
   std::vector<glm::dvec2> feature_key_, feature_now_;
   std::vector<std::vector<glm::dvec2>> offsets_;  // window_offsets of the keyframe's curves
   std::vector<std::vector<CurvePoint>> shared_ends_;
-  double follow_sigma_ = 0;  // px: follow_beyond of the keyframe drawing's size
+  double key_size_ = 0;  // px: the keyframe drawing's larger side (local_motion's and follow_beyond's unit)
   Affine2 region_, last_step_;
   std::vector<glm::dvec2> inlier_key_, inlier_now_;  // the corners that agree with region_, then and now
   TrackedFrame frame_;
