@@ -196,14 +196,14 @@ TEST_CASE("track on Megamind: shots 2 and 4 followed from their first frames", "
     CHECK(f.ends_apart == 0);
     // The issue's targets are median ≤ 0.05, 95th percentile ≤ 0.12 and r ≥ 0.85. Measured over
     // RANSAC seeds 1–8 (each run repeats; against the trusted landmarks): shot 2 the same on
-    // every seed, median 0.036, 95th percentile 0.086, r 0.73; shot 4 median 0.023–0.024, 95th
-    // percentile 0.088–0.095, r 0.57–0.79 (the mouth after its fast nod with a blink at frames
-    // 227–231 is followed well or badly by chance). The checks hold the targets where every seed
+    // every seed, median 0.035, 95th percentile 0.086, r 0.90; shot 4 median 0.022–0.023, 95th
+    // percentile 0.088–0.094, r 0.76–0.79 (its mouth closing fast at 238 and 256 is tracked
+    // 0.07–0.09 inter-ocular distances open). The checks hold the targets where every seed
     // reached them, and otherwise what every seed reached, so that they fail on a regression and
     // not on a seed.
     CHECK(f.drift_median <= 0.05);
     CHECK(f.drift_p95 <= 0.12);
-    CHECK(f.mouth_r >= (shot == "shot2" ? 0.70 : 0.55));
+    CHECK(f.mouth_r >= (shot == "shot2" ? 0.85 : 0.74));
   }
 }
 

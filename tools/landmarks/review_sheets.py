@@ -19,7 +19,11 @@ FEATURES = {
     'browseyes': (list(range(17, 27)) + list(range(36, 48)),
                   [list(range(17, 22)), list(range(22, 27)), list(range(36, 42)) + [36], list(range(42, 48)) + [42]]),
     'nose': (list(range(27, 36)), [list(range(27, 31)), list(range(31, 36))]),
+    # The mid inner lips alone, close: at the mouth's scale a 3-4 px slip of 62 or 66 onto the teeth or
+    # into the dark inside does not show, and the mouth opening's r is made of those two points.
+    'innerlips': ([62, 66], []),
 }
+CLOSE = 0.28  # half a close crop's side, in inter-ocular distances
 SIDE = 260  # px of a crop
 PER_SHEET = 6
 
@@ -46,6 +50,8 @@ def main(video, landmarks, out_dir):
             q = p[ids]
             centre = (q.min(0) + q.max(0)) / 2
             r = (q.max(0) - q.min(0)).max() * 0.8  # the feature and some of what is around it
+            if not lines:
+                r = CLOSE * np.linalg.norm(p[36] - p[45])
             s = SIDE / (2 * r)
             x0, y0 = centre - r
             warp = np.array([[s, 0, -x0 * s], [0, s, -y0 * s]])
