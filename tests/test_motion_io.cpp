@@ -106,3 +106,30 @@ TEST_CASE("motion round trip keeps the tracker's confidence and loss; bad ones a
   m.frames[1].confidence = {{0.25, 1.0}, {0.5}};
   CHECK_THROWS_AS(rw::write_motion(dir.file("bad.motion.json"), m), rw::UserError);
 }
+
+// The head's pose beside the curves (retarget/head_pose.h): kept to the bit, and refused where it
+// is not a similarity.
+TEST_CASE("motion round trip keeps the head's pose; bad ones are refused", "[cpu]") {
+  TempDir dir;
+  rw::Motion m = sample_motion();
+  m.frames[1].pose = rw::MotionPose{-12.345678901, 1.0625, {40.125, -3.3}};
+  rw::write_motion(dir.file("p.motion.json"), m);
+  const rw::Motion back = rw::read_motion(dir.file("p.motion.json"));
+  CHECK_FALSE(back.frames[0].pose);
+  REQUIRE(back.frames[1].pose);
+  CHECK(back.frames[1].pose->rotation == m.frames[1].pose->rotation);
+  CHECK(back.frames[1].pose->scale == m.frames[1].pose->scale);
+  CHECK(back.frames[1].pose->translation == m.frames[1].pose->translation);
+  const std::string p = "m.motion.json";
+  const std::string curves = R"("curves": [{"name": "a", "points": [[1, 2]]}]}]})";
+  require_refused(p, head + R"([{"index": 0, "pose": {"rotation": 1, "scale": 0, "translation": [0, 0]}, )" + curves,
+                  "frames[0].pose.scale: 0 is not positive");
+  require_refused(p, head + R"([{"index": 0, "pose": {"rotation": 1, "scale": 1}, )" + curves,
+                  "frames[0].pose.translation: missing");
+  require_refused(p, head + R"([{"index": 0, "pose": {"rotation": "a", "scale": 1, "translation": [0, 0]}, )" + curves,
+                  "frames[0].pose.rotation: not a finite number");
+  require_refused(p, head + R"([{"index": 0, "pose": {"rotation": 0, "scale": 1, "translation": [0]}, )" + curves,
+                  "frames[0].pose.translation: not an [x, y] pair");
+  m.frames[1].pose->scale = -1;
+  CHECK_THROWS_AS(rw::write_motion(dir.file("bad.motion.json"), m), rw::UserError);
+}

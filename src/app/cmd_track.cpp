@@ -58,6 +58,10 @@ void add_track_command(CLI::App& app) {
   cmd->add_flag("--align-on-device", align_on_device,
                 "Region tracker: align its windows on the Vulkan device (the same fits within float rounding; on a CPU "
                 "device such as lavapipe 4-5x slower than the CPU, see bench track)");
+  cmd->add_option("--rigid", job.rigid,
+                  "Curves that move with the head, comma-separated, for the head's pose written per frame (default: the "
+                  "brows' ends, the eyes' corners and the nose, by their names)")
+      ->delimiter(',');
   cmd->add_flag("-q,--quiet", quiet, "Print nothing on success");
   cmd->callback([] {
     job.keyframes.clear();
@@ -107,6 +111,10 @@ void add_track_command(CLI::App& app) {
       else
         std::fprintf(stderr, "rotowarp track: lost at frame %d; the curves are held from there to the end\n", r.lost_at);
     }
+    if (!quiet && !r.pose)
+      std::fprintf(stderr,
+                   "rotowarp track: no head pose written: the drawing has no curves named brow..., eye... or nose... "
+                   "(--rigid names the curves that move with the head)\n");
     if (!quiet)
       std::fprintf(stderr,
                    "rotowarp track: %dx%d, %d frames at %.3g fps; device %.0f ms, decode %.0f ms, track %.0f ms (%.1f "

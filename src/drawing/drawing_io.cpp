@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <unordered_map>
 
@@ -347,6 +348,32 @@ void check_same_canvas(const Drawing& d, int width, int height, const std::strin
 
 namespace {
 
+// A frame's optional "pose" (drawing/motion.h): rotation and translation finite, scale positive.
+std::optional<MotionPose> read_pose(const json& jf, const std::string& path, const std::string& place) {
+  const auto it = jf.find("pose");
+  if (it == jf.end()) return std::nullopt;
+  const std::string at = place + ".pose";
+  if (!it->is_object()) throw file_error(path, at + ": not an object (it is " + describe(*it) + ")");
+  auto number = [&](const json& v, const std::string& where) {
+    if (!v.is_number() || !std::isfinite(v.get<double>()))
+      throw file_error(path, where + ": not a finite number (it is " + describe(v) + ")");
+    return v.get<double>();
+  };
+  auto field = [&](const char* name) -> const json& {
+    const auto f = it->find(name);
+    if (f == it->end()) throw file_error(path, at + "." + name + ": missing");
+    return *f;
+  };
+  MotionPose p;
+  p.rotation = number(field("rotation"), at + ".rotation");
+  p.scale = number(field("scale"), at + ".scale");
+  if (!(p.scale > 0)) throw file_error(path, at + ".scale: " + format_number(p.scale) + " is not positive");
+  const json& t = field("translation");
+  if (!t.is_array() || t.size() != 2) throw file_error(path, at + ".translation: not an [x, y] pair (it is " + describe(t) + ")");
+  p.translation = {number(t[0], at + ".translation[0]"), number(t[1], at + ".translation[1]")};
+  return p;
+}
+
 // A curve's optional "confidence": one number in [0, 1] per point.
 std::vector<double> read_confidence(const json& jc, std::size_t points, const std::string& path, const std::string& place) {
   const auto it = jc.find("confidence");
@@ -406,6 +433,10 @@ void check_motion(const Motion& m, const std::string& path) {
         throw file_error(path, cp + ".confidence: " + std::to_string(fr.confidence[c].size()) + " values for " +
                                    std::to_string(fr.curves[c].points.size()) + " points");
     }
+    if (const auto& p = fr.pose;
+        p && !(std::isfinite(p->rotation) && p->scale > 0 && std::isfinite(p->scale) && std::isfinite(p->translation.x) &&
+               std::isfinite(p->translation.y)))
+      throw file_error(path, place + ".pose: not finite, or a scale that is not positive");
     if (total > max_points_per_motion)
       throw file_error(path, place + ": the frames so far hold " + std::to_string(total) +
                                  " points, over the limit of " + std::to_string(max_points_per_motion) + " in one motion");
@@ -450,6 +481,7 @@ Motion parse_motion(const std::string& text, const std::string& path) {
       if (!lost->is_boolean()) throw file_error(path, place + ".lost: not true or false (it is " + describe(*lost) + ")");
       fr.lost = lost->get<bool>();
     }
+    fr.pose = read_pose(jf, path, place);
     total += frame_total;
     if (total > max_points_per_motion)
       throw file_error(path, place + ": the frames so far hold " + std::to_string(total) +
@@ -474,6 +506,9 @@ void write_motion(const std::string& path, const Motion& m) {
   for (std::size_t f = 0; f < m.frames.size(); ++f) {
     out << (f == 0 ? "\n" : ",\n") << "    {\"index\": " << m.frames[f].index;
     if (m.frames[f].lost) out << ", \"lost\": true";
+    if (const auto& p = m.frames[f].pose)
+      out << ", \"pose\": {\"rotation\": " << format_number(p->rotation) << ", \"scale\": " << format_number(p->scale)
+          << ", \"translation\": [" << format_number(p->translation.x) << ", " << format_number(p->translation.y) << "]}";
     out << ", \"curves\": [";
     const std::vector<Curve>& curves = m.frames[f].curves;
     for (std::size_t c = 0; c < curves.size(); ++c) {

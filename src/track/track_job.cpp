@@ -12,6 +12,7 @@
 #include "io/output_path.h"
 #include "io/elapsed.h"
 #include "io/user_error.h"
+#include "retarget/head_pose.h"
 #include "snap/edge_image.h"
 #include "snap/snap_job.h"
 #include "track/curve_shape.h"
@@ -146,6 +147,7 @@ TrackedMotion track_motion(const TrackJob& job, const std::function<void(int, in
   Motion& motion = result.motion;
   auto t0 = Clock::now();
   const Drawing rough = read_drawing(job.drawing);
+  if (!job.rigid.empty()) rigid_points(rough.curves, job.rigid);  // named curves that are not there: said now
   FrameSource source = FrameSource::open(job.video, job.range);
   Frame frame;
   if (!source.next(frame)) throw file_error(job.video, "no frames in the range");
@@ -289,6 +291,9 @@ TrackedMotion track_motion(const TrackJob& job, const std::function<void(int, in
       if (k < rep.frames) rep.outliers.push_back(indices[size_t(k)]);
   }
   if (region) rep.low_confidence = low_confidence_runs(motion, opt.min_confidence);
+  HeadPoseOptions pose;
+  pose.rigid = job.rigid;
+  rep.pose = add_head_poses(motion, pose);
   t0 = Clock::now();
   overlay.close();
   rep.write_ms = ms_since(t0);

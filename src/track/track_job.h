@@ -27,6 +27,9 @@ struct TrackJob {
   bool snap_first = true;  // snap the drawing onto the first frame before tracking (no: take it as snapped)
   std::string overlay;     // optional: the frames with their curves drawn on them, a .mp4 or a folder (%06d.png)
   TrackOptions options;
+  // The curves the head's pose is found from (retarget/head_pose.h; empty: the brows', eyes' and
+  // nose's by name), written into the motion per frame.
+  std::vector<std::string> rigid;
   // Block-match on the Vulkan device (the same matches as on the CPU, gpu/kernels/block_match.h).
   bool on_device = true;
 };
@@ -44,6 +47,7 @@ struct TrackReport {
   std::vector<LowConfidence> low_confidence;
   int lost_at = -1;  // the first frame where the region was lost (-1: never)
   int found_again_at = -1;  // the first frame after lost_at where it was found again
+  bool pose = false;        // the head's pose was written (the drawing has rigid curves)
   std::vector<int> outliers; // frames unlike both neighbours (damaged or misplaced), their curves mended
   double decode_ms = 0, device_ms = 0, track_ms = 0, write_ms = 0;  // device_ms: making a context
 };

@@ -1,0 +1,114 @@
+#include "retarget/head_pose.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <glm/geometric.hpp>
+
+#include "io/user_error.h"
+
+namespace rw {
+
+namespace {
+
+bool starts_with(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
+
+}  // namespace
+
+std::vector<RigidPoint> rigid_points(const std::vector<Curve>& curves, const std::vector<std::string>& names) {
+  std::vector<RigidPoint> out;
+  if (!names.empty()) {
+    for (const std::string& n : names) {
+      const auto it = std::find_if(curves.begin(), curves.end(), [&](const Curve& c) { return c.name == n; });
+      if (it == curves.end()) throw UserError("--rigid: no curve \"" + n + "\" in the driver's drawing");
+      for (size_t i = 0; i < it->points.size(); ++i) out.push_back({size_t(it - curves.begin()), i});
+    }
+  } else {
+    for (size_t c = 0; c < curves.size(); ++c) {
+      const Curve& k = curves[c];
+      const size_t n = k.points.size();
+      if (n == 0) continue;
+      if (starts_with(k.name, "nose")) {
+        for (size_t i = 0; i < n; ++i) out.push_back({c, i});
+      } else if ((starts_with(k.name, "brow") && !k.closed) || (starts_with(k.name, "eye") && !k.closed)) {
+        out.push_back({c, 0});
+        if (n > 1) out.push_back({c, n - 1});
+      } else if (starts_with(k.name, "eye")) {
+        // A closed eye starts at a corner (DESIGN.md's drawings: the outer one); the other is the
+        // point farthest from it.
+        size_t far = 0;
+        for (size_t i = 1; i < n; ++i)
+          if (glm::distance(k.points[i], k.points[0]) > glm::distance(k.points[far], k.points[0])) far = i;
+        out.push_back({c, 0});
+        if (far != 0) out.push_back({c, far});
+      }
+    }
+  }
+  if (out.size() < 3)
+    throw UserError(names.empty() ? "the driver's drawing has fewer than 3 points on curves named brow…, eye… or nose… "
+                                    "to find the head's pose from: name the curves that move with the head (--rigid NAME,...)"
+                                  : "--rigid: fewer than 3 points on the curves named");
+  return out;
+}
+
+HeadPoseFit fit_head_pose(const std::vector<Curve>& first, const std::vector<Curve>& now,
+                          const std::vector<RigidPoint>& rigid, const HeadPoseOptions& options) {
+  std::vector<glm::dvec2> src, dst;
+  for (const RigidPoint& r : rigid) {
+    src.push_back(first.at(r.curve).points.at(r.point));
+    dst.push_back(now.at(r.curve).points.at(r.point));
+  }
+  glm::dvec2 mid(0.0);
+  for (const glm::dvec2& p : src) mid += p;
+  mid /= double(src.size());
+  double spread = 0;
+  for (const glm::dvec2& p : src) spread += glm::dot(p - mid, p - mid);
+  spread = std::sqrt(spread / double(src.size()));
+  const RansacFit fit = ransac_similarity(src, dst, std::max(0.5, options.threshold * spread), options.iterations);
+  return {fit.motion, fit.inliers, int(src.size())};
+}
+
+std::vector<HeadPoseFit> motion_poses(const Motion& motion, const HeadPoseOptions& options) {
+  std::vector<HeadPoseFit> out;
+  if (motion.frames.empty()) return out;
+  const std::vector<Curve>& first = motion.frames.front().curves;
+  const std::vector<RigidPoint> rigid = rigid_points(first, options.rigid);
+  for (const MotionFrame& f : motion.frames) out.push_back(fit_head_pose(first, f.curves, rigid, options));
+  return out;
+}
+
+bool add_head_poses(Motion& motion, const HeadPoseOptions& options) {
+  if (motion.frames.empty()) return false;
+  std::vector<HeadPoseFit> poses;
+  if (options.rigid.empty()) {
+    try {
+      poses = motion_poses(motion, options);
+    } catch (const UserError&) {
+      return false;  // a drawing of no face's features (an arm, a tail): no pose to find
+    }
+  } else {
+    poses = motion_poses(motion, options);
+  }
+  for (size_t k = 0; k < poses.size(); ++k) motion.frames[k].pose = to_motion_pose(poses[k].pose);
+  return true;
+}
+
+MotionPose to_motion_pose(const Affine2& s) {
+  // glm is column-major: linear[0] is the image of +x, scale · (cos θ, sin θ).
+  MotionPose p;
+  p.scale = std::hypot(s.linear[0][0], s.linear[0][1]);
+  p.rotation = std::atan2(s.linear[0][1], s.linear[0][0]) * 180.0 / std::numbers::pi;
+  p.translation = s.shift;
+  return p;
+}
+
+Affine2 from_motion_pose(const MotionPose& p) {
+  const double a = p.rotation * std::numbers::pi / 180.0, c = p.scale * std::cos(a), s = p.scale * std::sin(a);
+  Affine2 out;
+  out.linear = glm::dmat2(c, s, -s, c);
+  out.shift = p.translation;
+  return out;
+}
+
+}  // namespace rw

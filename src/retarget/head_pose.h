@@ -1,0 +1,63 @@
+#pragma once
+// The driver's head pose per frame (issue 17): the similarity (rotation, uniform scale,
+// translation) taking the rigid points of the motion's first frame to those of frame k, fitted
+// robustly (RANSAC over pairs of points, then Tukey's biweight: track/robust_fit.h) so that a
+// brow raised or a lid closing does not pass for a turn of the head. What is left of the curves
+// once that pose is taken back out is the expression (LivePortrait's and First Order Motion's
+// relative motion).
+//
+// The rigid points, by default: the ends of every open curve named "brow…", the corners of every
+// curve named "eye…" (its ends, or for a closed eye its first point and the point farthest from
+// it) and every point of the curves named "nose…": the features that move with the skull and not
+// with the expression. Naming curves instead (`--rigid NAME,...`) takes all their points.
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "drawing/drawing.h"
+#include "drawing/motion.h"
+#include "track/robust_fit.h"
+
+namespace rw {
+
+struct RigidPoint {
+  std::size_t curve = 0, point = 0;
+};
+
+struct HeadPoseOptions {
+  std::vector<std::string> rigid;  // curve names; empty: the default above
+  // A point agrees with a pose within this fraction of the rigid points' spread (their RMS
+  // distance from their centroid in the first frame).
+  double threshold = 0.05;
+  int iterations = 200;
+};
+
+// The rigid points of `curves` (a motion's first frame). Throws UserError for a named curve that
+// is not there, or where fewer than 3 points are found (naming which curves it looked for).
+std::vector<RigidPoint> rigid_points(const std::vector<Curve>& curves, const std::vector<std::string>& names);
+
+struct HeadPoseFit {
+  Affine2 pose;        // first frame → this frame, a similarity
+  int inliers = 0;     // rigid points that agree with it
+  int points = 0;
+};
+
+// The pose taking `rigid`'s points of `first` to theirs in `now` (the same curves, point counts).
+HeadPoseFit fit_head_pose(const std::vector<Curve>& first, const std::vector<Curve>& now,
+                          const std::vector<RigidPoint>& rigid, const HeadPoseOptions& options);
+
+// Every frame's pose from the motion's first frame (the first's is the identity).
+std::vector<HeadPoseFit> motion_poses(const Motion& motion, const HeadPoseOptions& options);
+
+// Every frame's pose written into the motion (MotionFrame::pose). Without names, a drawing with
+// too few default rigid points gets none and false is returned; named curves that are not
+// there, or too few points on them, throw as rigid_points does.
+bool add_head_poses(Motion& motion, const HeadPoseOptions& options);
+
+// The pose as the motion file writes it: p ↦ scale · R(rotation) · p + translation, rotation
+// in degrees (counter-clockwise on the page's axes, x right and y down: towards +y from +x).
+MotionPose to_motion_pose(const Affine2& similarity);
+Affine2 from_motion_pose(const MotionPose& pose);
+
+}  // namespace rw

@@ -1,0 +1,134 @@
+// The driver's head pose (retarget/head_pose.h): which points are taken as rigid, and the
+// similarity found from them against known motions, with the expression (and a raised brow)
+// moving other points on top.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+
+#include <glm/geometric.hpp>
+
+#include "drawing/drawing_io.h"
+#include "io/user_error.h"
+#include "retarget/head_pose.h"
+
+using namespace rw;
+
+namespace {
+
+Affine2 similarity(double degrees, double scale, glm::dvec2 centre, glm::dvec2 shift) {
+  // About `centre`: p ↦ s·R·(p − centre) + centre + shift.
+  const double a = degrees * std::numbers::pi / 180.0;
+  Affine2 m;
+  m.linear = glm::dmat2(scale * std::cos(a), scale * std::sin(a), -scale * std::sin(a), scale * std::cos(a));
+  m.shift = centre + shift - m.linear * centre;
+  return m;
+}
+
+std::vector<Curve> moved(const std::vector<Curve>& curves, const Affine2& m) {
+  std::vector<Curve> out = curves;
+  for (Curve& c : out)
+    for (glm::dvec2& p : c.points) p = m(p);
+  return out;
+}
+
+Curve* find(std::vector<Curve>& curves, const std::string& name) {
+  for (Curve& c : curves)
+    if (c.name == name) return &c;
+  return nullptr;
+}
+
+double max_error(const Affine2& a, const Affine2& b, const std::vector<Curve>& over) {
+  double e = 0;
+  for (const Curve& c : over)
+    for (const glm::dvec2& p : c.points) e = std::max(e, glm::distance(a(p), b(p)));
+  return e;
+}
+
+}  // namespace
+
+TEST_CASE("head pose: the rigid points are the brows' ends, the eyes' corners and the nose", "[cpu][pose]") {
+  const Drawing d = read_drawing(ROTOWARP_ASSETS "/astronaut.drawing.json");
+  const std::vector<RigidPoint> r = rigid_points(d.curves, {});
+  // brow_left, brow_right: 2 ends each; eye_left, eye_right (closed, 8 points): 2 corners each;
+  // nose: its 5 points. The mouth, jaw and head are not rigid.
+  CHECK(r.size() == 2 + 2 + 2 + 2 + 5);
+  for (const RigidPoint& p : r) {
+    const Curve& c = d.curves[p.curve];
+    CHECK((c.name.rfind("brow", 0) == 0 || c.name.rfind("eye", 0) == 0 || c.name == "nose"));
+    if (c.name.rfind("brow", 0) == 0) CHECK((p.point == 0 || p.point + 1 == c.points.size()));
+  }
+  // An eye's second corner is the point farthest from its first.
+  for (const RigidPoint& p : r) {
+    const Curve& c = d.curves[p.curve];
+    if (c.name != "eye_left" || p.point == 0) continue;
+    for (const glm::dvec2& q : c.points) CHECK(glm::distance(q, c.points[0]) <= glm::distance(c.points[p.point], c.points[0]));
+  }
+  // Named curves: all their points.
+  CHECK(rigid_points(d.curves, {"jaw", "nose"}).size() == 7 + 5);
+  CHECK_THROWS_WITH(rigid_points(d.curves, {"ears"}), Catch::Contains("--rigid: no curve \"ears\""));
+  const Drawing cat = read_drawing(ROTOWARP_ASSETS "/astronaut_rough.drawing.json");  // an eye and a mouth only
+  CHECK_THROWS_WITH(rigid_points(cat.curves, {}), Catch::Contains("--rigid NAME"));
+}
+
+TEST_CASE("head pose: a known similarity is found under an expression and a raised brow", "[cpu][pose]") {
+  const Drawing d = read_drawing(ROTOWARP_ASSETS "/astronaut.drawing.json");
+  const std::vector<RigidPoint> rigid = rigid_points(d.curves, {});
+  const glm::dvec2 centre(256, 256);
+  for (const auto& [deg, s, dx, dy] : {std::tuple{15.0, 1.15, 40.0, -40.0}, std::tuple{-15.0, 0.85, -40.0, 25.0},
+                                       std::tuple{0.0, 1.0, 0.0, 0.0}, std::tuple{7.5, 1.05, 12.5, 3.0}}) {
+    INFO(deg << "° × " << s << " + (" << dx << ", " << dy << ")");
+    const Affine2 truth = similarity(deg, s, centre, {dx, dy});
+    // The expression: the mouth opens, one brow rises 8 px, one eye blinks (its lids, not its
+    // corners, come together), all before the head moves.
+    std::vector<Curve> expr = d.curves;
+    for (glm::dvec2& p : find(expr, "mouth_lower")->points) p.y += 10;
+    for (glm::dvec2& p : find(expr, "brow_left")->points) p.y -= 8;
+    Curve& eye = *find(expr, "eye_right");
+    const double mid = (eye.points[0].y + eye.points[4].y) / 2;
+    for (size_t i = 1; i < eye.points.size(); ++i)
+      if (i != 4) eye.points[i].y = mid + 0.2 * (eye.points[i].y - mid);
+    const HeadPoseFit fit = fit_head_pose(d.curves, moved(expr, truth), rigid, {});
+    // The raised brow's two ends disagree; every other rigid point is exact.
+    CHECK(fit.points == 13);
+    CHECK(fit.inliers == 11);
+    CHECK(max_error(fit.pose, truth, d.curves) < 1e-6);
+    // What the file holds reads back as the same map.
+    CHECK(max_error(from_motion_pose(to_motion_pose(fit.pose)), truth, d.curves) < 1e-6);
+    const MotionPose mp = to_motion_pose(truth);
+    CHECK(mp.rotation == Approx(deg).margin(1e-9));
+    CHECK(mp.scale == Approx(s));
+  }
+}
+
+TEST_CASE("head pose: every frame of a motion, from its first", "[cpu][pose]") {
+  const Drawing d = read_drawing(ROTOWARP_ASSETS "/astronaut.drawing.json");
+  Motion m;
+  m.width = d.width;
+  m.height = d.height;
+  std::vector<Affine2> truth;
+  for (int k = 0; k < 10; ++k) {
+    // Noise-free points, so that what is found is exact; a head that turns, grows and drifts.
+    truth.push_back(similarity(1.5 * k, 1.0 + 0.015 * k, {256, 256}, {4.0 * k, -2.0 * k}));
+    m.frames.push_back({k, moved(d.curves, truth.back())});
+  }
+  REQUIRE(add_head_poses(m, {}));
+  for (int k = 0; k < 10; ++k) {
+    REQUIRE(m.frames[size_t(k)].pose);
+    // Poses are from the first frame, which is already moved by truth[0] (the identity here).
+    CHECK(max_error(from_motion_pose(*m.frames[size_t(k)].pose), truth[size_t(k)], d.curves) < 1e-6);
+  }
+  // A drawing with no face's features: no pose, and no error unless curves were named.
+  Motion other = m;
+  for (MotionFrame& f : other.frames)
+    for (Curve& c : f.curves) c.name = "part_" + c.name;
+  for (MotionFrame& f : other.frames) f.pose.reset();
+  CHECK_FALSE(add_head_poses(other, {}));
+  CHECK_FALSE(other.frames[3].pose);
+  HeadPoseOptions named;
+  named.rigid = {"part_nose", "part_jaw"};
+  CHECK(add_head_poses(other, named));
+  CHECK(max_error(from_motion_pose(*other.frames[9].pose), truth[9], d.curves) < 1e-6);
+  named.rigid = {"nose"};
+  CHECK_THROWS_AS(add_head_poses(other, named), UserError);
+}
