@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 
 #include <glm/geometric.hpp>
 
@@ -55,6 +56,14 @@ TEST_CASE("track command: a folder of frames becomes a motion that follows them"
   const Curve& nose0 = m.frames[0].curves[4], &nose4 = m.frames[4].curves[4];
   for (size_t i = 0; i < nose0.points.size(); ++i) moved += (nose4.points[i].x - nose0.points[i].x) / nose0.points.size();
   CHECK(moved == Approx(4.0).margin(1.0));
+  // The head's pose goes with every frame: the frames shift by 1 px a frame, and nothing turns.
+  for (int k = 0; k < 5; ++k) {
+    const auto& pose = m.frames[size_t(k)].pose;
+    REQUIRE(pose);
+    CHECK(pose->translation.x == Approx(k).margin(1.0));
+    CHECK(std::abs(pose->rotation) < 1.0);
+    CHECK(pose->scale == Approx(1.0).margin(0.02));
+  }
 }
 
 // The default matches on the Vulkan device, and with --refine computes the snake's edge image
