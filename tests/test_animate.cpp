@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <random>
 #include <thread>
 
@@ -227,6 +228,40 @@ TEST_CASE("animate: a gain of 0 on every curve, or a lock on every curve, gives 
   REQUIRE(run_rotowarp(box, animate_args(box, "ones", " --gain jaw=1 --gain nose=1" + half)).status == 0);
   CHECK(max_difference(load_image(box.path("one/" + frame_name(2))), load_image(box.path("plain/" + frame_name(2)))) > 10);
   CHECK(box.bytes("ones/" + frame_name(2)) == box.bytes("plain/" + frame_name(2)));
+}
+
+// A driver who only moves her head (up to 15°, ±15 %, ±40 px): under --pose still, the default,
+// every frame is the target; under --pose absolute the head's motion melts the face.
+TEST_CASE("animate: a head that only turns, scales and moves leaves the target as it is", "[gpu][cli][animate][pose]") {
+  Sandbox box;
+  const Drawing d = read_drawing(kFaceDrawing);
+  const glm::dvec2 centre(225, 120);
+  const double turns[] = {0, 15, -15}, scales[] = {1, 1.15, 0.85};
+  const glm::dvec2 shifts[] = {{0, 0}, {40, -40}, {-40, 40}};
+  Motion m{d.width, d.height, 24, {}};
+  for (int k = 0; k < 3; ++k) {
+    MotionFrame f{k, d.curves};
+    const double a = turns[k] * 3.14159265358979 / 180;
+    for (Curve& c : f.curves)
+      for (glm::dvec2& p : c.points) {
+        const glm::dvec2 q = p - centre;
+        p = centre + shifts[k] + scales[k] * glm::dvec2(std::cos(a) * q.x - std::sin(a) * q.y, std::sin(a) * q.x + std::cos(a) * q.y);
+      }
+    m.frames.push_back(f);
+  }
+  write_motion(box.path("m.motion.json"), m);
+  const Run still = run_rotowarp(box, animate_args(box, "still", " -q"));
+  INFO(still.err);
+  REQUIRE(still.status == 0);
+  const Image target = load_image(kFace);
+  for (int k = 0; k < 3; ++k) {
+    INFO("frame " << k);
+    CHECK(max_difference(load_image(box.path("still/" + frame_name(k))), target) <= 1);
+  }
+  const Run absolute = run_rotowarp(box, animate_args(box, "absolute", " --pose absolute -q"));
+  INFO(absolute.err);
+  REQUIRE(absolute.status == 0);
+  CHECK(max_difference(load_image(box.path("absolute/" + frame_name(1))), target) > 100);
 }
 
 TEST_CASE("curve controls: gains scale the motion from frame 0; locks hold it exactly", "[cpu][animate]") {

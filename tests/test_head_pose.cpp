@@ -132,3 +132,71 @@ TEST_CASE("head pose: every frame of a motion, from its first", "[cpu][pose]") {
   named.rigid = {"nose"};
   CHECK_THROWS_AS(add_head_poses(other, named), UserError);
 }
+
+TEST_CASE("head pose: the expression alone, from the first frame or another reference", "[cpu][pose]") {
+  const Drawing d = read_drawing(ROTOWARP_ASSETS "/astronaut.drawing.json");
+  const glm::dvec2 centre(256, 256);
+  // Frame k: the head moved by similarity k (up to 15°, ±15 %, ±40 px) on top of expression k
+  // (the mouth opening k px, the left brow rising); the expression alone is what must be left.
+  const std::vector<Affine2> head = {similarity(0, 1, centre, {0, 0}), similarity(15, 1.15, centre, {40, -40}),
+                                     similarity(-15, 0.85, centre, {-40, 40}), similarity(8, 1.1, centre, {-25, 10}),
+                                     similarity(-4, 0.9, centre, {30, 35})};
+  // The brow rises 3 px a frame: well beyond the pose's threshold (5 % of the rigid points'
+  // spread, 1.3 px here), so that its ends are left out whole and the pose is exact. A rise near
+  // the threshold is taken in part (below).
+  double brow = 3.0;
+  auto expression = [&](int k) {
+    std::vector<Curve> e = d.curves;
+    for (glm::dvec2& p : find(e, "mouth_lower")->points) p.y += 2.0 * k;
+    for (glm::dvec2& p : find(e, "brow_left")->points) p.y -= brow * k;
+    return e;
+  };
+  Motion rigid, both;
+  rigid.width = both.width = d.width;
+  rigid.height = both.height = d.height;
+  for (int k = 0; k < 5; ++k) {
+    rigid.frames.push_back({10 + k, moved(d.curves, head[size_t(k)])});
+    both.frames.push_back({10 + k, moved(expression(k), head[size_t(k)])});
+  }
+  auto farthest = [](const std::vector<Curve>& a, const std::vector<Curve>& b) {
+    double e = 0;
+    for (size_t c = 0; c < a.size(); ++c)
+      for (size_t i = 0; i < a[c].points.size(); ++i) e = std::max(e, glm::distance(a[c].points[i], b[c].points[i]));
+    return e;
+  };
+  // The head alone: every frame is the first.
+  const Motion still = expression_motion(rigid, 10, {});
+  for (const MotionFrame& f : still.frames) CHECK(farthest(f.curves, d.curves) < 1e-6);
+  // Both: every frame is its expression alone; with poses fitted, and with the poses stored.
+  for (bool stored : {false, true}) {
+    Motion m = both;
+    if (stored) REQUIRE(add_head_poses(m, {}));
+    const Motion e = expression_motion(m, 10, {});
+    for (int k = 0; k < 5; ++k) {
+      INFO("frame " << k << (stored ? ", stored poses" : ""));
+      CHECK(farthest(e.frames[size_t(k)].curves, expression(k)) < 1e-6);
+      CHECK_FALSE(e.frames[size_t(k)].pose);
+    }
+  }
+  // Another reference: frame 12's expression is the rest, and the others are counted from it.
+  const Motion from12 = expression_motion(both, 12, {});
+  CHECK(farthest(from12.frames[2].curves, d.curves) < 1e-6);
+  std::vector<Curve> want = expression(4);
+  for (Curve& c : want)
+    for (size_t i = 0; i < c.points.size(); ++i) c.points[i] += d.curves[size_t(&c - &want[0])].points[i] - expression(2)[size_t(&c - &want[0])].points[i];
+  CHECK(farthest(from12.frames[4].curves, want) < 1e-6);
+  // The preview's frame-by-frame form gives the same.
+  CHECK(farthest(expression_curves(both.frames[0].curves, both.frames[4].curves, both.frames[2].curves, {}), want) < 1e-6);
+  CHECK_THROWS_WITH(expression_motion(both, 3, {}), Catch::Contains("--reference 3: the driver has no such frame"));
+  // A brow rising about as far as the threshold is taken in part: measured 0.12 px off at 1.5 px,
+  // within the 0.5 px that the animate issue asks of the target's curves.
+  brow = 1.5;
+  Motion slight = both;
+  for (int k = 0; k < 5; ++k) slight.frames[size_t(k)].curves = moved(expression(k), head[size_t(k)]);
+  const Motion es = expression_motion(slight, 10, {});
+  for (int k = 0; k < 5; ++k) CHECK(farthest(es.frames[size_t(k)].curves, expression(k)) < 0.25);
+  // --pose absolute leaves the motion as it is.
+  PoseTransfer absolute;
+  absolute.mode = PoseMode::Absolute;
+  CHECK(farthest(transferred_motion(both, absolute).frames[3].curves, both.frames[3].curves) == 0);
+}

@@ -95,7 +95,9 @@ TEST_CASE("preview: a scripted drag and 10 frames, screenshot against rotowarp w
   Sandbox box;
   SyntheticDrive drive;
   drive.period = 12;
-  drive.jaw_px = 6;
+  // The edit of the target's rest shows as far as the expression moves the lip (--pose still):
+  // with the jaw at 6 px it changed the mouth by 15 levels at frame 9, at 10 px by 23.
+  drive.jaw_px = 10;
   const Drawing face = read_drawing(kFaceDrawing);
   const std::string common = face_motion_args(box, drive, 12) + " --stats";
   run_script(box, common, "plain", "play 10\n");
@@ -164,6 +166,11 @@ TEST_CASE("preview: a scripted drag and 10 frames, screenshot against rotowarp w
 TEST_CASE("preview: a dragged point moves the result in the next frame shown", "[gpu][cli][preview]") {
   Sandbox box;
   SyntheticDrive drive;
+  // The target's drawing is its rest (--pose still, the default): an edit of it shows only as far
+  // as the expression moves the point, so the jaw opens well. Measured: the edit changes the mouth
+  // by 4 levels with the jaw at 4 px and by 9 at 10 px; with the head's motion taken along
+  // (--pose absolute) by over 20. Unedited, the two renders are the same bytes.
+  drive.jaw_px = 10;
   const std::string common = face_motion_args(box, drive, 8) + " --stats";
   run_script(box, common, "plain", "frame 4\n");
   const PreviewRun dragged = run_script(box, common, "drag", "frame 4\ndrag target mouth_lower 3 224 161\n");
@@ -173,7 +180,7 @@ TEST_CASE("preview: a dragged point moves the result in the next frame shown", "
   REQUIRE(w == 512);
   const Image a = crop(load_image(box.path("plain.png")), x, y, w, h);
   const Image b = crop(load_image(box.path("drag.png")), x, y, w, h);
-  CHECK(max_difference(a, b, 195, 135, 255, 180) > 20);
+  CHECK(max_difference(a, b, 195, 135, 255, 180) >= 6);
 }
 
 TEST_CASE("preview: opens empty, and refuses a bad script with one line", "[gpu][cli][preview]") {

@@ -162,3 +162,95 @@ TEST_CASE("retarget command: --help, and bad input refused with one line and no 
   refused(args(box, face, astronaut, box.path("whiskers.drawing.json")) + " --ignore-unmatched", "face.motion.json",
           "no curve of it is in both");
 }
+
+// The driver's head turning up to 15°, growing or shrinking 15 % and moving 40 px: under --pose
+// still (the default) none of it reaches the target; on top of an expression, the target's
+// curves are the expression's alone; --pose absolute takes it all along.
+TEST_CASE("retarget command: --pose still leaves the driver's head motion out", "[cpu][cli][retarget][pose]") {
+  Sandbox box;
+  const Drawing face = read_drawing(ROTOWARP_ASSETS "/astronaut.drawing.json");
+  const std::string cat = ROTOWARP_ASSETS "/cat.drawing.json";
+  const glm::dvec2 centre(225, 120);
+  const double turns[] = {0, 15, -15, 8, -4}, scales[] = {1, 1.15, 0.85, 1.1, 0.9};
+  const glm::dvec2 shifts[] = {{0, 0}, {40, -40}, {-40, 40}, {-25, 10}, {30, 35}};
+  auto head = [&](int k, glm::dvec2 p) {
+    const double a = turns[k] * 3.14159265358979 / 180, s = scales[k];
+    const glm::dvec2 q = p - centre;
+    return centre + shifts[k] + s * glm::dvec2(std::cos(a) * q.x - std::sin(a) * q.y, std::sin(a) * q.x + std::cos(a) * q.y);
+  };
+  // The expression: the eyes close to 40 % of their height, the lower lip drops 4 px.
+  auto expression = [&](int k, const Curve& c, glm::dvec2 p) {
+    const double t = k / 4.0;
+    double middle = 0;
+    for (const glm::dvec2& q : c.points) middle += q.y / double(c.points.size());
+    if (c.name.rfind("eye_", 0) == 0) p.y = middle + (1.0 - 0.6 * t) * (p.y - middle);
+    if (c.name == "mouth_lower") p.y += 4.0 * t;
+    return p;
+  };
+  Motion rigid, both, alone;
+  for (Motion* m : {&rigid, &both, &alone}) {
+    m->width = face.width;
+    m->height = face.height;
+    m->fps = 24;
+  }
+  for (int k = 0; k < 5; ++k) {
+    MotionFrame r{k, {}}, b{k, {}}, e{k, {}};
+    for (const Curve& c : face.curves) {
+      Curve cr{c.name}, cb{c.name}, ce{c.name};
+      for (const glm::dvec2& p : c.points) {
+        cr.points.push_back(head(k, p));
+        ce.points.push_back(expression(k, c, p));
+        cb.points.push_back(head(k, ce.points.back()));
+      }
+      r.curves.push_back(cr);
+      b.curves.push_back(cb);
+      e.curves.push_back(ce);
+    }
+    rigid.frames.push_back(r);
+    both.frames.push_back(b);
+    alone.frames.push_back(e);
+  }
+  write_motion(box.path("rigid.motion.json"), rigid);
+  write_motion(box.path("both.motion.json"), both);
+  write_motion(box.path("alone.motion.json"), alone);
+  auto retarget = [&](const std::string& motion, const std::string& out, const std::string& extra = "") {
+    const Run r = run_rotowarp(box, args(box, box.path(motion), ROTOWARP_ASSETS "/astronaut.drawing.json", cat, out) +
+                                        " --ignore-unmatched" + extra);
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    return read_motion(box.path(out));
+  };
+  auto farthest = [](const MotionFrame& a, const MotionFrame& b) {
+    double e = 0;
+    for (size_t c = 0; c < a.curves.size(); ++c)
+      for (size_t i = 0; i < a.curves[c].points.size(); ++i)
+        e = std::max(e, glm::distance(a.curves[c].points[i], b.curves[c].points[i]));
+    return e;
+  };
+  const Motion still = retarget("rigid.motion.json", "still.motion.json");
+  double rest = 0, off = 0;
+  for (int k = 1; k < 5; ++k) {
+    INFO("frame " << k);
+    CHECK(farthest(still.frames[size_t(k)], still.frames[0]) < 0.1);
+    rest = std::max(rest, farthest(still.frames[size_t(k)], still.frames[0]));
+  }
+  const Motion expressed = retarget("both.motion.json", "both_t.motion.json");
+  const Motion wanted = retarget("alone.motion.json", "alone_t.motion.json");
+  for (int k = 0; k < 5; ++k) {
+    INFO("frame " << k);
+    CHECK(farthest(expressed.frames[size_t(k)], wanted.frames[size_t(k)]) < 0.5);
+    off = std::max(off, farthest(expressed.frames[size_t(k)], wanted.frames[size_t(k)]));
+  }
+  WARN("--pose still: the head alone moves the cat's curves by at most " << rest << " px; with the expression, "
+       << off << " px from the expression's alone");
+  // The expression is there to see: the cat's eyes close by several px.
+  CHECK(farthest(wanted.frames[4], wanted.frames[0]) > 5);
+  // Absolute: the head's motion reaches the cat (its frame 1 moves by tens of px), and a
+  // --reference is refused with it.
+  const Motion absolute = retarget("rigid.motion.json", "abs.motion.json", " --pose absolute");
+  CHECK(farthest(absolute.frames[1], absolute.frames[0]) > 20);
+  const Run bad = run_rotowarp(box, args(box, box.path("rigid.motion.json"), ROTOWARP_ASSETS "/astronaut.drawing.json", cat,
+                                         "bad.motion.json") + " --ignore-unmatched --pose absolute --reference 2");
+  CHECK(bad.status != 0);
+  CHECK(bad.err.find("--reference and --rigid are for --pose still") != std::string::npos);
+}

@@ -37,6 +37,8 @@ class Driver {
 
   Drawing frame0;           // the driver's frame 0, with the flags the map needs
   std::string frame0_path;  // the file it came from, for messages
+  bool pose_removed = false;  // the curves given are the expression alone (PoseTransfer)
+  std::vector<Curve> shown;  // the frame's curves as tracked, head motion and all (the contact sheet's)
   int first_index = 0, last_index = -1;  // −1: not known
   double fps = 25;
   double decode_ms = 0, track_ms = 0;
@@ -44,16 +46,22 @@ class Driver {
 
 class MotionDriver : public Driver {
  public:
-  MotionDriver(const std::string& path, const Drawing& target) : motion_(read_motion(path)) {
+  // The map is fitted on the motion's first frame as it is; what the frames carry is the motion
+  // as `transfer` says (the expression alone, by default).
+  MotionDriver(const std::string& path, const Drawing& target, const PoseTransfer& transfer) : motion_(read_motion(path)) {
     if (motion_.frames.empty()) throw file_error(path, "no frames");
     frame0 = motion_frame_drawing(motion_, motion_.frames.front(), target);
     frame0_path = path;
     take_range();
+    pose_removed = removes_pose(motion_.frames.front().curves, transfer);
+    as_tracked_ = motion_;
+    motion_ = transferred_motion(motion_, transfer);
   }
   bool next(int& index, std::vector<Curve>& curves, const Image*& picture) override {
     if (at_ >= motion_.frames.size()) return false;
     index = motion_.frames[at_].index;
     curves = motion_.frames[at_].curves;
+    shown = as_tracked_.frames[at_].curves;
     picture = nullptr;
     ++at_;
     return true;
@@ -66,7 +74,7 @@ class MotionDriver : public Driver {
     last_index = motion_.frames.back().index;
     fps = motion_.fps;
   }
-  Motion motion_;
+  Motion motion_, as_tracked_;
 
  private:
   size_t at_ = 0;
@@ -87,6 +95,14 @@ class VideoDriver : public Driver {
     tracker_ = make_tracker(frame0, frame_.image, opt, &ctx);
     track_ms += ms_since(t0);
     frame0_path = job.source_drawing;
+    // The expression alone, frame by frame: each frame's curves brought back from the pose of
+    // the first frame's rigid points (its reference; another one needs the range tracked first,
+    // KeyframedVideoDriver).
+    pose_removed = removes_pose(frame0.curves, job.pose);
+    if (pose_removed) {
+      head_ = job.pose.head;
+      rigid_ = rigid_points(frame0.curves, head_.rigid);
+    }
     fps = source_->fps();
     const int hint = source_->frame_count_hint();
     if (hint > 0) last_index = last >= 0 ? std::min(last, hint - 1) : hint - 1;
@@ -104,11 +120,19 @@ class VideoDriver : public Driver {
     started_ = true;
     index = frame_.index;
     curves = tracker_->current().curves;
+    shown = curves;
+    if (pose_removed) {
+      const Affine2 back = fit_head_pose(frame0.curves, curves, rigid_, head_).pose.inverse();
+      for (Curve& c : curves)
+        for (glm::dvec2& p : c.points) p = back(p);
+    }
     picture = &frame_.image;
     return true;
   }
 
  private:
+  HeadPoseOptions head_;
+  std::vector<RigidPoint> rigid_;
   std::optional<FrameSource> source_;
   std::unique_ptr<CurveTracker> tracker_;
   Frame frame_;
@@ -133,7 +157,9 @@ class KeyframedVideoDriver : public MotionDriver {
     TrackedMotion tracked = track_motion(t, progress, &ctx);
     decode_ms += tracked.report.decode_ms;
     track_ms += ms_since(t0) - tracked.report.decode_ms;
-    motion_ = std::move(tracked.motion);
+    pose_removed = removes_pose(tracked.motion.frames.front().curves, job.pose);
+    as_tracked_ = tracked.motion;
+    motion_ = transferred_motion(tracked.motion, job.pose);
     frame0 = std::move(tracked.first);
     frame0_path = job.source_drawing;
     take_range();
@@ -233,15 +259,19 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
   rep.height = oh;
 
   std::unique_ptr<Driver> driver;
+  // A reference other than the video's first frame needs the range tracked before the first
+  // frame is rendered, as keyframes do.
+  const bool whole_range = !job.keyframes.empty() || (job.pose.mode == PoseMode::Still && job.pose.reference >= 0);
   if (from_motion)
-    driver = std::make_unique<MotionDriver>(job.motion, target);
-  else if (!job.keyframes.empty())
+    driver = std::make_unique<MotionDriver>(job.motion, target, job.pose);
+  else if (whole_range)
     driver = std::make_unique<KeyframedVideoDriver>(ctx, job, job.last, track_progress);
   else
     driver = std::make_unique<VideoDriver>(ctx, job, job.last);
   const std::string driver_path = from_motion ? job.motion : job.video;
   check_range(job, *driver, driver_path);
   rep.fps = driver->fps;
+  rep.pose_removed = driver->pose_removed;
   rep.decode_ms += ms_since(t0);
 
   // The map, and the curves it carries: those of the driver that the target has too.
@@ -320,7 +350,7 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
       ++rep.rendered;
     }
     if (std::find(sheet_frames.begin(), sheet_frames.end(), index) != sheet_frames.end())
-      sheet.add_column(picture, driver->frame0.width, driver->frame0.height, curves, target_image, a, out);
+      sheet.add_column(picture, driver->frame0.width, driver->frame0.height, driver->shown, target_image, a, out);
     ++done;
     if (progress) progress(done, total);
   }

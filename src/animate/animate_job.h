@@ -16,6 +16,7 @@
 
 #include "animate/curve_controls.h"
 #include "retarget/cross_map.h"
+#include "retarget/head_pose.h"
 #include "solve/thin_plate.h"
 #include "track/track_job.h"
 #include "track/tracker.h"
@@ -45,6 +46,10 @@ struct AnimateJob {
   std::vector<Keyframe> keyframes;
   TrackOptions track;
   CrossMapOptions cross;
+  // What of the driver's head motion reaches the target: by default its expression alone
+  // (retarget/head_pose.h), aᵏ = M(ŝᵏ) with ŝᵏ the driver's curves brought back into the
+  // reference frame's pose.
+  PoseTransfer pose;
   // As `warp` takes it; the output's border held still (`warp --pin-border`): a driver's head
   // that turns or moves would otherwise turn or move the target's whole picture with it.
   DrawingSolve solve{.pin_border = true};
@@ -57,6 +62,7 @@ struct AnimateReport {
   double decode_ms = 0, track_ms = 0, retarget_ms = 0, solve_ms = 0, warp_ms = 0, encode_ms = 0;
   double total_ms = 0;
   std::vector<std::string> dropped;  // curves left out (ignore_unmatched)
+  bool pose_removed = false;         // --pose still took the driver's head motion out
 };
 
 // progress(frames done, frames to do, −1 when unknown) after every frame of the range; with

@@ -85,8 +85,11 @@ void add_animate_command(CLI::App& app) {
   cmd->add_option("--beta", job.solve.beta, "Spring stiffness pulling the field onto the drawn points")->capture_default_str();
   cmd->add_option("--spacing", job.solve.spacing, "Pixels between the points curves are resampled to")->capture_default_str();
   cmd->add_flag("--free-border", free_border, "Let the image's border move with the curves (default: held still)");
+  static std::string pose_mode = "still";
+  add_pose_options(cmd, job.pose, pose_mode);
   cmd->add_flag("-q,--quiet", quiet, "Print nothing on success");
   cmd->callback([] {
+    apply_pose_mode(pose_mode, job.pose);
     if (!frames.empty()) parse_frames(frames, job.first, job.last);
     if (!size.empty()) parse_size(size, job.out_width, job.out_height);
     for (const std::string& g : gains) job.controls.gain.insert(parse_gain(g));
@@ -97,7 +100,8 @@ void add_animate_command(CLI::App& app) {
     job.solve.pin_border = !free_border;
     gpu::Context ctx;
     std::optional<ProgressBar> tracking;
-    if (!job.keyframes.empty()) tracking.emplace("tracking", "frames", quiet);
+    if (!job.keyframes.empty() || (job.pose.mode == PoseMode::Still && job.pose.reference >= 0 && job.motion.empty()))
+      tracking.emplace("tracking", "frames", quiet);
     std::optional<ProgressBar> bar;  // made at the first frame rendered, so that its rate is the rendering's
     int finished = 0;
     AnimateReport r;
@@ -126,6 +130,10 @@ void add_animate_command(CLI::App& app) {
     if (bar) bar->finish();
     if (quiet) return;
     for (const std::string& name : r.dropped) std::fprintf(stderr, "rotowarp animate: left out the curve %s\n", name.c_str());
+    if (job.pose.mode == PoseMode::Still && !r.pose_removed)
+      std::fprintf(stderr,
+                   "rotowarp animate: the driver's curves go through as they are, head motion and all: none is named "
+                   "brow..., eye... or nose... to find its pose from (--rigid names the curves that move with the head)\n");
     const int n = r.rendered + r.skipped;
     std::fprintf(stderr,
                  "rotowarp animate: %d frames of %dx%d at %.3g fps (%d rendered, %d already done) in %.1f s, %.1f "

@@ -4,15 +4,38 @@
 
 #include "app/commands.h"
 #include "drawing/drawing_io.h"
+#include "io/user_error.h"
 #include "retarget/retarget_job.h"
 
 namespace rw::app {
+
+void add_pose_options(CLI::App* cmd, PoseTransfer& transfer, std::string& mode) {
+  cmd->add_option("--pose", mode,
+                  "still: the driver's expression alone, its head's turns, moves and size taken out (its pose per frame "
+                  "from the brows' ends, eyes' corners and nose); absolute: its curves as tracked, head motion and all")
+      ->check(CLI::IsMember({"still", "absolute"}))
+      ->capture_default_str();
+  cmd->add_option("--reference", transfer.reference,
+                  "The driver frame (its index) that stands for the rest: its expression is the target's drawing "
+                  "(default: the first)");
+  cmd->add_option("--rigid", transfer.head.rigid,
+                  "Curves that move with the driver's head, comma-separated, to find its pose from instead (every point "
+                  "of them)")
+      ->delimiter(',');
+}
+
+void apply_pose_mode(const std::string& mode, PoseTransfer& transfer) {
+  transfer.mode = mode == "absolute" ? PoseMode::Absolute : PoseMode::Still;
+  if (transfer.mode == PoseMode::Absolute && (transfer.reference >= 0 || !transfer.head.rigid.empty()))
+    throw UserError("--reference and --rigid are for --pose still: --pose absolute takes the driver's curves as they are");
+}
 
 void add_retarget_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "retarget", "Map a motion tracked on one face onto another face's drawing of the same features (cross map, MBA)");
   static RetargetJob job;
   static bool quiet = false;
+  static std::string pose_mode = "still";
   MbaOptions& m = job.options.mba;
   cmd->add_option("--motion", job.motion, "Motion tracked on the source (*.motion.json)")->required();
   cmd->add_option("--source", job.source, "Drawing of the motion's frame 0 (*.drawing.json)")->required();
@@ -27,8 +50,10 @@ void add_retarget_command(CLI::App& app) {
   cmd->add_option("--finest", m.finest_spacing, "Finest lattice spacing allowed, px (default 1)");
   cmd->add_option("--threshold", m.threshold, "Stop adding levels once every pair is this close, px")
       ->capture_default_str();
+  add_pose_options(cmd, job.pose, pose_mode);
   cmd->add_flag("-q,--quiet", quiet, "Print nothing on success");
   cmd->callback([] {
+    apply_pose_mode(pose_mode, job.pose);
     const RetargetReport r = run_retarget_job(job);
     if (quiet) return;
     std::fprintf(stderr,
@@ -36,6 +61,10 @@ void add_retarget_command(CLI::App& app) {
                  "%.3g px; %d frames, %d curves, %zu points a frame onto %dx%d; fit %.1f ms, map %.1f ms -> %s\n",
                  r.pairs, r.levels, r.coarsest_spacing, r.finest_spacing, r.max_residual, r.frames, r.curves,
                  r.points_per_frame, r.width, r.height, r.fit_ms, r.map_ms, job.output.c_str());
+    if (job.pose.mode == PoseMode::Still && !r.pose_removed)
+      std::fprintf(stderr,
+                   "rotowarp retarget: the driver's curves go through as they are, head motion and all: none is named "
+                   "brow..., eye... or nose... to find its pose from (--rigid names the curves that move with the head)\n");
     if (!r.unmatched.empty())
       std::fprintf(stderr, "rotowarp retarget: left out of the map (in one drawing only): %s\n",
                    quote_names(r.unmatched).c_str());

@@ -94,6 +94,63 @@ bool add_head_poses(Motion& motion, const HeadPoseOptions& options) {
   return true;
 }
 
+Motion expression_motion(const Motion& motion, int reference, const HeadPoseOptions& options) {
+  Motion out = motion;
+  if (motion.frames.empty()) return out;
+  const auto ref = std::find_if(motion.frames.begin(), motion.frames.end(), [&](const MotionFrame& f) { return f.index == reference; });
+  if (ref == motion.frames.end())
+    throw UserError("--reference " + std::to_string(reference) + ": the driver has no such frame (it holds frames " +
+                    std::to_string(motion.frames.front().index) + " to " + std::to_string(motion.frames.back().index) + ")");
+  std::vector<Affine2> poses;
+  const bool stored = options.rigid.empty() &&
+                      std::all_of(motion.frames.begin(), motion.frames.end(), [](const MotionFrame& f) { return f.pose.has_value(); });
+  if (stored) {
+    for (const MotionFrame& f : motion.frames) poses.push_back(from_motion_pose(*f.pose));
+  } else {
+    for (const HeadPoseFit& f : motion_poses(motion, options)) poses.push_back(f.pose);
+  }
+  const std::vector<Curve>& first = motion.frames.front().curves;
+  const size_t r = size_t(ref - motion.frames.begin());
+  const Affine2 back_r = poses[r].inverse();
+  for (size_t k = 0; k < motion.frames.size(); ++k) {
+    const Affine2 back = poses[k].inverse();
+    MotionFrame& f = out.frames[k];
+    for (size_t c = 0; c < f.curves.size(); ++c)
+      for (size_t i = 0; i < f.curves[c].points.size(); ++i)
+        f.curves[c].points[i] = first[c].points[i] + back(motion.frames[k].curves[c].points[i]) - back_r(ref->curves[c].points[i]);
+    f.pose.reset();  // what is left has no pose
+  }
+  return out;
+}
+
+std::vector<Curve> expression_curves(const std::vector<Curve>& first, const std::vector<Curve>& now,
+                                     const std::vector<Curve>& reference, const HeadPoseOptions& options) {
+  const std::vector<RigidPoint> rigid = rigid_points(first, options.rigid);
+  const Affine2 back = fit_head_pose(first, now, rigid, options).pose.inverse();
+  const Affine2 back_r = fit_head_pose(first, reference, rigid, options).pose.inverse();
+  std::vector<Curve> out = now;
+  for (size_t c = 0; c < out.size(); ++c)
+    for (size_t i = 0; i < out[c].points.size(); ++i)
+      out[c].points[i] = first[c].points[i] + back(now[c].points[i]) - back_r(reference[c].points[i]);
+  return out;
+}
+
+bool removes_pose(const std::vector<Curve>& curves, const PoseTransfer& transfer) {
+  if (transfer.mode == PoseMode::Absolute) return false;
+  if (!transfer.head.rigid.empty()) return true;
+  try {
+    rigid_points(curves, {});
+    return true;
+  } catch (const UserError&) {
+    return false;
+  }
+}
+
+Motion transferred_motion(const Motion& motion, const PoseTransfer& transfer) {
+  if (motion.frames.empty() || !removes_pose(motion.frames.front().curves, transfer)) return motion;
+  return expression_motion(motion, transfer.reference >= 0 ? transfer.reference : motion.frames.front().index, transfer.head);
+}
+
 MotionPose to_motion_pose(const Affine2& s) {
   // glm is column-major: linear[0] is the image of +x, scale · (cos θ, sin θ).
   MotionPose p;

@@ -33,6 +33,18 @@ struct HeadPoseOptions {
   int iterations = 200;
 };
 
+// What of the driver's head motion reaches the target (`animate`, `retarget` --pose): `still`
+// the expression alone (expression_motion), the target's head held; `absolute` the driver's
+// curves as they are, head motion and all (the thesis' transfer, aᵏ = M(sᵏ)), for comparison.
+enum class PoseMode { Still, Absolute };
+
+// The driver's pose settings of `animate` and `retarget`.
+struct PoseTransfer {
+  PoseMode mode = PoseMode::Still;
+  int reference = -1;  // the driver frame that stands for the rest (−1: its first)
+  HeadPoseOptions head;
+};
+
 // The rigid points of `curves` (a motion's first frame). Throws UserError for a named curve that
 // is not there, or where fewer than 3 points are found (naming which curves it looked for).
 std::vector<RigidPoint> rigid_points(const std::vector<Curve>& curves, const std::vector<std::string>& names);
@@ -54,6 +66,28 @@ std::vector<HeadPoseFit> motion_poses(const Motion& motion, const HeadPoseOption
 // too few default rigid points gets none and false is returned; named curves that are not
 // there, or too few points on them, throw as rigid_points does.
 bool add_head_poses(Motion& motion, const HeadPoseOptions& options);
+
+// The motion with the head's pose taken out (`--pose still`): frame k's curves brought back from
+// its pose P_k into the first frame's, less what the reference frame r holds beyond the first
+// once its own pose is taken out, so that the reference is the rest:
+//   ŝᵏ = s⁰ + P_k⁻¹(sᵏ) − P_r⁻¹(sʳ).
+// The poses are the motion's own ("pose" of every frame) unless curves are named, when they are
+// fitted (motion_poses). `reference` is a frame index of the motion; UserError if it has none.
+Motion expression_motion(const Motion& motion, int reference, const HeadPoseOptions& options);
+
+// Whether `transfer` takes the head's pose out of a driver drawn with `curves`: --pose still, and
+// the curves named, or enough of the default rigid points (a drawing of other features, an arm
+// or a tail, has no head: it goes through as it is, and the commands say so).
+bool removes_pose(const std::vector<Curve>& curves, const PoseTransfer& transfer);
+
+// One frame's curves as expression_motion makes them, its pose and the reference's fitted here
+// (the preview's, frame by frame as the driver is edited): s⁰ + P⁻¹(now) − P_r⁻¹(reference).
+std::vector<Curve> expression_curves(const std::vector<Curve>& first, const std::vector<Curve>& now,
+                                     const std::vector<Curve>& reference, const HeadPoseOptions& options);
+
+// The motion as `transfer` says it reaches the target: itself (absolute), or expression_motion
+// with the reference (its first frame unless one is given).
+Motion transferred_motion(const Motion& motion, const PoseTransfer& transfer);
 
 // The pose as the motion file writes it: p ↦ scale · R(rotation) · p + translation, rotation
 // in degrees (counter-clockwise on the page's axes, x right and y down: towards +y from +x).

@@ -112,7 +112,8 @@ RetargetReport run_retarget_job(const RetargetJob& job) {
   rep.max_residual = map.displacement.max_residual();
 
   t0 = Clock::now();
-  const Motion out = retarget_motion(motion, map, target, keep);
+  rep.pose_removed = removes_pose(motion.frames.front().curves, job.pose);
+  const Motion out = retarget_motion(transferred_motion(motion, job.pose), map, target, keep);
   rep.map_ms = ms_since(t0);
   rep.frames = int(out.frames.size());
   rep.curves = int(out.frames.front().curves.size());

@@ -8,6 +8,7 @@
 
 #include "drawing/motion.h"
 #include "retarget/cross_map.h"
+#include "retarget/head_pose.h"
 
 namespace rw {
 
@@ -21,6 +22,7 @@ Motion retarget_motion(const Motion& motion, const CrossMap& map, const Drawing&
 struct RetargetJob {
   std::string motion, source, target, output;
   CrossMapOptions options;
+  PoseTransfer pose;  // the driver's head motion taken out by default (--pose still)
 };
 
 struct RetargetReport {
@@ -34,6 +36,7 @@ struct RetargetReport {
   int levels = 0;
   double coarsest_spacing = 0, finest_spacing = 0, max_residual = 0;
   std::size_t outside = 0;  // mapped points outside the target canvas [0, W-1] x [0, H-1]
+  bool pose_removed = false;  // --pose still took the driver's head motion out
   double read_ms = 0, fit_ms = 0, map_ms = 0, write_ms = 0;
 };
 

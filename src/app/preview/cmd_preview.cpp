@@ -9,6 +9,7 @@
 #include <GLFW/glfw3.h>
 #include <imgui.h>
 
+#include <algorithm>
 #include <deque>
 #include <cstdio>
 #include <map>
@@ -67,9 +68,20 @@ struct PreviewState {
   uint64_t source_committed = 0;
   std::string status;  // the last problem, shown in the window
   int generation = 0;  // counts loads and renderers: what was made before is stale
+  PoseTransfer pose;   // what of the driver's head motion reaches the target (--pose), as `animate`
 
   bool ready() const { return !motion.frames.empty() && target.width > 0 && !target_drawing.drawing().curves.empty(); }
 };
+
+// What a driver frame's curves give the target: with --pose still (the default), the expression
+// alone, the head's pose taken out against the first frame and the reference (as `animate`).
+std::vector<Curve> transferred(const PreviewState& s, const std::vector<Curve>& curves) {
+  const std::vector<Curve>& first = s.motion.frames.front().curves;
+  if (!removes_pose(first, s.pose)) return curves;
+  const auto ref = std::find_if(s.motion.frames.begin(), s.motion.frames.end(),
+                                [&](const MotionFrame& f) { return f.index == s.pose.reference; });
+  return expression_curves(first, curves, ref == s.motion.frames.end() ? first : ref->curves, s.pose.head);
+}
 
 // The driver's frame 0 as a drawing: the motion's curves, the target's flags.
 Drawing driver0(const PreviewState& s) {
@@ -391,6 +403,9 @@ void add_preview_command(CLI::App& app) {
   cmd->add_flag("--stats", stats,
                 "Print the frame rate while playing as N fps (frames that loaded files left out), the time of "
                 "each stage and where the result pane is, on exit");
+  static PoseTransfer pose;
+  static std::string pose_mode = "still";
+  add_pose_options(cmd, pose, pose_mode);
   cmd->add_option("--width", width, "Window width (default: fitted to the panes)");
   cmd->add_option("--height", height, "Window height (default: fitted to the panes)");
   cmd->callback([] {
@@ -404,6 +419,8 @@ void add_preview_command(CLI::App& app) {
     PreviewWindow window(native, ctx);
     glfwSetDropCallback(native.handle(), on_drop);
     PreviewState s;
+    apply_pose_mode(pose_mode, pose);
+    s.pose = pose;
     std::optional<EdgeImage> target_edges;  // for snapping, made on first need
     int edges_generation = -1;
     bool show_field = false;
@@ -549,7 +566,7 @@ void add_preview_command(CLI::App& app) {
         if (s.renderer) {
           const Key key{s.generation, s.frame, s.target_drawing.revision(), moving};
           if (key != result_key) {
-            result = &s.renderer->render_on_device(s.renderer->frame_target(driver), moving);
+            result = &s.renderer->render_on_device(s.renderer->frame_target(transferred(s, driver)), moving);
             result_key = key;
           }
           window.picture(*result, s.target.width, s.target.height, l.result_x, l.y);
@@ -665,7 +682,7 @@ void add_preview_command(CLI::App& app) {
       // drag is solved after the mouse moved instead.
       if (s.renderer && !s.motion.frames.empty() && (s.playing || frames_left > 1) && !dragging) {
         const int next = (s.frame + 1) % int(s.motion.frames.size());
-        s.renderer->prefetch(s.renderer->frame_target(s.motion.frames[size_t(next)].curves));
+        s.renderer->prefetch(s.renderer->frame_target(transferred(s, s.motion.frames[size_t(next)].curves)));
       }
       const auto tp = Clock::now();
       window.end_frame(take || last_shot ? &shot : nullptr);
@@ -696,7 +713,7 @@ void add_preview_command(CLI::App& app) {
         if (s.renderer && !s.motion.frames.empty() && !dragging && interactive_frame()) {
           const Key key{s.generation, s.frame, s.target_drawing.revision(), true};
           if (key != result_key) {
-            result = &s.renderer->render_on_device(s.renderer->frame_target(s.motion.frames[size_t(s.frame)].curves), true);
+            result = &s.renderer->render_on_device(s.renderer->frame_target(transferred(s, s.motion.frames[size_t(s.frame)].curves)), true);
             result_key = key;
           }
         }
