@@ -72,6 +72,24 @@ TEST_CASE("cross map: a target that is an affine image of the source maps every 
   CHECK(worst <= 0.1);
 }
 
+// Megamind's lower lip is drawn right to left (dlib's order), the astronaut's left to right:
+// paired as drawn, the corners crossed over and the map missed by 21.5 px. A target open curve
+// that runs the other way is paired end to end, and the map is the one of the curve drawn alike.
+TEST_CASE("cross map: an open curve drawn the other way round is paired end to end", "[cpu][cross_map]") {
+  const Drawing s = astronaut();
+  const Drawing alike = mapped(s, 451, 300, bend);
+  Drawing other = alike;
+  for (Curve& c : other.curves)
+    if (c.name == "mouth_lower" || c.name == "brow_right") std::reverse(c.points.begin(), c.points.end());
+  const CrossMap a = fit_cross_map(s, alike, "s.json", "t.json");
+  const CrossMap b = fit_cross_map(s, other, "s.json", "t.json");
+  CHECK(a.reversed.empty());
+  CHECK(b.reversed == std::vector<std::string>{"brow_right", "mouth_lower"});
+  CHECK(b.displacement.max_residual() == Approx(a.displacement.max_residual()).margin(1e-12));
+  for (const Curve& c : s.curves)
+    for (const glm::dvec2& p : c.points) CHECK(glm::length(a(tracked(p, 3)) - b(tracked(p, 3))) < 1e-9);
+}
+
 TEST_CASE("cross map: a curve in one drawing only is named, or left out when asked", "[cpu][cross_map]") {
   const Drawing s = astronaut();
   Drawing t = s;

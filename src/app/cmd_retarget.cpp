@@ -65,6 +65,9 @@ void add_retarget_command(CLI::App& app) {
       std::fprintf(stderr,
                    "rotowarp retarget: the driver's curves go through as they are, head motion and all: none is named "
                    "brow..., eye... or nose... to find its pose from (--rigid names the curves that move with the head)\n");
+    if (!r.reversed.empty())
+      std::fprintf(stderr, "rotowarp retarget: drawn the other way round in %s, paired end to end: %s\n",
+                   job.target.c_str(), quote_names(r.reversed).c_str());
     if (!r.unmatched.empty())
       std::fprintf(stderr, "rotowarp retarget: left out of the map (in one drawing only): %s\n",
                    quote_names(r.unmatched).c_str());

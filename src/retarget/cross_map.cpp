@@ -1,5 +1,9 @@
 #include "retarget/cross_map.h"
 
+#include <algorithm>
+
+#include <glm/geometric.hpp>
+
 #include "drawing/resample.h"
 #include "io/user_error.h"
 
@@ -22,9 +26,18 @@ Drawing common_curves(const Drawing& d, const Drawing& other, std::vector<std::s
 
 }  // namespace
 
-CrossMap fit_cross_map(const Drawing& source, const Drawing& target, const std::string& source_path,
+CrossMap fit_cross_map(const Drawing& source, const Drawing& target_as_drawn, const std::string& source_path,
                        const std::string& target_path, const CrossMapOptions& options) {
   CrossMap map;
+  Drawing target = target_as_drawn;
+  for (Curve& b : target.curves) {
+    const Curve* a = source.find(b.name);
+    if (!a || a->closed || b.closed || a->points.size() < 2 || b.points.size() < 2) continue;
+    if (glm::dot(a->points.back() - a->points.front(), b.points.back() - b.points.front()) < 0) {
+      std::reverse(b.points.begin(), b.points.end());
+      map.reversed.push_back(b.name);
+    }
+  }
   std::vector<CurvePair> pairs;
   if (options.ignore_unmatched) {
     const Drawing s = common_curves(source, target, map.unmatched);

@@ -27,6 +27,7 @@ struct CrossMap {
   MultilevelBspline displacement;  // D, over the source canvas
   std::vector<std::string> paired;     // curve names the map was fitted on, in the source's order
   std::vector<std::string> unmatched;  // names in one drawing only, left out (ignore_unmatched)
+  std::vector<std::string> reversed;   // open curves the target runs the other way, paired end to end
   std::size_t points = 0;              // corresponding point pairs
 
   glm::dvec2 operator()(glm::dvec2 p) const { return p + displacement.eval(p); }
@@ -38,7 +39,10 @@ struct CrossMap {
 // one and closed in the other, a point feature paired with a curve, or no curve in common.
 // Closed curves correspond from their first points on, in the order they are drawn, so the two
 // drawings must start each closed curve at the same feature point (an eye's outer corner) and
-// run the same way round.
+// run the same way round. An open curve that the target runs the other way (its end-to-end
+// direction against the source's: a lower lip drawn right to left on one face, left to right on
+// the other) is paired reversed, its first point with the source's last, and named in
+// `reversed`: paired as drawn, its ends crossed over and the map missed by a lip's width.
 CrossMap fit_cross_map(const Drawing& source, const Drawing& target, const std::string& source_path,
                        const std::string& target_path, const CrossMapOptions& options = {});
 

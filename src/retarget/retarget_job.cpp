@@ -105,6 +105,7 @@ RetargetReport run_retarget_job(const RetargetJob& job) {
   const CrossMap map = fit_cross_map(source, target, job.source, job.target, job.options);
   rep.fit_ms = ms_since(t0);
   rep.unmatched = map.unmatched;
+  rep.reversed = map.reversed;
   rep.pairs = map.points;
   rep.levels = map.displacement.levels();
   rep.coarsest_spacing = map.displacement.coarsest_spacing();

@@ -32,6 +32,7 @@ struct RetargetReport {
   // Curves left out under ignore_unmatched: from the map (in one drawing only) and from the
   // output (motion curves that a drawing lacks).
   std::vector<std::string> unmatched, dropped;
+  std::vector<std::string> reversed;  // target curves drawn the other way round (CrossMap::reversed)
   std::size_t pairs = 0;  // corresponding points the map was fitted on
   int levels = 0;
   double coarsest_spacing = 0, finest_spacing = 0, max_residual = 0;
