@@ -14,6 +14,7 @@
 #include "gpu/buffer.h"
 #include "gpu_context.h"
 #include "image/image_io.h"
+#include "solve/field_folds.h"
 
 using namespace rw;
 
@@ -103,4 +104,42 @@ TEST_CASE("frame renderer: a B, G, R, A output is the same frame, red and blue e
   CHECK(max_difference(ia, ib) > 0);
   ia.swap_red_blue();
   CHECK(ia.rgba == ib.rgba);
+}
+
+// A lower lip pulled up through the upper one folds the picture over itself: the guard scales
+// that frame's motion back until the field's Jacobian determinant stays above its margin, and
+// off (--allow-folds) the fold is rendered.
+TEST_CASE("frame renderer: the fold guard keeps the field one-to-one", "[gpu][animate][folds]") {
+  const Setup s;
+  std::vector<Curve> driver = s.driver0.curves;
+  for (Curve& c : driver)
+    if (c.name == "mouth_lower")
+      for (glm::dvec2& p : c.points) p.y -= 30;  // 30 px up, through the upper lip (at y 140)
+  for (bool on : {true, false}) {
+    INFO((on ? "guarded" : "--allow-folds"));
+    RenderSettings settings;
+    settings.folds.on = on;
+    FrameRenderer r = s.renderer(settings);
+    Image out = Image::blank(s.target.width, s.target.height);
+    r.render(r.frame_target(driver), out);
+    CHECK(r.last_min_det() <= 0);  // as first solved, it folds
+    const FoldCheck after = check_folds(r.last_field(), settings.folds.margin);
+    if (on) {
+      CHECK(after.min_det >= settings.folds.margin);
+      CHECK(r.last_limit() < 1);
+      CHECK(r.last_limit() > 0.1);  // scaled back, not dropped: part of the motion is left
+      WARN("fold guard: least determinant " << r.last_min_det() << " as solved, " << after.min_det << " at "
+           << 100 * r.last_limit() << " % of the motion");
+    } else {
+      CHECK(after.min_det <= 0);
+      CHECK(r.last_limit() == 1);
+    }
+  }
+  // A frame that does not fold is rendered as asked.
+  RenderSettings settings;
+  FrameRenderer r = s.renderer(settings);
+  Image out = Image::blank(s.target.width, s.target.height);
+  r.render(r.frame_target(s.motion.frames[3].curves), out);
+  CHECK(r.last_limit() == 1);
+  CHECK(r.last_min_det() >= settings.folds.margin);
 }

@@ -26,7 +26,7 @@ namespace {
 
 // Bumped whenever a change makes the same inputs render other bytes, so that --resume does not
 // keep frames an older build made.
-constexpr const char* kRecipeVersion = "rotowarp.animate/1";
+constexpr const char* kRecipeVersion = "rotowarp.animate/2";  // 2: --pose still and the fold guard
 
 // Where the driver's curves come from, frame after frame.
 class Driver {
@@ -281,6 +281,7 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
   settings.controls = job.controls;
   settings.cross = job.cross;
   settings.cross.ignore_unmatched = job.ignore_unmatched;
+  settings.folds.on = !job.allow_folds;
   FrameRenderer renderer(ctx, driver->frame0, driver->frame0_path, target_image, target, job.target_drawing, ow, oh,
                          settings);
   const std::vector<std::string>& keep = renderer.kept();
@@ -298,6 +299,7 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
   base.add(job.solve.beta);
   base.add(job.solve.spacing);
   base.add(int64_t(job.solve.pin_border));
+  if (job.allow_folds) base.add(std::string("allow-folds"));  // the guard's frames are the default's
 
   const int last = job.last >= 0 ? job.last : driver->last_index;
   const int total = last >= 0 ? std::max(0, last - std::max(job.first, driver->first_index) + 1) : -1;
@@ -339,6 +341,14 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
         out = load_image(frame_png_path(job.output, index));
     } else {
       renderer.render(to, out);
+      const FoldGuard& g = renderer.settings().folds;
+      rep.least_det = std::min(rep.least_det, renderer.last_min_det());
+      if (renderer.last_min_det() < g.margin) ++rep.under_margin;
+      if (renderer.last_limit() < 1) {
+        ++rep.limited;
+        rep.least_limit = std::min(rep.least_limit, renderer.last_limit());
+      }
+      if (!g.on && renderer.last_min_det() <= 0) ++rep.folded;
       t0 = Clock::now();
       if (video) {
         video->write(out);

@@ -50,6 +50,7 @@ struct AnimateJob {
   // (retarget/head_pose.h), aᵏ = M(ŝᵏ) with ŝᵏ the driver's curves brought back into the
   // reference frame's pose.
   PoseTransfer pose;
+  bool allow_folds = false;  // the fold guard off (FoldGuard, animate/frame_renderer.h)
   // As `warp` takes it; the output's border held still (`warp --pin-border`): a driver's head
   // that turns or moves would otherwise turn or move the target's whole picture with it.
   DrawingSolve solve{.pin_border = true};
@@ -63,6 +64,10 @@ struct AnimateReport {
   double total_ms = 0;
   std::vector<std::string> dropped;  // curves left out (ignore_unmatched)
   bool pose_removed = false;         // --pose still took the driver's head motion out
+  // The fold guard: frames whose field as solved fell under its margin (folded or nearly), and
+  // of them the frames it limited (none with allow_folds) with the least factor it left.
+  int under_margin = 0, limited = 0, folded = 0;  // folded: rendered with a fold (allow_folds)
+  double least_limit = 1, least_det = 1;         // least_det: of the fields as first solved
 };
 
 // progress(frames done, frames to do, −1 when unknown) after every frame of the range; with

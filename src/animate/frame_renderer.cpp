@@ -6,6 +6,7 @@
 #include "gpu/kernels/warp.h"
 #include "image/resize.h"
 #include "io/elapsed.h"
+#include "solve/field_folds.h"
 
 namespace rw {
 
@@ -132,15 +133,48 @@ Field FrameRenderer::solve(const Drawing& to, bool interactive) {
   return field;
 }
 
+Field FrameRenderer::guarded_solve(const Drawing& to, bool interactive) {
+  Field field = solve(to, interactive);
+  const FoldGuard& g = settings_.folds;
+  last_limit_ = 1;
+  last_min_det_ = check_folds(field, g.margin).min_det;
+  if (!g.on || last_min_det_ >= g.margin) return field;
+  // The motion from the rest scaled by f: f = 0 is the rest itself (no motion, no fold).
+  auto scaled = [&](double f) {
+    Drawing d = to;
+    for (size_t c = 0; c < d.curves.size(); ++c)
+      for (size_t i = 0; i < d.curves[c].points.size(); ++i)
+        d.curves[c].points[i] = from_.curves[c].points[i] + f * (to.curves[c].points[i] - from_.curves[c].points[i]);
+    return d;
+  };
+  double lo = 0, hi = 1;
+  Field best = solve(scaled(0), interactive);
+  for (int k = 0; k < g.steps; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    Field f = solve(scaled(mid), interactive);
+    if (check_folds(f, g.margin).min_det >= g.margin) {
+      lo = mid;
+      best = std::move(f);
+    } else {
+      hi = mid;
+    }
+  }
+  last_limit_ = lo;
+  ++limited_frames_;
+  last_field_ = best;
+  if (interactive) last_interactive_ = best;
+  return best;
+}
+
 void FrameRenderer::render(const Drawing& to, Image& out) {
-  const Field field = solve(to);
+  const Field field = guarded_solve(to, false);
   const auto t0 = Clock::now();
   warp_->run(source_, field, out);
   warp_ms_ += ms_since(t0);
 }
 
 const gpu::Buffer& FrameRenderer::render_on_device(const Drawing& to, bool interactive) {
-  const Field field = solve(to, interactive);
+  const Field field = guarded_solve(to, interactive);
   const auto t0 = Clock::now();
   const gpu::Buffer& b = warp_->run_on_device(source_, field, width_, height_);
   warp_ms_ += ms_since(t0);

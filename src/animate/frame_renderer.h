@@ -22,11 +22,23 @@ class Context;
 class WarpKernel;
 }  // namespace gpu
 
+// After the solve, the field's Jacobian determinant (solve/field_folds.h) is held above `margin`:
+// where it falls below, the frame's motion from the rest (every curve's points from a⁰ towards
+// aᵏ) is scaled back by bisection, `steps` solves at most, to the largest factor that keeps it
+// above (0 at worst: the target at rest). Off (`animate --allow-folds`): the field as solved.
+struct FoldGuard {
+  bool on = true;
+  // 0.1: no fold, and the target stretched at most ten times over in any direction's product.
+  double margin = 0.1;
+  int steps = 6;  // the factor to 1/64
+};
+
 struct RenderSettings {
   DrawingSolve solve{.pin_border = true};  // as `warp --pin-border`
   // The solve grid of an interactive frame (render_on_device with interactive set: the preview
   // while it plays or a point is dragged), warm-started from the interactive frame before.
   int interactive_grid = 65;
+  FoldGuard folds;
   CurveControls controls;
   CrossMapOptions cross;
   // Interactive frames asked for ahead (prefetch) are solved on the host while the device
@@ -80,11 +92,18 @@ class FrameRenderer {
   const Field& last_field() const { return last_field_; }
   double solve_ms() const { return solve_ms_; }
   double warp_ms() const { return warp_ms_; }
+  // The fold guard of the last frame rendered: the factor its motion was scaled by (1: as
+  // asked) and the least determinant of the field as first solved.
+  double last_limit() const { return last_limit_; }
+  double last_min_det() const { return last_min_det_; }
+  int limited_frames() const { return limited_frames_; }  // renders the guard scaled back
   // Frames whose field came from prefetch (solve_ms then counts only the wait for it).
   int prefetched_frames() const { return prefetched_frames_; }
 
  private:
   Field solve(const Drawing& to, bool interactive = false);
+  // solve, then the fold guard (settings().folds).
+  Field guarded_solve(const Drawing& to, bool interactive);
   DrawingSolve solve_settings(bool interactive) const;
   void drop_prefetch();
   std::vector<Curve> target_curves_uncontrolled(const std::vector<Curve>& driver) const;
@@ -105,6 +124,8 @@ class FrameRenderer {
   double solve_ms_ = 0, warp_ms_ = 0;
   int prefetched_frames_ = 0;
   Field last_interactive_, last_field_;
+  double last_limit_ = 1, last_min_det_ = 1;
+  int limited_frames_ = 0;
   std::future<Field> prefetched_;
   Drawing prefetched_to_;
 };

@@ -87,6 +87,9 @@ void add_animate_command(CLI::App& app) {
   cmd->add_flag("--free-border", free_border, "Let the image's border move with the curves (default: held still)");
   static std::string pose_mode = "still";
   add_pose_options(cmd, job.pose, pose_mode);
+  cmd->add_flag("--allow-folds", job.allow_folds,
+                "Render each field as solved, even where it folds the picture over itself (by default a frame's motion "
+                "is scaled back until the field's Jacobian determinant stays above 0.1)");
   cmd->add_flag("-q,--quiet", quiet, "Print nothing on success");
   cmd->callback([] {
     apply_pose_mode(pose_mode, job.pose);
@@ -130,6 +133,16 @@ void add_animate_command(CLI::App& app) {
     if (bar) bar->finish();
     if (quiet) return;
     for (const std::string& name : r.dropped) std::fprintf(stderr, "rotowarp animate: left out the curve %s\n", name.c_str());
+    if (r.limited > 0)
+      std::fprintf(stderr,
+                   "rotowarp animate: fold guard: %d frame%s would have folded or stretched the picture over 10 times "
+                   "(least Jacobian determinant %.3g); their motion was scaled back, to %.0f %% at least (--allow-folds "
+                   "renders them as solved)\n",
+                   r.limited, r.limited == 1 ? "" : "s", r.least_det, 100 * r.least_limit);
+    if (job.allow_folds && r.under_margin > 0)
+      std::fprintf(stderr, "rotowarp animate: warning: %d frame%s fold%s the picture over itself or nearly (least Jacobian "
+                   "determinant %.3g; %d at or under 0)\n",
+                   r.under_margin, r.under_margin == 1 ? "" : "s", r.under_margin == 1 ? "s" : "", r.least_det, r.folded);
     if (job.pose.mode == PoseMode::Still && !r.pose_removed)
       std::fprintf(stderr,
                    "rotowarp animate: the driver's curves go through as they are, head motion and all: none is named "

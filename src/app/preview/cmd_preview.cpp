@@ -734,6 +734,9 @@ void add_preview_command(CLI::App& app) {
         std::printf("per frame: solve %.1f ms, warp %.1f ms, driver pane %.1f ms, compose and present %.1f ms, all %.1f ms\n",
                     s.renderer->solve_ms() / shown_frames, s.renderer->warp_ms() / shown_frames,
                     host_ms_total / shown_frames, present_ms_total / shown_frames, frame_ms_total / shown_frames);
+      if (s.renderer && s.renderer->limited_frames() > 0)
+        std::printf("%d frames limited by the fold guard (their motion scaled back until the field did not fold)\n",
+                    s.renderer->limited_frames());
       if (s.renderer && s.renderer->prefetched_frames() > 0)
         std::printf("%d frames solved ahead on the host while the one before was presented\n",
                     s.renderer->prefetched_frames());
