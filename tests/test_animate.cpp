@@ -12,6 +12,8 @@
 #include <random>
 #include <thread>
 
+#include <glm/geometric.hpp>
+
 #include "animate/curve_controls.h"
 #include "animate/frame_record.h"
 #include "animate/synthetic_drive.h"
@@ -19,6 +21,7 @@
 #include "cli_sandbox.h"
 #include "shifted_frames.h"
 #include "drawing/drawing_io.h"
+#include "image/flo.h"
 #include "image/image_io.h"
 #include "video/frame_source.h"
 #include "io/user_error.h"
@@ -228,6 +231,61 @@ TEST_CASE("animate: a gain of 0 on every curve, or a lock on every curve, gives 
   REQUIRE(run_rotowarp(box, animate_args(box, "ones", " --gain jaw=1 --gain nose=1" + half)).status == 0);
   CHECK(max_difference(load_image(box.path("one/" + frame_name(2))), load_image(box.path("plain/" + frame_name(2)))) > 10);
   CHECK(box.bytes("ones/" + frame_name(2)) == box.bytes("plain/" + frame_name(2)));
+}
+
+// --motion-out holds the drawing each frame's solve was given, and --flow-out its field: the same
+// as `retarget` of the motion and `warp --flow-out` of those drawings.
+TEST_CASE("animate: --motion-out and --flow-out are the frames' drawings and fields", "[gpu][cli][animate]") {
+  Sandbox box;
+  write_test_motion(box, 3);
+  const Run r = run_rotowarp(box, animate_args(box, "frames", " --motion-out " + box.path("out.motion.json") +
+                                                        " --flow-out " + box.path("flow") + " -q"));
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const Motion m = read_motion(box.path("m.motion.json"));
+  const Drawing target = read_drawing(kFaceDrawing);
+  Drawing source{m.width, m.height, m.frames[0].curves};
+  for (Curve& c : source.curves) c.closed = target.find(c.name)->closed;
+  write_drawing(box.path("source.drawing.json"), source);
+  const Run rt = run_rotowarp(box, "retarget --motion " + box.path("m.motion.json") + " --source " +
+                                       box.path("source.drawing.json") + " --target " + kFaceDrawing + " -o " +
+                                       box.path("t.motion.json") + " -q");
+  REQUIRE(rt.status == 0);
+  const Motion t = read_motion(box.path("t.motion.json")), out = read_motion(box.path("out.motion.json"));
+  REQUIRE(out.frames.size() == 3);
+  CHECK(out.width == target.width);
+  for (size_t k = 0; k < 3; ++k)
+    for (size_t c = 0; c < t.frames[k].curves.size(); ++c)
+      for (size_t i = 0; i < t.frames[k].curves[c].points.size(); ++i)
+        CHECK(glm::distance(out.frames[k].curves[c].points[i], t.frames[k].curves[c].points[i]) < 1e-9);
+  // Frame 2's field, by warp from frame 0's drawing to frame 2's.
+  auto drawing_of = [&](size_t k) {
+    Drawing d{out.width, out.height, out.frames[k].curves};
+    for (Curve& c : d.curves) {
+      c.closed = target.find(c.name)->closed;
+      c.tear = target.find(c.name)->tear;
+    }
+    return d;
+  };
+  write_drawing(box.path("a0.drawing.json"), drawing_of(0));
+  write_drawing(box.path("a2.drawing.json"), drawing_of(2));
+  const Run w = run_rotowarp(box, "warp --pin-border --image " + kFace + " --from " + box.path("a0.drawing.json") + " --to " +
+                                      box.path("a2.drawing.json") + " -o " + box.path("w.png") + " --flow-out " +
+                                      box.path("w.flo") + " -q");
+  REQUIRE(w.status == 0);
+  int w1 = 0, h1 = 0, w2 = 0, h2 = 0;
+  const std::vector<float> a = read_flo(box.path("flow/" + std::string("000002.flo")), w1, h1);
+  const std::vector<float> b = read_flo(box.path("w.flo"), w2, h2);
+  CHECK(w1 == 512);
+  CHECK(h1 == 512);
+  REQUIRE(a.size() == b.size());
+  float worst = 0, largest = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    worst = std::max(worst, std::abs(a[i] - b[i]));
+    largest = std::max(largest, std::abs(a[i]));
+  }
+  CHECK(worst < 1e-3f);
+  CHECK(largest > 1.0f);  // the field moves something
 }
 
 // A driver who only moves her head (up to 15°, ±15 %, ±40 px): under --pose still, the default,

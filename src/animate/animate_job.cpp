@@ -10,6 +10,7 @@
 #include "animate/frame_record.h"
 #include "drawing/drawing_io.h"
 #include "gpu/context.h"
+#include "image/flo.h"
 #include "image/image_io.h"
 #include "io/output_path.h"
 #include "io/elapsed.h"
@@ -246,6 +247,12 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
     check_output_folder(job.output, "the output");
   }
   if (!job.contact_sheet.empty()) check_output_path(job.contact_sheet, ".png", "the contact sheet");
+  if (!job.motion_out.empty()) check_output_path(job.motion_out, ".json", "--motion-out");
+  if (!job.flow_out.empty()) {
+    if (!lower_extension(job.flow_out).empty() && lower_extension(job.flow_out) != ".")
+      throw file_error(job.flow_out, "--flow-out is a folder (for numbered .flo fields)");
+    check_output_folder(job.flow_out, "--flow-out");
+  }
   job.solve.check();
 
   AnimateReport rep;
@@ -317,6 +324,8 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
     if (job.resume) remove_stale_temporaries(job.output);
   }
 
+  if (!job.flow_out.empty()) make_output_folder(job.flow_out, "--flow-out");
+  Motion rendered{target.width, target.height, driver->fps, {}};
   Image out = Image::blank(ow, oh);
   ContactSheet sheet;
   int done = 0, index = 0, seen_last = -1;
@@ -334,7 +343,8 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
     const std::string hash = recipe.hex();
     rep.retarget_ms += ms_since(t0);
 
-    const bool skip = job.resume && frame_is_done(job.output, index, hash);
+    // A frame resumed is not solved again: its field and guarded curves are not known here.
+    const bool skip = job.resume && (job.motion_out.empty() && job.flow_out.empty()) && frame_is_done(job.output, index, hash);
     if (skip) {
       ++rep.skipped;
       if (std::find(sheet_frames.begin(), sheet_frames.end(), index) != sheet_frames.end())
@@ -350,6 +360,17 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
       }
       if (!g.on && renderer.last_min_det() <= 0) ++rep.folded;
       t0 = Clock::now();
+      if (!job.motion_out.empty()) {
+        // The curves the kept field was solved towards: the rest moved by the guard's factor.
+        MotionFrame f{index, a};
+        const std::vector<Curve>& rest = renderer.rest();
+        for (size_t c = 0; c < f.curves.size(); ++c)
+          for (size_t i = 0; i < f.curves[c].points.size(); ++i)
+            f.curves[c].points[i] = rest[c].points[i] + renderer.last_limit() * (a[c].points[i] - rest[c].points[i]);
+        rendered.frames.push_back(std::move(f));
+      }
+      if (!job.flow_out.empty())
+        write_flo(frame_flo_path(job.flow_out, index), ow, oh, renderer.last_field().per_pixel(ow, oh));
       if (video) {
         video->write(out);
       } else {
@@ -368,6 +389,7 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
     throw file_error(driver_path, "ended at frame " + std::to_string(seen_last) + ", before frame " + std::to_string(last) +
                                       " (the frames before it are written)");
   t0 = Clock::now();
+  if (!job.motion_out.empty() && !rendered.frames.empty()) write_motion(job.motion_out, rendered);
   if (video) video->close();
   if (!job.contact_sheet.empty() && !sheet.empty()) save_png(job.contact_sheet, sheet.compose());
   rep.encode_ms += ms_since(t0);

@@ -51,6 +51,11 @@ struct AnimateJob {
   // reference frame's pose.
   PoseTransfer pose;
   bool allow_folds = false;  // the fold guard off (FoldGuard, animate/frame_renderer.h)
+  // Optional, for checking and compositing: the target's curves of every frame rendered, as the
+  // frame's solve was given them (after the controls and the fold guard), on the target's
+  // canvas, as a motion; and each frame's backward field, DIR/000123.flo (Middlebury, the
+  // output's size: output pixel q samples the target at q + (u, v)).
+  std::string motion_out, flow_out;
   // As `warp` takes it; the output's border held still (`warp --pin-border`): a driver's head
   // that turns or moves would otherwise turn or move the target's whole picture with it.
   DrawingSolve solve{.pin_border = true};

@@ -83,6 +83,8 @@ bool hash_file(const std::string& path, std::string& hash, uint64_t& bytes) {
 
 std::string frame_png_path(const std::string& dir, int frame) { return (fs::path(dir) / numbered(frame, ".png")).string(); }
 
+std::string frame_flo_path(const std::string& dir, int frame) { return (fs::path(dir) / numbered(frame, ".flo")).string(); }
+
 std::string frame_record_path(const std::string& dir, int frame) {
   return (fs::path(dir) / ".rotowarp" / numbered(frame, ".json")).string();
 }

@@ -37,6 +37,8 @@ class RecipeHash {
 
 // DIR/000123.png and DIR/.rotowarp/000123.json.
 std::string frame_png_path(const std::string& dir, int frame);
+// DIR/000123.flo: a frame's field (`animate --flow-out`).
+std::string frame_flo_path(const std::string& dir, int frame);
 std::string frame_record_path(const std::string& dir, int frame);
 
 // True when the frame's record holds `recipe` and its PNG has the recorded size and hash.

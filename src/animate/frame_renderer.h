@@ -86,6 +86,7 @@ class FrameRenderer {
   const CrossMap& map() const { return map_; }
   const std::vector<std::string>& kept() const { return map_.paired; }
   const Drawing& from() const { return from_; }  // a⁰ on the output canvas
+  const std::vector<Curve>& rest() const { return a0_; }  // a⁰ on the target's canvas
   const Image& source() const { return source_; }  // the target at the output's size, in its byte order
   const RenderSettings& settings() const { return settings_; }
   // The displacement of the last frame rendered (for the preview's field overlay).

@@ -87,6 +87,11 @@ void add_animate_command(CLI::App& app) {
   cmd->add_flag("--free-border", free_border, "Let the image's border move with the curves (default: held still)");
   static std::string pose_mode = "still";
   add_pose_options(cmd, job.pose, pose_mode);
+  cmd->add_option("--motion-out", job.motion_out,
+                  "Also write the target's curves of every frame, as each frame's solve was given them (*.motion.json)");
+  cmd->add_option("--flow-out", job.flow_out,
+                  "Also write each frame's backward field into this folder (000123.flo, Middlebury: output pixel q "
+                  "samples the target at q + (u, v))");
   cmd->add_flag("--allow-folds", job.allow_folds,
                 "Render each field as solved, even where it folds the picture over itself (by default a frame's motion "
                 "is scaled back until the field's Jacobian determinant stays above 0.1)");
