@@ -288,6 +288,20 @@ TEST_CASE("animate: --motion-out and --flow-out are the frames' drawings and fie
   CHECK(largest > 1.0f);  // the field moves something
 }
 
+// --smooth runs the driver's curves through the One-Euro filter (tests/test_one_euro.cpp): the
+// first frame is the driver's own, the later ones lag behind it.
+TEST_CASE("animate: --smooth keeps the first frame and smooths the later ones", "[gpu][cli][animate][smooth]") {
+  Sandbox box;
+  write_test_motion(box, 3);
+  REQUIRE(run_rotowarp(box, animate_args(box, "plain", " --scale 0.5 -q")).status == 0);
+  const Run r = run_rotowarp(box, animate_args(box, "smooth", " --scale 0.5 --smooth -q"));
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK(box.bytes("smooth/" + frame_name(0)) == box.bytes("plain/" + frame_name(0)));
+  CHECK(max_difference(load_image(box.path("smooth/" + frame_name(2))), load_image(box.path("plain/" + frame_name(2)))) > 10);
+  CHECK(run_rotowarp(box, animate_args(box, "bad", " --smooth --smooth-cutoff 0 -q")).status != 0);
+}
+
 // A driver who only moves her head (up to 15°, ±15 %, ±40 px): under --pose still, the default,
 // every frame is the target; under --pose absolute the head's motion melts the face.
 TEST_CASE("animate: a head that only turns, scales and moves leaves the target as it is", "[gpu][cli][animate][pose]") {

@@ -254,6 +254,9 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
     check_output_folder(job.flow_out, "--flow-out");
   }
   job.solve.check();
+  if (job.smooth && !(job.smoothing.min_cutoff > 0 && std::isfinite(job.smoothing.min_cutoff) && job.smoothing.beta >= 0 &&
+                      std::isfinite(job.smoothing.beta)))
+    throw UserError("--smooth-cutoff must be a positive number of Hz and --smooth-beta a number >= 0");
 
   AnimateReport rep;
   auto t0 = Clock::now();
@@ -331,8 +334,11 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
   int done = 0, index = 0, seen_last = -1;
   std::vector<Curve> curves;
   const Image* picture = nullptr;
+  std::optional<OneEuroCurves> smoother;
+  if (job.smooth) smoother.emplace(job.smoothing, driver->fps);
   while (driver->next(index, curves, picture)) {
     seen_last = index;
+    if (smoother) curves = smoother->filter(curves);
     if (index < job.first) continue;
     if (last >= 0 && index > last) break;
     t0 = Clock::now();

@@ -17,6 +17,7 @@
 #include "animate/curve_controls.h"
 #include "retarget/cross_map.h"
 #include "retarget/head_pose.h"
+#include "retarget/one_euro.h"
 #include "solve/thin_plate.h"
 #include "track/track_job.h"
 #include "track/tracker.h"
@@ -51,6 +52,10 @@ struct AnimateJob {
   // reference frame's pose.
   PoseTransfer pose;
   bool allow_folds = false;  // the fold guard off (FoldGuard, animate/frame_renderer.h)
+  // The driver's curves smoothed over time (retarget/one_euro.h) before the map, from the
+  // driver's first frame on whatever the range, so that shards and resumed renders agree.
+  bool smooth = false;
+  OneEuroOptions smoothing;
   // Optional, for checking and compositing: the target's curves of every frame rendered, as the
   // frame's solve was given them (after the controls and the fold guard), on the target's
   // canvas, as a motion; and each frame's backward field, DIR/000123.flo (Middlebury, the

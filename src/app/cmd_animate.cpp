@@ -87,6 +87,12 @@ void add_animate_command(CLI::App& app) {
   cmd->add_flag("--free-border", free_border, "Let the image's border move with the curves (default: held still)");
   static std::string pose_mode = "still";
   add_pose_options(cmd, job.pose, pose_mode);
+  cmd->add_flag("--smooth", job.smooth,
+                "Smooth the driver's curves over time (One-Euro filter): less jitter, a little lag on fast moves");
+  cmd->add_option("--smooth-cutoff", job.smoothing.min_cutoff, "With --smooth: the cutoff of a point at rest, Hz")
+      ->capture_default_str();
+  cmd->add_option("--smooth-beta", job.smoothing.beta, "With --smooth: how much the cutoff rises with speed, Hz per px/s")
+      ->capture_default_str();
   cmd->add_option("--motion-out", job.motion_out,
                   "Also write the target's curves of every frame, as each frame's solve was given them (*.motion.json)");
   cmd->add_option("--flow-out", job.flow_out,
