@@ -46,17 +46,9 @@ int max_difference(const Image& a, const Image& b) {
   return worst;
 }
 
-}  // namespace
-
-TEST_CASE("animate: every frame is the single-frame warp of its retargeted drawing", "[gpu][cli][animate][slow]") {
-  Sandbox box;
-  write_test_motion(box, 4);
-  const Run r = run_rotowarp(box, animate_args(box, "frames"));
-  INFO(r.err);
-  REQUIRE(r.status == 0);
-  // The same frames by hand: the motion retargeted onto the target, then `rotowarp warp` of the
-  // target from its frame 0 to frame k. The motion's frame 0, with the target's flags, is the
-  // source drawing animate fits the map on.
+// m.motion.json retargeted onto the astronaut by hand (t.motion.json), as animate carries it: the
+// motion's frame 0, with the target's flags, is the source drawing animate fits the map on.
+Motion retargeted_by_hand(const Sandbox& box) {
   const Motion m = read_motion(box.path("m.motion.json"));
   const Drawing target = read_drawing(kFaceDrawing);
   Drawing source{m.width, m.height, m.frames[0].curves};
@@ -67,15 +59,32 @@ TEST_CASE("animate: every frame is the single-frame warp of its retargeted drawi
                                        box.path("t.motion.json"));
   INFO(rt.err);
   REQUIRE(rt.status == 0);
-  const Motion t = read_motion(box.path("t.motion.json"));
-  const auto drawing_of = [&](int k) {
-    Drawing d{t.width, t.height, t.frames[size_t(k)].curves};
-    for (Curve& c : d.curves) {
-      c.closed = target.find(c.name)->closed;
-      c.tear = target.find(c.name)->tear;
-    }
-    return d;
-  };
+  return read_motion(box.path("t.motion.json"));
+}
+
+// Frame k of a motion on the astronaut as a drawing, with her drawing's flags.
+Drawing target_frame(const Motion& t, size_t k) {
+  const Drawing target = read_drawing(kFaceDrawing);
+  Drawing d{t.width, t.height, t.frames[k].curves};
+  for (Curve& c : d.curves) {
+    c.closed = target.find(c.name)->closed;
+    c.tear = target.find(c.name)->tear;
+  }
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("animate: every frame is the single-frame warp of its retargeted drawing", "[gpu][cli][animate][slow]") {
+  Sandbox box;
+  write_test_motion(box, 4);
+  const Run r = run_rotowarp(box, animate_args(box, "frames"));
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  // The same frames by hand: the motion retargeted onto the target, then `rotowarp warp` of the
+  // target from its frame 0 to frame k.
+  const Motion t = retargeted_by_hand(box);
+  const auto drawing_of = [&](int k) { return target_frame(t, size_t(k)); };
   write_drawing(box.path("a0.drawing.json"), drawing_of(0));
   int moved = 0;
   for (int k = 0; k < 4; ++k) {
@@ -242,16 +251,8 @@ TEST_CASE("animate: --motion-out and --flow-out are the frames' drawings and fie
                                                         " --flow-out " + box.path("flow") + " -q"));
   INFO(r.err);
   REQUIRE(r.status == 0);
-  const Motion m = read_motion(box.path("m.motion.json"));
   const Drawing target = read_drawing(kFaceDrawing);
-  Drawing source{m.width, m.height, m.frames[0].curves};
-  for (Curve& c : source.curves) c.closed = target.find(c.name)->closed;
-  write_drawing(box.path("source.drawing.json"), source);
-  const Run rt = run_rotowarp(box, "retarget --motion " + box.path("m.motion.json") + " --source " +
-                                       box.path("source.drawing.json") + " --target " + kFaceDrawing + " -o " +
-                                       box.path("t.motion.json") + " -q");
-  REQUIRE(rt.status == 0);
-  const Motion t = read_motion(box.path("t.motion.json")), out = read_motion(box.path("out.motion.json"));
+  const Motion t = retargeted_by_hand(box), out = read_motion(box.path("out.motion.json"));
   REQUIRE(out.frames.size() == 3);
   CHECK(out.width == target.width);
   for (size_t k = 0; k < 3; ++k)
@@ -259,14 +260,7 @@ TEST_CASE("animate: --motion-out and --flow-out are the frames' drawings and fie
       for (size_t i = 0; i < t.frames[k].curves[c].points.size(); ++i)
         CHECK(glm::distance(out.frames[k].curves[c].points[i], t.frames[k].curves[c].points[i]) < 1e-9);
   // Frame 2's field, by warp from frame 0's drawing to frame 2's.
-  auto drawing_of = [&](size_t k) {
-    Drawing d{out.width, out.height, out.frames[k].curves};
-    for (Curve& c : d.curves) {
-      c.closed = target.find(c.name)->closed;
-      c.tear = target.find(c.name)->tear;
-    }
-    return d;
-  };
+  auto drawing_of = [&](size_t k) { return target_frame(out, k); };
   write_drawing(box.path("a0.drawing.json"), drawing_of(0));
   write_drawing(box.path("a2.drawing.json"), drawing_of(2));
   const Run w = run_rotowarp(box, "warp --pin-border --image " + kFace + " --from " + box.path("a0.drawing.json") + " --to " +
