@@ -15,6 +15,7 @@
 #include "io/output_path.h"
 #include "io/elapsed.h"
 #include "io/user_error.h"
+#include "retarget/reference_frame.h"
 #include "track/track_job.h"
 #include "video/frame_source.h"
 #include "video/video_writer.h"
@@ -29,6 +30,15 @@ namespace {
 // keep frames an older build made.
 constexpr const char* kRecipeVersion = "rotowarp.animate/2";  // 2: --pose still and the fold guard
 
+// `transfer` with --reference auto made a frame: the one of `motion` most like the target.
+PoseTransfer with_reference(PoseTransfer transfer, const Motion& motion, const Drawing& target) {
+  if (transfer.auto_reference && transfer.mode == PoseMode::Still) {
+    transfer.reference = reference_like_target(motion, target);
+    transfer.auto_reference = false;
+  }
+  return transfer;
+}
+
 // Where the driver's curves come from, frame after frame.
 class Driver {
  public:
@@ -39,6 +49,7 @@ class Driver {
   Drawing frame0;           // the driver's frame 0, with the flags the map needs
   std::string frame0_path;  // the file it came from, for messages
   bool pose_removed = false;  // the curves given are the expression alone (PoseTransfer)
+  int reference = -1;  // the frame --reference auto picked
   std::vector<Curve> shown;  // the frame's curves as tracked, head motion and all (the contact sheet's)
   int first_index = 0, last_index = -1;  // −1: not known
   double fps = 25;
@@ -56,7 +67,9 @@ class MotionDriver : public Driver {
     take_range();
     pose_removed = removes_pose(motion_.frames.front().curves, transfer);
     as_tracked_ = motion_;
-    motion_ = transferred_motion(motion_, transfer);
+    const PoseTransfer t = with_reference(transfer, motion_, target);
+    if (transfer.auto_reference) reference = t.reference;
+    motion_ = transferred_motion(motion_, t);
   }
   bool next(int& index, std::vector<Curve>& curves, const Image*& picture) override {
     if (at_ >= motion_.frames.size()) return false;
@@ -145,7 +158,7 @@ class VideoDriver : public Driver {
 // frame by frame with the video decoded again beside it for the contact sheet's pictures.
 class KeyframedVideoDriver : public MotionDriver {
  public:
-  KeyframedVideoDriver(const gpu::Context& ctx, const AnimateJob& job, int last,
+  KeyframedVideoDriver(const gpu::Context& ctx, const AnimateJob& job, int last, const Drawing& target,
                        const std::function<void(int, int)>& progress) {
     TrackJob t;
     t.video = job.video;
@@ -160,7 +173,9 @@ class KeyframedVideoDriver : public MotionDriver {
     track_ms += ms_since(t0) - tracked.report.decode_ms;
     pose_removed = removes_pose(tracked.motion.frames.front().curves, job.pose);
     as_tracked_ = tracked.motion;
-    motion_ = transferred_motion(tracked.motion, job.pose);
+    const PoseTransfer pose = with_reference(job.pose, tracked.motion, target);
+    if (job.pose.auto_reference) reference = pose.reference;
+    motion_ = transferred_motion(tracked.motion, pose);
     frame0 = std::move(tracked.first);
     frame0_path = job.source_drawing;
     take_range();
@@ -271,17 +286,19 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
   std::unique_ptr<Driver> driver;
   // A reference other than the video's first frame needs the range tracked before the first
   // frame is rendered, as keyframes do.
-  const bool whole_range = !job.keyframes.empty() || (job.pose.mode == PoseMode::Still && job.pose.reference >= 0);
+  const bool whole_range =
+      !job.keyframes.empty() || (job.pose.mode == PoseMode::Still && (job.pose.reference >= 0 || job.pose.auto_reference));
   if (from_motion)
     driver = std::make_unique<MotionDriver>(job.motion, target, job.pose);
   else if (whole_range)
-    driver = std::make_unique<KeyframedVideoDriver>(ctx, job, job.last, track_progress);
+    driver = std::make_unique<KeyframedVideoDriver>(ctx, job, job.last, target, track_progress);
   else
     driver = std::make_unique<VideoDriver>(ctx, job, job.last);
   const std::string driver_path = from_motion ? job.motion : job.video;
   check_range(job, *driver, driver_path);
   rep.fps = driver->fps;
   rep.pose_removed = driver->pose_removed;
+  rep.reference = driver->reference;
   rep.decode_ms += ms_since(t0);
 
   // The map, and the curves it carries: those of the driver that the target has too.

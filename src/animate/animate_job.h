@@ -74,6 +74,7 @@ struct AnimateReport {
   double total_ms = 0;
   std::vector<std::string> dropped;  // curves left out (ignore_unmatched)
   bool pose_removed = false;         // --pose still took the driver's head motion out
+  int reference = -1;                // the frame --reference auto picked
   // The fold guard: frames whose field as solved fell under its margin (folded or nearly), and
   // of them the frames it limited (none with allow_folds) with the least factor it left.
   int under_margin = 0, limited = 0, folded = 0;  // folded: rendered with a fold (allow_folds)

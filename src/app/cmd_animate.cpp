@@ -114,7 +114,8 @@ void add_animate_command(CLI::App& app) {
     job.solve.pin_border = !free_border;
     gpu::Context ctx;
     std::optional<ProgressBar> tracking;
-    if (!job.keyframes.empty() || (job.pose.mode == PoseMode::Still && job.pose.reference >= 0 && job.motion.empty()))
+    if (!job.keyframes.empty() ||
+        (job.pose.mode == PoseMode::Still && (job.pose.reference >= 0 || job.pose.auto_reference) && job.motion.empty()))
       tracking.emplace("tracking", "frames", quiet);
     std::optional<ProgressBar> bar;  // made at the first frame rendered, so that its rate is the rendering's
     int finished = 0;
@@ -144,6 +145,8 @@ void add_animate_command(CLI::App& app) {
     if (bar) bar->finish();
     if (quiet) return;
     for (const std::string& name : r.dropped) std::fprintf(stderr, "rotowarp animate: left out the curve %s\n", name.c_str());
+    if (job.pose.auto_reference && r.reference >= 0)
+      std::fprintf(stderr, "rotowarp animate: --reference auto: frame %d stands for the rest\n", r.reference);
     if (r.limited > 0)
       std::fprintf(stderr,
                    "rotowarp animate: fold guard: %d frame%s would have folded or stretched the picture over 10 times "

@@ -15,9 +15,24 @@ void add_pose_options(CLI::App* cmd, PoseTransfer& transfer, std::string& mode) 
                   "from the brows' ends, eyes' corners and nose); absolute: its curves as tracked, head motion and all")
       ->check(CLI::IsMember({"still", "absolute"}))
       ->capture_default_str();
-  cmd->add_option("--reference", transfer.reference,
-                  "The driver frame (its index) that stands for the rest: its expression is the target's drawing "
-                  "(default: the first)");
+  cmd->add_option_function<std::string>(
+      "--reference",
+      [&transfer](const std::string& v) {
+        if (v == "auto") {
+          transfer.auto_reference = true;
+          return;
+        }
+        size_t used = 0;
+        int n = -1;
+        try {
+          n = std::stoi(v, &used);
+        } catch (const std::exception&) {
+        }
+        if (n < 0 || used != v.size()) throw UserError("--reference " + v + ": a frame index, or auto");
+        transfer.reference = n;
+      },
+      "N: the driver frame (its index) that stands for the rest, its expression the target's drawing (default: the "
+      "first); auto: the frame whose curves, their pose taken out, are most like the target drawing's");
   cmd->add_option("--rigid", transfer.head.rigid,
                   "Curves that move with the driver's head, comma-separated, to find its pose from instead (every point "
                   "of them)")
@@ -26,7 +41,7 @@ void add_pose_options(CLI::App* cmd, PoseTransfer& transfer, std::string& mode) 
 
 void apply_pose_mode(const std::string& mode, PoseTransfer& transfer) {
   transfer.mode = mode == "absolute" ? PoseMode::Absolute : PoseMode::Still;
-  if (transfer.mode == PoseMode::Absolute && (transfer.reference >= 0 || !transfer.head.rigid.empty()))
+  if (transfer.mode == PoseMode::Absolute && (transfer.reference >= 0 || transfer.auto_reference || !transfer.head.rigid.empty()))
     throw UserError("--reference and --rigid are for --pose still: --pose absolute takes the driver's curves as they are");
 }
 
@@ -65,6 +80,7 @@ void add_retarget_command(CLI::App& app) {
       std::fprintf(stderr,
                    "rotowarp retarget: the driver's curves go through as they are, head motion and all: none is named "
                    "brow..., eye... or nose... to find its pose from (--rigid names the curves that move with the head)\n");
+    if (job.pose.auto_reference) std::fprintf(stderr, "rotowarp retarget: --reference auto: frame %d\n", r.reference);
     if (!r.reversed.empty())
       std::fprintf(stderr, "rotowarp retarget: drawn the other way round in %s, paired end to end: %s\n",
                    job.target.c_str(), quote_names(r.reversed).c_str());

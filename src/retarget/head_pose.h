@@ -42,6 +42,9 @@ enum class PoseMode { Still, Absolute };
 struct PoseTransfer {
   PoseMode mode = PoseMode::Still;
   int reference = -1;  // the driver frame that stands for the rest (−1: its first)
+  // `--reference auto`: the frame most like the target drawing (retarget/reference_frame.h),
+  // found by the command, which then sets `reference`.
+  bool auto_reference = false;
   HeadPoseOptions head;
 };
 

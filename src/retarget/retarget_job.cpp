@@ -7,6 +7,7 @@
 #include "io/output_path.h"
 #include "io/elapsed.h"
 #include "io/user_error.h"
+#include "retarget/reference_frame.h"
 
 namespace rw {
 
@@ -114,7 +115,9 @@ RetargetReport run_retarget_job(const RetargetJob& job) {
 
   t0 = Clock::now();
   rep.pose_removed = removes_pose(motion.frames.front().curves, job.pose);
-  const Motion out = retarget_motion(transferred_motion(motion, job.pose), map, target, keep);
+  PoseTransfer pose = job.pose;
+  if (pose.auto_reference && pose.mode == PoseMode::Still) rep.reference = pose.reference = reference_like_target(motion, target);
+  const Motion out = retarget_motion(transferred_motion(motion, pose), map, target, keep);
   rep.map_ms = ms_since(t0);
   rep.frames = int(out.frames.size());
   rep.curves = int(out.frames.front().curves.size());

@@ -38,6 +38,7 @@ struct RetargetReport {
   double coarsest_spacing = 0, finest_spacing = 0, max_residual = 0;
   std::size_t outside = 0;  // mapped points outside the target canvas [0, W-1] x [0, H-1]
   bool pose_removed = false;  // --pose still took the driver's head motion out
+  int reference = -1;         // the reference frame --reference auto picked
   double read_ms = 0, fit_ms = 0, map_ms = 0, write_ms = 0;
 };
 
