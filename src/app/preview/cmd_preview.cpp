@@ -27,6 +27,7 @@
 #include "edit/ui_script.h"
 #include "image/draw.h"
 #include "image/image_io.h"
+#include "retarget/reference_frame.h"
 #include "track/track_job.h"
 #include "track/keyframe_tracking.h"
 #include "track/track_overlay.h"
@@ -78,8 +79,10 @@ struct PreviewState {
 std::vector<Curve> transferred(const PreviewState& s, const std::vector<Curve>& curves) {
   const std::vector<Curve>& first = s.motion.frames.front().curves;
   if (!removes_pose(first, s.pose)) return curves;
+  // --reference auto: found again against the target drawing as it is now (it may be edited).
+  const int reference = s.pose.auto_reference ? reference_like_target(s.motion, s.target_drawing.drawing()) : s.pose.reference;
   const auto ref = std::find_if(s.motion.frames.begin(), s.motion.frames.end(),
-                                [&](const MotionFrame& f) { return f.index == s.pose.reference; });
+                                [&](const MotionFrame& f) { return f.index == reference; });
   return expression_curves(first, curves, ref == s.motion.frames.end() ? first : ref->curves, s.pose.head);
 }
 
