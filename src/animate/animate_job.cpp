@@ -30,15 +30,6 @@ namespace {
 // keep frames an older build made.
 constexpr const char* kRecipeVersion = "rotowarp.animate/2";  // 2: --pose still and the fold guard
 
-// `transfer` with --reference auto made a frame: the one of `motion` most like the target.
-PoseTransfer with_reference(PoseTransfer transfer, const Motion& motion, const Drawing& target) {
-  if (transfer.auto_reference && transfer.mode == PoseMode::Still) {
-    transfer.reference = reference_like_target(motion, target);
-    transfer.auto_reference = false;
-  }
-  return transfer;
-}
-
 // Where the driver's curves come from, frame after frame.
 class Driver {
  public:
@@ -65,11 +56,7 @@ class MotionDriver : public Driver {
     frame0 = motion_frame_drawing(motion_, motion_.frames.front(), target);
     frame0_path = path;
     take_range();
-    pose_removed = removes_pose(motion_.frames.front().curves, transfer);
-    as_tracked_ = motion_;
-    const PoseTransfer t = with_reference(transfer, motion_, target);
-    if (transfer.auto_reference) reference = t.reference;
-    motion_ = transferred_motion(motion_, t);
+    take(std::move(motion_), transfer, target);
   }
   bool next(int& index, std::vector<Curve>& curves, const Image*& picture) override {
     if (at_ >= motion_.frames.size()) return false;
@@ -83,6 +70,18 @@ class MotionDriver : public Driver {
 
  protected:
   MotionDriver() = default;  // for a motion tracked here (KeyframedVideoDriver)
+  // The motion as tracked (kept for the contact sheet) and as `transfer` passes it on, with
+  // --reference auto's frame found against the target.
+  void take(Motion tracked, const PoseTransfer& transfer, const Drawing& target) {
+    pose_removed = removes_pose(tracked.frames.front().curves, transfer);
+    PoseTransfer t = transfer;
+    if (t.auto_reference && t.mode == PoseMode::Still) {
+      reference = t.reference = reference_like_target(tracked, target);
+      t.auto_reference = false;
+    }
+    motion_ = transferred_motion(tracked, t);
+    as_tracked_ = std::move(tracked);
+  }
   void take_range() {
     first_index = motion_.frames.front().index;
     last_index = motion_.frames.back().index;
@@ -153,8 +152,9 @@ class VideoDriver : public Driver {
   bool started_ = false;
 };
 
-// A video tracked with keyframes (`animate --keyframe`): the passes between keyframes run both
-// ways, so the range is tracked whole first (track_motion, as `track --keyframe`), then rendered
+// A video tracked with keyframes (`animate --keyframe`), or whose --reference is not its first
+// frame: the passes between keyframes run both ways, and the reference may come after the first
+// frame rendered, so the range is tracked whole first (track_motion, as `track --keyframe`), then rendered
 // frame by frame with the video decoded again beside it for the contact sheet's pictures.
 class KeyframedVideoDriver : public MotionDriver {
  public:
@@ -171,11 +171,7 @@ class KeyframedVideoDriver : public MotionDriver {
     TrackedMotion tracked = track_motion(t, progress, &ctx);
     decode_ms += tracked.report.decode_ms;
     track_ms += ms_since(t0) - tracked.report.decode_ms;
-    pose_removed = removes_pose(tracked.motion.frames.front().curves, job.pose);
-    as_tracked_ = tracked.motion;
-    const PoseTransfer pose = with_reference(job.pose, tracked.motion, target);
-    if (job.pose.auto_reference) reference = pose.reference;
-    motion_ = transferred_motion(tracked.motion, pose);
+    take(std::move(tracked.motion), job.pose, target);
     frame0 = std::move(tracked.first);
     frame0_path = job.source_drawing;
     take_range();
@@ -386,10 +382,7 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
       if (!job.motion_out.empty()) {
         // The curves the kept field was solved towards: the rest moved by the guard's factor.
         MotionFrame f{index, a};
-        const std::vector<Curve>& rest = renderer.rest();
-        for (size_t c = 0; c < f.curves.size(); ++c)
-          for (size_t i = 0; i < f.curves[c].points.size(); ++i)
-            f.curves[c].points[i] = rest[c].points[i] + renderer.last_limit() * (a[c].points[i] - rest[c].points[i]);
+        scale_motion(renderer.rest(), f.curves, renderer.last_limit());
         rendered.frames.push_back(std::move(f));
       }
       if (!job.flow_out.empty())

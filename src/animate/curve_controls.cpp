@@ -39,6 +39,23 @@ void check_controls(const CurveControls& controls, const std::vector<Curve>& cur
     if (!has(name)) throw UserError("--lock: the motion has no curve " + quote_name(name));
 }
 
+namespace {
+
+void scale_curve_motion(const Curve& rest, Curve& curve, double g) {
+  if (rest.points.size() != curve.points.size()) throw std::invalid_argument("scale_motion: point counts differ");
+  // Exactly the rest at 0, not within rounding of it, so that a locked curve does not move.
+  for (size_t i = 0; i < curve.points.size(); ++i)
+    curve.points[i] = g == 0.0 ? rest.points[i] : rest.points[i] + g * (curve.points[i] - rest.points[i]);
+}
+
+}  // namespace
+
+void scale_motion(const std::vector<Curve>& rest, std::vector<Curve>& curves, double f) {
+  if (rest.size() != curves.size()) throw std::invalid_argument("scale_motion: frames of different curves");
+  if (f == 1.0) return;
+  for (size_t c = 0; c < curves.size(); ++c) scale_curve_motion(rest[c], curves[c], f);
+}
+
 void apply_controls(const CurveControls& controls, const std::vector<Curve>& frame0, std::vector<Curve>& frame) {
   if (frame0.size() != frame.size()) throw std::invalid_argument("apply_controls: frames of different curves");
   for (size_t c = 0; c < frame.size(); ++c) {
@@ -48,10 +65,7 @@ void apply_controls(const CurveControls& controls, const std::vector<Curve>& fra
     double g = 1.0;
     if (controls.lock.count(curve.name)) g = 0.0;
     if (const auto it = controls.gain.find(curve.name); it != controls.gain.end()) g = it->second;
-    if (g == 1.0) continue;
-    // Exactly frame 0 at a gain of 0, not within rounding of it, so that a locked curve does not move.
-    for (size_t i = 0; i < curve.points.size(); ++i)
-      curve.points[i] = g == 0.0 ? rest.points[i] : rest.points[i] + g * (curve.points[i] - rest.points[i]);
+    if (g != 1.0) scale_curve_motion(rest, curve, g);
   }
 }
 

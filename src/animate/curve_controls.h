@@ -26,6 +26,10 @@ void check_controls(const CurveControls& controls, const std::vector<Curve>& cur
 
 // `frame` (curves of frame k) moved by the controls relative to `frame0` (the same curves, the
 // same point counts, the same order).
+// `curves` brought back towards `rest` (the same curves and counts) to `f` of their motion from
+// it: exactly `rest` at 0, as they are at 1. The controls' gains, and the fold guard's factor.
+void scale_motion(const std::vector<Curve>& rest, std::vector<Curve>& curves, double f);
+
 void apply_controls(const CurveControls& controls, const std::vector<Curve>& frame0, std::vector<Curve>& frame);
 
 }  // namespace rw

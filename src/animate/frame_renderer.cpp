@@ -139,16 +139,15 @@ Field FrameRenderer::guarded_solve(const Drawing& to, bool interactive) {
   last_limit_ = 1;
   last_min_det_ = check_folds(field, g.margin).min_det;
   if (!g.on || last_min_det_ >= g.margin) return field;
-  // The motion from the rest scaled by f: f = 0 is the rest itself (no motion, no fold).
+  // The motion from the rest scaled by f. At f = 0 the curves are the rest itself, whose field is
+  // zero (no motion, no fold): the fallback, without a solve.
   auto scaled = [&](double f) {
     Drawing d = to;
-    for (size_t c = 0; c < d.curves.size(); ++c)
-      for (size_t i = 0; i < d.curves[c].points.size(); ++i)
-        d.curves[c].points[i] = from_.curves[c].points[i] + f * (to.curves[c].points[i] - from_.curves[c].points[i]);
+    scale_motion(from_.curves, d.curves, f);
     return d;
   };
   double lo = 0, hi = 1;
-  Field best = solve(scaled(0), interactive);
+  Field best(field.nx, field.ny, field.origin_x, field.origin_y, field.step);
   for (int k = 0; k < g.steps; ++k) {
     const double mid = 0.5 * (lo + hi);
     Field f = solve(scaled(mid), interactive);

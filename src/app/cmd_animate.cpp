@@ -157,10 +157,7 @@ void add_animate_command(CLI::App& app) {
       std::fprintf(stderr, "rotowarp animate: warning: %d frame%s fold%s the picture over itself or nearly (least Jacobian "
                    "determinant %.3g; %d at or under 0)\n",
                    r.under_margin, r.under_margin == 1 ? "" : "s", r.under_margin == 1 ? "s" : "", r.least_det, r.folded);
-    if (job.pose.mode == PoseMode::Still && !r.pose_removed)
-      std::fprintf(stderr,
-                   "rotowarp animate: the driver's curves go through as they are, head motion and all: none is named "
-                   "brow..., eye... or nose... to find its pose from (--rigid names the curves that move with the head)\n");
+    if (job.pose.mode == PoseMode::Still && !r.pose_removed) say_pose_not_removed("animate");
     const int n = r.rendered + r.skipped;
     std::fprintf(stderr,
                  "rotowarp animate: %d frames of %dx%d at %.3g fps (%d rendered, %d already done) in %.1f s, %.1f "

@@ -45,6 +45,13 @@ void apply_pose_mode(const std::string& mode, PoseTransfer& transfer) {
     throw UserError("--reference and --rigid are for --pose still: --pose absolute takes the driver's curves as they are");
 }
 
+void say_pose_not_removed(const char* command) {
+  std::fprintf(stderr,
+               "rotowarp %s: the driver's curves go through as they are, head motion and all: none is named brow..., "
+               "eye... or nose... to find its pose from (--rigid names the curves that move with the head)\n",
+               command);
+}
+
 void add_retarget_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "retarget", "Map a motion tracked on one face onto another face's drawing of the same features (cross map, MBA)");
@@ -76,10 +83,7 @@ void add_retarget_command(CLI::App& app) {
                  "%.3g px; %d frames, %d curves, %zu points a frame onto %dx%d; fit %.1f ms, map %.1f ms -> %s\n",
                  r.pairs, r.levels, r.coarsest_spacing, r.finest_spacing, r.max_residual, r.frames, r.curves,
                  r.points_per_frame, r.width, r.height, r.fit_ms, r.map_ms, job.output.c_str());
-    if (job.pose.mode == PoseMode::Still && !r.pose_removed)
-      std::fprintf(stderr,
-                   "rotowarp retarget: the driver's curves go through as they are, head motion and all: none is named "
-                   "brow..., eye... or nose... to find its pose from (--rigid names the curves that move with the head)\n");
+    if (job.pose.mode == PoseMode::Still && !r.pose_removed) say_pose_not_removed("retarget");
     if (job.pose.auto_reference) std::fprintf(stderr, "rotowarp retarget: --reference auto: frame %d\n", r.reference);
     if (!r.reversed.empty())
       std::fprintf(stderr, "rotowarp retarget: drawn the other way round in %s, paired end to end: %s\n",

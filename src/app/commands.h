@@ -14,6 +14,8 @@ Keyframe parse_keyframe(const std::string& text);
 // `transfer` (the mode once the command line is parsed: apply_pose_mode in the callback).
 void add_pose_options(CLI::App* cmd, PoseTransfer& transfer, std::string& mode);
 void apply_pose_mode(const std::string& mode, PoseTransfer& transfer);
+// The line `command` says where --pose still found no head to take out.
+void say_pose_not_removed(const char* command);
 
 // Each adds one subcommand whose callback does the work.
 void add_info_command(CLI::App& app);

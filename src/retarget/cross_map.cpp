@@ -32,8 +32,7 @@ CrossMap fit_cross_map(const Drawing& source, const Drawing& target_as_drawn, co
   Drawing target = target_as_drawn;
   for (Curve& b : target.curves) {
     const Curve* a = source.find(b.name);
-    if (!a || a->closed || b.closed || a->points.size() < 2 || b.points.size() < 2) continue;
-    if (glm::dot(a->points.back() - a->points.front(), b.points.back() - b.points.front()) < 0) {
+    if (a && runs_the_other_way(*a, b)) {
       std::reverse(b.points.begin(), b.points.end());
       map.reversed.push_back(b.name);
     }
@@ -60,6 +59,11 @@ CrossMap fit_cross_map(const Drawing& source, const Drawing& target_as_drawn, co
   map.displacement = MultilevelBspline::fit(points, values, glm::dvec2(0.0),
                                             glm::dvec2(source.width - 1.0, source.height - 1.0), options.mba);
   return map;
+}
+
+bool runs_the_other_way(const Curve& a, const Curve& b) {
+  if (a.closed || b.closed || a.points.size() < 2 || b.points.size() < 2) return false;
+  return glm::dot(a.points.back() - a.points.front(), b.points.back() - b.points.front()) < 0;
 }
 
 Drawing motion_frame_drawing(const Motion& motion, const MotionFrame& frame, const Drawing& target) {

@@ -46,6 +46,10 @@ struct CrossMap {
 CrossMap fit_cross_map(const Drawing& source, const Drawing& target, const std::string& source_path,
                        const std::string& target_path, const CrossMapOptions& options = {});
 
+// Whether open curve `b` runs the other way from `a` (their end-to-end directions opposed): how
+// the map, and --reference auto's likeness, pair such curves end to end.
+bool runs_the_other_way(const Curve& a, const Curve& b);
+
 // A frame of a motion as a drawing of the source, for the map to be fitted on: a motion keeps
 // names and points only, so whether a curve is closed or a tear comes from the target's drawing
 // of it (curves the target lacks stay open).

@@ -14,6 +14,43 @@ namespace {
 
 bool starts_with(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
 
+// The default rigid points (the header's), however few.
+std::vector<RigidPoint> default_rigid_points(const std::vector<Curve>& curves) {
+  std::vector<RigidPoint> out;
+  for (size_t c = 0; c < curves.size(); ++c) {
+    const Curve& k = curves[c];
+    const size_t n = k.points.size();
+    if (n == 0) continue;
+    if (starts_with(k.name, "nose")) {
+      for (size_t i = 0; i < n; ++i) out.push_back({c, i});
+    } else if ((starts_with(k.name, "brow") || starts_with(k.name, "eye")) && !k.closed) {
+      out.push_back({c, 0});
+      if (n > 1) out.push_back({c, n - 1});
+    } else if (starts_with(k.name, "eye")) {
+      // A closed eye starts at a corner (DESIGN.md's drawings: the outer one); the other is the
+      // point farthest from it.
+      size_t far = 0;
+      for (size_t i = 1; i < n; ++i)
+        if (glm::distance(k.points[i], k.points[0]) > glm::distance(k.points[far], k.points[0])) far = i;
+      out.push_back({c, 0});
+      if (far != 0) out.push_back({c, far});
+    }
+  }
+  return out;
+}
+
+bool has_default_rigid_points(const std::vector<Curve>& curves) { return default_rigid_points(curves).size() >= 3; }
+
+// s⁰ + P⁻¹(now) − P_r⁻¹(reference), `back` and `back_r` the two inverse poses.
+std::vector<Curve> expression_of(const std::vector<Curve>& first, const std::vector<Curve>& now,
+                                 const std::vector<Curve>& reference, const Affine2& back, const Affine2& back_r) {
+  std::vector<Curve> out = now;
+  for (size_t c = 0; c < out.size(); ++c)
+    for (size_t i = 0; i < out[c].points.size(); ++i)
+      out[c].points[i] = first[c].points[i] + back(now[c].points[i]) - back_r(reference[c].points[i]);
+  return out;
+}
+
 }  // namespace
 
 std::vector<RigidPoint> rigid_points(const std::vector<Curve>& curves, const std::vector<std::string>& names) {
@@ -25,25 +62,7 @@ std::vector<RigidPoint> rigid_points(const std::vector<Curve>& curves, const std
       for (size_t i = 0; i < it->points.size(); ++i) out.push_back({size_t(it - curves.begin()), i});
     }
   } else {
-    for (size_t c = 0; c < curves.size(); ++c) {
-      const Curve& k = curves[c];
-      const size_t n = k.points.size();
-      if (n == 0) continue;
-      if (starts_with(k.name, "nose")) {
-        for (size_t i = 0; i < n; ++i) out.push_back({c, i});
-      } else if ((starts_with(k.name, "brow") && !k.closed) || (starts_with(k.name, "eye") && !k.closed)) {
-        out.push_back({c, 0});
-        if (n > 1) out.push_back({c, n - 1});
-      } else if (starts_with(k.name, "eye")) {
-        // A closed eye starts at a corner (DESIGN.md's drawings: the outer one); the other is the
-        // point farthest from it.
-        size_t far = 0;
-        for (size_t i = 1; i < n; ++i)
-          if (glm::distance(k.points[i], k.points[0]) > glm::distance(k.points[far], k.points[0])) far = i;
-        out.push_back({c, 0});
-        if (far != 0) out.push_back({c, far});
-      }
-    }
+    out = default_rigid_points(curves);
   }
   if (out.size() < 3)
     throw UserError(names.empty() ? "the driver's drawing has fewer than 3 points on curves named brow…, eye… or nose… "
@@ -59,13 +78,7 @@ HeadPoseFit fit_head_pose(const std::vector<Curve>& first, const std::vector<Cur
     src.push_back(first.at(r.curve).points.at(r.point));
     dst.push_back(now.at(r.curve).points.at(r.point));
   }
-  glm::dvec2 mid(0.0);
-  for (const glm::dvec2& p : src) mid += p;
-  mid /= double(src.size());
-  double spread = 0;
-  for (const glm::dvec2& p : src) spread += glm::dot(p - mid, p - mid);
-  spread = std::sqrt(spread / double(src.size()));
-  const RansacFit fit = ransac_similarity(src, dst, std::max(0.5, options.threshold * spread), options.iterations);
+  const RansacFit fit = ransac_similarity(src, dst, std::max(0.5, options.threshold * rms_spread(src)), options.iterations);
   return {fit.motion, fit.inliers, int(src.size())};
 }
 
@@ -80,16 +93,9 @@ std::vector<HeadPoseFit> motion_poses(const Motion& motion, const HeadPoseOption
 
 bool add_head_poses(Motion& motion, const HeadPoseOptions& options) {
   if (motion.frames.empty()) return false;
-  std::vector<HeadPoseFit> poses;
-  if (options.rigid.empty()) {
-    try {
-      poses = motion_poses(motion, options);
-    } catch (const UserError&) {
-      return false;  // a drawing of no face's features (an arm, a tail): no pose to find
-    }
-  } else {
-    poses = motion_poses(motion, options);
-  }
+  // A drawing of no face's features (an arm, a tail) has no pose to find.
+  if (options.rigid.empty() && !has_default_rigid_points(motion.frames.front().curves)) return false;
+  const std::vector<HeadPoseFit> poses = motion_poses(motion, options);
   for (size_t k = 0; k < poses.size(); ++k) motion.frames[k].pose = to_motion_pose(poses[k].pose);
   return true;
 }
@@ -113,12 +119,8 @@ Motion expression_motion(const Motion& motion, int reference, const HeadPoseOpti
   const size_t r = size_t(ref - motion.frames.begin());
   const Affine2 back_r = poses[r].inverse();
   for (size_t k = 0; k < motion.frames.size(); ++k) {
-    const Affine2 back = poses[k].inverse();
-    MotionFrame& f = out.frames[k];
-    for (size_t c = 0; c < f.curves.size(); ++c)
-      for (size_t i = 0; i < f.curves[c].points.size(); ++i)
-        f.curves[c].points[i] = first[c].points[i] + back(motion.frames[k].curves[c].points[i]) - back_r(ref->curves[c].points[i]);
-    f.pose.reset();  // what is left has no pose
+    out.frames[k].curves = expression_of(first, motion.frames[k].curves, ref->curves, poses[k].inverse(), back_r);
+    out.frames[k].pose.reset();  // what is left has no pose
   }
   return out;
 }
@@ -126,24 +128,13 @@ Motion expression_motion(const Motion& motion, int reference, const HeadPoseOpti
 std::vector<Curve> expression_curves(const std::vector<Curve>& first, const std::vector<Curve>& now,
                                      const std::vector<Curve>& reference, const HeadPoseOptions& options) {
   const std::vector<RigidPoint> rigid = rigid_points(first, options.rigid);
-  const Affine2 back = fit_head_pose(first, now, rigid, options).pose.inverse();
-  const Affine2 back_r = fit_head_pose(first, reference, rigid, options).pose.inverse();
-  std::vector<Curve> out = now;
-  for (size_t c = 0; c < out.size(); ++c)
-    for (size_t i = 0; i < out[c].points.size(); ++i)
-      out[c].points[i] = first[c].points[i] + back(now[c].points[i]) - back_r(reference[c].points[i]);
-  return out;
+  return expression_of(first, now, reference, fit_head_pose(first, now, rigid, options).pose.inverse(),
+                       fit_head_pose(first, reference, rigid, options).pose.inverse());
 }
 
 bool removes_pose(const std::vector<Curve>& curves, const PoseTransfer& transfer) {
   if (transfer.mode == PoseMode::Absolute) return false;
-  if (!transfer.head.rigid.empty()) return true;
-  try {
-    rigid_points(curves, {});
-    return true;
-  } catch (const UserError&) {
-    return false;
-  }
+  return !transfer.head.rigid.empty() || has_default_rigid_points(curves);
 }
 
 Motion transferred_motion(const Motion& motion, const PoseTransfer& transfer) {

@@ -6,6 +6,7 @@
 #include <glm/geometric.hpp>
 
 #include "drawing/resample.h"
+#include "retarget/cross_map.h"
 #include "io/user_error.h"
 #include "track/robust_fit.h"
 
@@ -23,10 +24,8 @@ std::vector<glm::dvec2> common_points(const std::vector<Curve>& curves, const Dr
     if (c == curves.end()) continue;
     std::vector<glm::dvec2> p =
         c->points.size() == 1 ? c->points : resample_by_arc_length(c->points, t.closed, kPointsPerCurve);
-    // An open curve drawn the other way round on the target (retarget/cross_map.h) is paired end to end.
-    if (!t.closed && c->points.size() >= 2 && t.points.size() >= 2 &&
-        glm::dot(c->points.back() - c->points.front(), t.points.back() - t.points.front()) < 0)
-      std::reverse(p.begin(), p.end());
+    // An open curve drawn the other way round on the target is paired end to end, as the map does.
+    if (runs_the_other_way(*c, t)) std::reverse(p.begin(), p.end());
     out.insert(out.end(), p.begin(), p.end());
   }
   return out;
@@ -38,8 +37,6 @@ std::vector<double> likeness_to_target(const Motion& motion, const Drawing& targ
   std::vector<double> out;
   if (motion.frames.empty()) return out;
   const std::vector<Curve>& first = motion.frames.front().curves;
-  const std::vector<glm::dvec2> probe = common_points(first, target);
-  if (probe.empty()) throw UserError("--reference auto: the driver and the target drawing share no curve");
   std::vector<glm::dvec2> t;
   // The target's own curves, in the same order and counts as the driver's common points.
   for (const Curve& c : target.curves) {
@@ -49,12 +46,8 @@ std::vector<double> likeness_to_target(const Motion& motion, const Drawing& targ
                                                              : resample_by_arc_length(c.points, c.closed, kPointsPerCurve);
     t.insert(t.end(), p.begin(), p.end());
   }
-  glm::dvec2 mid(0.0);
-  for (const glm::dvec2& p : t) mid += p;
-  mid /= double(t.size());
-  double spread = 0;
-  for (const glm::dvec2& p : t) spread += glm::dot(p - mid, p - mid);
-  spread = std::sqrt(spread / double(t.size()));
+  if (t.empty()) throw UserError("--reference auto: the driver and the target drawing share no curve");
+  const double spread = rms_spread(t);
   for (const MotionFrame& f : motion.frames) {
     const std::vector<glm::dvec2> s = common_points(f.curves, target);
     const Affine2 onto = fit_similarity(s, t);

@@ -13,6 +13,16 @@ Affine2 Affine2::inverse() const {
 
 double Affine2::scale() const { return std::sqrt(std::abs(glm::determinant(linear))); }
 
+double rms_spread(const std::vector<glm::dvec2>& points) {
+  if (points.empty()) return 0;
+  glm::dvec2 mid(0.0);
+  for (const glm::dvec2& p : points) mid += p;
+  mid /= double(points.size());
+  double sum = 0;
+  for (const glm::dvec2& p : points) sum += glm::dot(p - mid, p - mid);
+  return std::sqrt(sum / double(points.size()));
+}
+
 Affine2 fit_similarity(const std::vector<glm::dvec2>& src, const std::vector<glm::dvec2>& dst,
                        const std::vector<double>& weights) {
   double sw = 0;

@@ -24,6 +24,10 @@ struct Affine2 {
   double scale() const;  // √|det|
 };
 
+// The points' RMS distance from their centroid (0 for none): the size that thresholds and scores
+// of a set of points are taken relative to.
+double rms_spread(const std::vector<glm::dvec2>& points);
+
 // The similarity taking src to dst best in the weighted least squares; the identity's scale and
 // rotation where the points coincide (a translation only).
 Affine2 fit_similarity(const std::vector<glm::dvec2>& src, const std::vector<glm::dvec2>& dst,
