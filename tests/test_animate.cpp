@@ -25,6 +25,8 @@
 #include "image/image_io.h"
 #include "video/frame_source.h"
 #include "io/user_error.h"
+#include "retarget/head_follow.h"
+#include "warp/warp_ref.h"
 
 using namespace rw;
 using test::Run;
@@ -328,6 +330,69 @@ TEST_CASE("animate: a head that only turns, scales and moves leaves the target a
   INFO(absolute.err);
   REQUIRE(absolute.status == 0);
   CHECK(max_difference(load_image(box.path("absolute/" + frame_name(1))), target) > 100);
+}
+
+// The same head's motion under --pose follow, onto the astronaut herself (the map the identity,
+// so the carried pose is the driver's own, S): inside the head region each frame is the target
+// moved by S (its pixels the target's at S⁻¹(q), bilinear, within 2 LSB, away from the band by
+// more than the solve grid's step of 4 px, where the field is bilinear between nodes that move
+// by S and nodes that fade), and the curves it is solved towards are S of the rest.
+TEST_CASE("animate: --pose follow moves the head region by the driver's pose", "[gpu][cli][animate][pose]") {
+  Sandbox box;
+  const Drawing d = read_drawing(kFaceDrawing);
+  const glm::dvec2 centre(225, 120);
+  const double turns[] = {0, 6, -6}, scales[] = {1, 1.05, 0.95};
+  const glm::dvec2 shifts[] = {{0, 0}, {15, 10}, {-15, 5}};
+  std::vector<Affine2> poses;
+  Motion m{d.width, d.height, 24, {}};
+  for (int k = 0; k < 3; ++k) {
+    const double a = turns[k] * 3.14159265358979 / 180;
+    Affine2 s;
+    s.linear = scales[k] * glm::dmat2(std::cos(a), std::sin(a), -std::sin(a), std::cos(a));
+    s.shift = centre + shifts[k] - s.linear * centre;
+    poses.push_back(s);
+    MotionFrame f{k, d.curves};
+    for (Curve& c : f.curves)
+      for (glm::dvec2& p : c.points) p = s(p);
+    m.frames.push_back(f);
+  }
+  write_motion(box.path("m.motion.json"), m);
+  const Run r = run_rotowarp(box, animate_args(box, "follow", " --pose follow --motion-out " + box.path("f.motion.json")));
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK(r.err.find("fold guard:") == std::string::npos);  // these moves fold nothing
+  const Image target = load_image(kFace);
+  const HeadRegion region = head_region(d.curves, d.width, d.height);
+  const Motion shown = read_motion(box.path("f.motion.json"));
+  for (int k = 1; k < 3; ++k) {
+    INFO("frame " << k);
+    const Affine2 back = poses[size_t(k)].inverse();
+    Field moved(d.width, d.height, 0, 0, 1);
+    for (int y = 0; y < d.height; ++y)
+      for (int x = 0; x < d.width; ++x) moved.at(x, y) = glm::vec2(back(glm::dvec2(x, y)) - glm::dvec2(x, y));
+    const Image wanted = warp_ref(target, moved, d.width, d.height);
+    const Image got = load_image(box.path("follow/" + frame_name(k)));
+    int worst = 0, inside = 0;
+    for (int y = 0; y < d.height; ++y)
+      for (int x = 0; x < d.width; ++x) {
+        bool whole = true;
+        for (const glm::dvec2 o : {glm::dvec2(-6, -6), glm::dvec2(6, -6), glm::dvec2(-6, 6), glm::dvec2(6, 6)})
+          whole = whole && region.weight(back(glm::dvec2(x, y) + o)) == 1;
+        if (!whole) continue;
+        ++inside;
+        for (int ch = 0; ch < 3; ++ch) {
+          const size_t i = (size_t(y) * d.width + x) * 4 + ch;
+          worst = std::max(worst, std::abs(int(got.rgba[i]) - int(wanted.rgba[i])));
+        }
+      }
+    CHECK(inside > 15000);
+    CHECK(worst <= 2);
+    double off = 0;
+    for (size_t c = 0; c < d.curves.size(); ++c)
+      for (size_t i = 0; i < d.curves[c].points.size(); ++i)
+        off = std::max(off, glm::distance(shown.frames[size_t(k)].curves[c].points[i], poses[size_t(k)](d.curves[c].points[i])));
+    CHECK(off < 0.1);
+  }
 }
 
 TEST_CASE("curve controls: gains scale the motion from frame 0; locks hold it exactly", "[cpu][animate]") {

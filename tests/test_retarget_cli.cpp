@@ -9,6 +9,7 @@
 
 #include "cli_sandbox.h"
 #include "drawing/drawing_io.h"
+#include "retarget/head_follow.h"
 
 using namespace rw;
 using test::Run;
@@ -245,6 +246,61 @@ TEST_CASE("retarget command: --pose still leaves the driver's head motion out", 
        << off << " px from the expression's alone");
   // The expression is there to see: the cat's eyes close by several px.
   CHECK(farthest(wanted.frames[4], wanted.frames[0]) > 5);
+  // --pose follow: the expression's curves moved by the head's pose carried onto the target: its
+  // turn and scale as they are, the head centre's move times the ratio of the heads' sizes, about
+  // the target's head centre (retarget/head_follow.h), where the head region holds them whole.
+  // Onto the astronaut herself and onto the cat, whose features are 3.9 times the astronaut's (a
+  // 40 px move of the driver's head is 155 px of the cat's), with the pose known.
+  auto check_follow = [&](const std::string& target_path) {
+    INFO(target_path);
+    const Drawing target = read_drawing(target_path);
+    auto retarget_to = [&](const std::string& motion, const std::string& out, const std::string& extra) {
+      const Run r = run_rotowarp(box, args(box, box.path(motion), ROTOWARP_ASSETS "/astronaut.drawing.json", target_path, out) +
+                                          " --ignore-unmatched" + extra);
+      INFO(r.err);
+      REQUIRE(r.status == 0);
+      return read_motion(box.path(out));
+    };
+    const Motion followed = retarget_to("both.motion.json", "follow.motion.json", " --pose follow");
+    const Motion alone_t = retarget_to("alone.motion.json", "alone_t2.motion.json", "");
+    CrossMapOptions o;
+    o.ignore_unmatched = true;
+    const CrossMap map = fit_cross_map(face, target, "face", target_path, o);
+    const HeadCarry carry = head_carry(face.curves, rigid_points(face.curves, {}), map);
+    const HeadRegion region = head_region(alone_t.frames[0].curves, target.width, target.height);
+    double follow_off = 0, moved = 0;
+    int whole = 0;
+    for (int k = 0; k < 5; ++k) {
+      INFO("frame " << k);
+      HeadMove move;
+      move.angle = turns[k];
+      move.scale = scales[k];
+      move.shift = carry.size_ratio * (head(k, carry.driver_centre) - carry.driver_centre);
+      move.centre = carry.target_centre;
+      const Affine2 s = move.similarity();
+      for (size_t c = 0; c < alone_t.frames[size_t(k)].curves.size(); ++c)
+        for (size_t i = 0; i < alone_t.frames[size_t(k)].curves[c].points.size(); ++i) {
+          const glm::dvec2 p = alone_t.frames[size_t(k)].curves[c].points[i];
+          if (region.weight(p) < 1) continue;
+          ++whole;
+          const double e = glm::distance(followed.frames[size_t(k)].curves[c].points[i], s(p));
+          CHECK(e < 0.5);
+          follow_off = std::max(follow_off, e);
+          moved = std::max(moved, glm::distance(s(p), p));
+        }
+    }
+    CHECK(whole > 50);
+    CHECK(moved > 20);  // the head's move reaches the target
+    WARN("--pose follow onto " << target_path << ": the curves within " << follow_off << " px of the expression's moved by the "
+         << "known pose carried (" << whole << " points inside the head region; the move up to "
+         << moved << " px)");
+  };
+  check_follow(ROTOWARP_ASSETS "/astronaut.drawing.json");
+  check_follow(cat);
+  const Run strength = run_rotowarp(box, args(box, box.path("both.motion.json"), ROTOWARP_ASSETS "/astronaut.drawing.json",
+                                              cat, "bad.motion.json") + " --ignore-unmatched --pose-strength 0.5");
+  CHECK(strength.status != 0);
+  CHECK(strength.err.find("--pose-strength is for --pose follow") != std::string::npos);
   // Absolute: the head's motion reaches the cat (its frame 1 moves by tens of px), and a
   // --reference is refused with it.
   const Motion absolute = retarget("rigid.motion.json", "abs.motion.json", " --pose absolute");

@@ -41,6 +41,9 @@ class Driver {
   std::string frame0_path;  // the file it came from, for messages
   bool pose_removed = false;  // the curves given are the expression alone (PoseTransfer)
   int reference = -1;  // the frame --reference auto picked
+  // Where the pose is taken out: the head's pose of the frame given (from the driver's first
+  // frame) and of the reference frame, for --pose follow.
+  Affine2 head, reference_head;
   std::vector<Curve> shown;  // the frame's curves as tracked, head motion and all (the contact sheet's)
   int first_index = 0, last_index = -1;  // −1: not known
   double fps = 25;
@@ -63,6 +66,7 @@ class MotionDriver : public Driver {
     index = motion_.frames[at_].index;
     curves = motion_.frames[at_].curves;
     shown = as_tracked_.frames[at_].curves;
+    if (!poses_.empty()) head = poses_[at_];
     picture = nullptr;
     ++at_;
     return true;
@@ -75,11 +79,17 @@ class MotionDriver : public Driver {
   void take(Motion tracked, const PoseTransfer& transfer, const Drawing& target) {
     pose_removed = removes_pose(tracked.frames.front().curves, transfer);
     PoseTransfer t = transfer;
-    if (t.auto_reference && t.mode == PoseMode::Still) {
+    if (t.auto_reference && t.takes_pose_out()) {
       reference = t.reference = reference_like_target(tracked, target);
       t.auto_reference = false;
     }
     motion_ = transferred_motion(tracked, t);
+    if (pose_removed && t.mode == PoseMode::Follow) {
+      poses_ = head_poses(tracked, t.head);
+      const int r = t.reference >= 0 ? t.reference : tracked.frames.front().index;
+      for (size_t k = 0; k < tracked.frames.size(); ++k)
+        if (tracked.frames[k].index == r) reference_head = poses_[k];
+    }
     as_tracked_ = std::move(tracked);
   }
   void take_range() {
@@ -88,6 +98,7 @@ class MotionDriver : public Driver {
     fps = motion_.fps;
   }
   Motion motion_, as_tracked_;
+  std::vector<Affine2> poses_;  // as_tracked_'s, for --pose follow
 
  private:
   size_t at_ = 0;
@@ -135,7 +146,8 @@ class VideoDriver : public Driver {
     curves = tracker_->current().curves;
     shown = curves;
     if (pose_removed) {
-      const Affine2 back = fit_head_pose(frame0.curves, curves, rigid_, head_).pose.inverse();
+      head = fit_head_pose(frame0.curves, curves, rigid_, head_).pose;
+      const Affine2 back = head.inverse();
       for (Curve& c : curves)
         for (glm::dvec2& p : c.points) p = back(p);
     }
@@ -283,7 +295,7 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
   // A reference other than the video's first frame needs the range tracked before the first
   // frame is rendered, as keyframes do.
   const bool whole_range =
-      !job.keyframes.empty() || (job.pose.mode == PoseMode::Still && (job.pose.reference >= 0 || job.pose.auto_reference));
+      !job.keyframes.empty() || (job.pose.takes_pose_out() && (job.pose.reference >= 0 || job.pose.auto_reference));
   if (from_motion)
     driver = std::make_unique<MotionDriver>(job.motion, target, job.pose);
   else if (whole_range)
@@ -310,6 +322,10 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
   const std::vector<std::string>& keep = renderer.kept();
   for (const Curve& c : driver->frame0.curves)
     if (std::find(keep.begin(), keep.end(), c.name) == keep.end()) rep.dropped.push_back(c.name);
+  // --pose follow: the driver's pose carried onto the target's head.
+  const bool follow = driver->pose_removed && job.pose.mode == PoseMode::Follow;
+  HeadCarry carry;
+  if (follow) carry = head_carry(driver->frame0.curves, rigid_points(driver->frame0.curves, job.pose.head.rigid), renderer.map());
   rep.retarget_ms += ms_since(t0);
 
   // What every frame's recipe shares.
@@ -359,32 +375,43 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
     const Drawing to = renderer.on_output(a);
     RecipeHash recipe = base;
     add_drawing(recipe, to);
-    const std::string hash = recipe.hex();
     rep.retarget_ms += ms_since(t0);
+    t0 = Clock::now();
+    HeadMove move;
+    if (follow) {
+      move = carry_pose(carry, driver->head, driver->reference_head, job.pose.follow);
+      recipe.add(move.angle);
+      recipe.add(move.scale);
+      recipe.add(move.shift);
+      recipe.add(move.centre);
+    }
+    rep.pose_ms += ms_since(t0);
+    const std::string hash = recipe.hex();
 
     // A frame resumed is not solved again: its field and guarded curves are not known here.
+    std::vector<Curve> shown = a;  // where the frame shows the target's curves
     const bool skip = job.resume && (job.motion_out.empty() && job.flow_out.empty()) && frame_is_done(job.output, index, hash);
     if (skip) {
       ++rep.skipped;
       if (std::find(sheet_frames.begin(), sheet_frames.end(), index) != sheet_frames.end())
         out = load_image(frame_png_path(job.output, index));
     } else {
-      renderer.render(to, out);
+      renderer.render(to, out, move);
       const FoldGuard& g = renderer.settings().folds;
       rep.least_det = std::min(rep.least_det, renderer.last_min_det());
       if (renderer.last_min_det() < g.margin) ++rep.under_margin;
-      if (renderer.last_limit() < 1) {
+      if (renderer.last_limit() < 1 || renderer.last_head_limit() < 1) {
         ++rep.limited;
         rep.least_limit = std::min(rep.least_limit, renderer.last_limit());
+        rep.least_head_limit = std::min(rep.least_head_limit, renderer.last_head_limit());
       }
       if (!g.on && renderer.last_min_det() <= 0) ++rep.folded;
+      // The curves the kept field was solved towards, the rest moved by the guard's factor, then
+      // the head's move at its factor.
+      scale_motion(renderer.rest(), shown, renderer.last_limit());
+      shown = renderer.followed(std::move(shown), move, renderer.last_head_limit());
       t0 = Clock::now();
-      if (!job.motion_out.empty()) {
-        // The curves the kept field was solved towards: the rest moved by the guard's factor.
-        MotionFrame f{index, a};
-        scale_motion(renderer.rest(), f.curves, renderer.last_limit());
-        rendered.frames.push_back(std::move(f));
-      }
+      if (!job.motion_out.empty()) rendered.frames.push_back(MotionFrame{index, shown});
       if (!job.flow_out.empty())
         write_flo(frame_flo_path(job.flow_out, index), ow, oh, renderer.last_field().per_pixel(ow, oh));
       if (video) {
@@ -397,7 +424,7 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
       ++rep.rendered;
     }
     if (std::find(sheet_frames.begin(), sheet_frames.end(), index) != sheet_frames.end())
-      sheet.add_column(picture, driver->frame0.width, driver->frame0.height, driver->shown, target_image, a, out);
+      sheet.add_column(picture, driver->frame0.width, driver->frame0.height, driver->shown, target_image, shown, out);
     ++done;
     if (progress) progress(done, total);
   }
@@ -412,6 +439,8 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
   rep.decode_ms += driver->decode_ms;
   rep.track_ms += driver->track_ms;
   rep.solve_ms = renderer.solve_ms();
+  rep.pose_ms += renderer.follow_ms();
+  rep.guard_ms = renderer.guard_ms();
   rep.warp_ms = renderer.warp_ms();
   rep.total_ms = ms_since(start);
   return rep;

@@ -71,6 +71,9 @@ struct AnimateReport {
   int rendered = 0, skipped = 0;  // frames; skipped: already done (--resume)
   double fps = 0;
   double decode_ms = 0, track_ms = 0, retarget_ms = 0, solve_ms = 0, warp_ms = 0, encode_ms = 0;
+  // --pose follow's carried pose and its composition with the field; the fold guard's checks and
+  // the solves it asked for (not in solve_ms).
+  double pose_ms = 0, guard_ms = 0;
   double total_ms = 0;
   std::vector<std::string> dropped;  // curves left out (ignore_unmatched)
   bool pose_removed = false;         // --pose still took the driver's head motion out
@@ -79,6 +82,7 @@ struct AnimateReport {
   // of them the frames it limited (none with allow_folds) with the least factor it left.
   int under_margin = 0, limited = 0, folded = 0;  // folded: rendered with a fold (allow_folds)
   double least_limit = 1, least_det = 1;         // least_det: of the fields as first solved
+  double least_head_limit = 1;                   // of --pose follow's move (last_head_limit)
 };
 
 // progress(frames done, frames to do, −1 when unknown) after every frame of the range; with

@@ -48,6 +48,12 @@ void FrameRenderer::fit(const Drawing& target_drawing) {
   a0_ = target_curves_uncontrolled(driver0_.curves);
   check_controls(settings_.controls, a0_);
   from_ = on_output(a0_);
+  region_ = rw::head_region(a0_, target_.width, target_.height);
+}
+
+std::vector<Curve> FrameRenderer::followed(std::vector<Curve> curves, const HeadMove& head, double f) const {
+  if (head.moves()) follow_curves(curves, head.similarity(f), region_);
+  return curves;
 }
 
 void FrameRenderer::set_target_drawing(const Drawing& target_drawing) {
@@ -115,7 +121,6 @@ void FrameRenderer::prefetch(const Drawing& to) {
 }
 
 Field FrameRenderer::solve(const Drawing& to, bool interactive) {
-  const auto t0 = Clock::now();
   Field field;
   if (interactive && prefetched_.valid() && same_curves(prefetched_to_, to)) {
     field = prefetched_.get();
@@ -128,52 +133,98 @@ Field FrameRenderer::solve(const Drawing& to, bool interactive) {
                            warm);
   }
   if (interactive) last_interactive_ = field;
-  last_field_ = field;
-  solve_ms_ += ms_since(t0);
   return field;
 }
 
-Field FrameRenderer::guarded_solve(const Drawing& to, bool interactive) {
-  Field field = solve(to, interactive);
+Field FrameRenderer::followed_field(Field expression, const HeadMove& head, double f) {
+  unresolved_ = 0;
+  if (!head.moves() || f == 0) return expression;
+  const auto t0 = Clock::now();
+  const double sx = double(width_) / target_.width, sy = double(height_) / target_.height;
+  std::size_t unresolved = 0;
+  Field out = follow_field(expression, on_scaled_canvas(head.similarity(f), sx, sy), region_.scaled(sx, sy), &unresolved);
+  follow_ms_ += ms_since(t0);
+  unresolved_ = unresolved;
+  return out;
+}
+
+double FrameRenderer::least_det(const Field& field) const {
+  // A head's move that folds its band over itself leaves nodes with no inverse (follow_field).
+  return unresolved_ > 0 ? std::min(0.0, check_folds(field, settings_.folds.margin).min_det)
+                         : check_folds(field, settings_.folds.margin).min_det;
+}
+
+Field FrameRenderer::guarded_solve(const Drawing& to, bool interactive, const HeadMove& head) {
+  auto t0 = Clock::now();
+  Field expression = solve(to, interactive);
+  solve_ms_ += ms_since(t0);
+  Field field = followed_field(expression, head, 1);
+  last_field_ = field;
+  last_limit_ = last_head_limit_ = 1;
   const FoldGuard& g = settings_.folds;
-  last_limit_ = 1;
-  last_min_det_ = check_folds(field, g.margin).min_det;
-  if (!g.on || last_min_det_ >= g.margin) return field;
-  // The motion from the rest scaled by f. At f = 0 the curves are the rest itself, whose field is
-  // zero (no motion, no fold): the fallback, without a solve.
+  t0 = Clock::now();
+  last_min_det_ = least_det(field);
+  if (!g.on || last_min_det_ >= g.margin) {
+    guard_ms_ += ms_since(t0);
+    return field;
+  }
+  ++limited_frames_;
+  double lo = 0, hi = 1;
+  if (head.moves() && check_folds(expression, g.margin).min_det >= g.margin) {
+    // The expression's field is whole: the head's move alone is scaled back, without a solve.
+    Field best = expression;
+    for (int k = 0; k < g.steps; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      Field f = followed_field(expression, head, mid);
+      if (least_det(f) >= g.margin) {
+        lo = mid;
+        best = std::move(f);
+      } else {
+        hi = mid;
+      }
+    }
+    last_head_limit_ = lo;
+    last_field_ = best;
+    guard_ms_ += ms_since(t0);
+    return best;
+  }
+  // The motion from the rest, and the head's move, scaled by f. At f = 0 the curves are the rest
+  // itself, whose field is zero (no motion, no fold): the fallback, without a solve.
   auto scaled = [&](double f) {
     Drawing d = to;
     scale_motion(from_.curves, d.curves, f);
     return d;
   };
-  double lo = 0, hi = 1;
   Field best(field.nx, field.ny, field.origin_x, field.origin_y, field.step);
+  Field best_expression = best;  // the interactive frames' warm start: the solve's own field
   for (int k = 0; k < g.steps; ++k) {
     const double mid = 0.5 * (lo + hi);
-    Field f = solve(scaled(mid), interactive);
-    if (check_folds(f, g.margin).min_det >= g.margin) {
+    Field e = solve(scaled(mid), interactive);
+    Field f = followed_field(e, head, mid);
+    if (least_det(f) >= g.margin) {
       lo = mid;
       best = std::move(f);
+      best_expression = std::move(e);
     } else {
       hi = mid;
     }
   }
-  last_limit_ = lo;
-  ++limited_frames_;
+  last_limit_ = last_head_limit_ = lo;
   last_field_ = best;
-  if (interactive) last_interactive_ = best;
+  if (interactive) last_interactive_ = best_expression;
+  guard_ms_ += ms_since(t0);
   return best;
 }
 
-void FrameRenderer::render(const Drawing& to, Image& out) {
-  const Field field = guarded_solve(to, false);
+void FrameRenderer::render(const Drawing& to, Image& out, const HeadMove& head) {
+  const Field field = guarded_solve(to, false, head);
   const auto t0 = Clock::now();
   warp_->run(source_, field, out);
   warp_ms_ += ms_since(t0);
 }
 
-const gpu::Buffer& FrameRenderer::render_on_device(const Drawing& to, bool interactive) {
-  const Field field = guarded_solve(to, interactive);
+const gpu::Buffer& FrameRenderer::render_on_device(const Drawing& to, bool interactive, const HeadMove& head) {
+  const Field field = guarded_solve(to, interactive, head);
   const auto t0 = Clock::now();
   const gpu::Buffer& b = warp_->run_on_device(source_, field, width_, height_);
   warp_ms_ += ms_since(t0);

@@ -12,6 +12,7 @@
 #include "drawing/drawing.h"
 #include "image/image.h"
 #include "retarget/cross_map.h"
+#include "retarget/head_follow.h"
 #include "solve/field.h"
 #include "solve/thin_plate.h"
 
@@ -25,7 +26,9 @@ class WarpKernel;
 // After the solve, the field's Jacobian determinant (solve/field_folds.h) is held above `margin`:
 // where it falls below, the frame's motion from the rest (every curve's points from a⁰ towards
 // aᵏ) is scaled back by bisection, `steps` solves at most, to the largest factor that keeps it
-// above (0 at worst: the target at rest). Off (`animate --allow-folds`): the field as solved.
+// above (0 at worst: the target at rest). With `--pose follow`, where the expression's field is
+// whole and the head's move folds it, the move alone is scaled back (no solve). Off
+// (`animate --allow-folds`): the field as solved.
 struct FoldGuard {
   bool on = true;
   // 0.1: no fold, and the target stretched at most ten times over in any direction's product.
@@ -74,9 +77,15 @@ class FrameRenderer {
 
   // Solve and warp towards `to` (on the output canvas): into `out` (its size the output's), or
   // left on the device (gpu::WarpKernel::run_on_device). Interactive: on the coarser
-  // interactive_grid, warm-started; otherwise exactly as `animate` renders the frame.
-  void render(const Drawing& to, Image& out);
-  const gpu::Buffer& render_on_device(const Drawing& to, bool interactive = false);
+  // interactive_grid, warm-started; otherwise exactly as `animate` renders the frame. `head`
+  // (`--pose follow`, on the target's canvas) moves the head region after the expression.
+  void render(const Drawing& to, Image& out, const HeadMove& head = {});
+  const gpu::Buffer& render_on_device(const Drawing& to, bool interactive = false, const HeadMove& head = {});
+
+  // The region `--pose follow` moves, on the target's canvas (around the rest a⁰), and the
+  // target's curves moved by `head` at `f` of it (the fold guard's factor), as the frame shows them.
+  const HeadRegion& head_region() const { return region_; }
+  std::vector<Curve> followed(std::vector<Curve> curves, const HeadMove& head, double f = 1) const;
   // With settings().host_prefetch: starts solving the interactive frame towards `to` on a host
   // thread, warm-started from the last interactive frame; an interactive render_on_device of the
   // same drawing then waits for it instead of solving. Any other solve, and a new target
@@ -91,11 +100,17 @@ class FrameRenderer {
   const RenderSettings& settings() const { return settings_; }
   // The displacement of the last frame rendered (for the preview's field overlay).
   const Field& last_field() const { return last_field_; }
-  double solve_ms() const { return solve_ms_; }
+  double solve_ms() const { return solve_ms_; }  // the first solve of each frame
+  double follow_ms() const { return follow_ms_; }  // the head's move composed with the field
+  // The fold guard: its checks of the determinant and the solves it asked for.
+  double guard_ms() const { return guard_ms_; }
   double warp_ms() const { return warp_ms_; }
   // The fold guard of the last frame rendered: the factor its motion was scaled by (1: as
   // asked) and the least determinant of the field as first solved.
   double last_limit() const { return last_limit_; }
+  // The share of the head's move (`--pose follow`) kept: the guard scales it back alone where
+  // the expression's own field is whole, or with the motion (then last_limit()).
+  double last_head_limit() const { return last_head_limit_; }
   double last_min_det() const { return last_min_det_; }
   int limited_frames() const { return limited_frames_; }  // renders the guard scaled back
   // Frames whose field came from prefetch (solve_ms then counts only the wait for it).
@@ -103,8 +118,11 @@ class FrameRenderer {
 
  private:
   Field solve(const Drawing& to, bool interactive = false);
-  // solve, then the fold guard (settings().folds).
-  Field guarded_solve(const Drawing& to, bool interactive);
+  // solve, the head's move, then the fold guard (settings().folds), which scales both back.
+  Field guarded_solve(const Drawing& to, bool interactive, const HeadMove& head);
+  Field followed_field(Field expression, const HeadMove& head, double f);
+  // The least Jacobian determinant of the field just followed (0 at most where its move folded).
+  double least_det(const Field& field) const;
   DrawingSolve solve_settings(bool interactive) const;
   void drop_prefetch();
   std::vector<Curve> target_curves_uncontrolled(const std::vector<Curve>& driver) const;
@@ -119,14 +137,16 @@ class FrameRenderer {
   CrossMap map_;
   std::vector<Curve> a0_;  // on the target's canvas
   Drawing from_;
+  HeadRegion region_;  // on the target's canvas
   Image source_;
   ThinPlateSolver solver_;
   std::unique_ptr<gpu::WarpKernel> warp_;
-  double solve_ms_ = 0, warp_ms_ = 0;
+  double solve_ms_ = 0, follow_ms_ = 0, guard_ms_ = 0, warp_ms_ = 0;
   int prefetched_frames_ = 0;
   Field last_interactive_, last_field_;
-  double last_limit_ = 1, last_min_det_ = 1;
+  double last_limit_ = 1, last_head_limit_ = 1, last_min_det_ = 1;
   int limited_frames_ = 0;
+  std::size_t unresolved_ = 0;  // of the field last followed
   std::future<Field> prefetched_;
   Drawing prefetched_to_;
 };

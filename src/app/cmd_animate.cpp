@@ -115,7 +115,7 @@ void add_animate_command(CLI::App& app) {
     gpu::Context ctx;
     std::optional<ProgressBar> tracking;
     if (!job.keyframes.empty() ||
-        (job.pose.mode == PoseMode::Still && (job.pose.reference >= 0 || job.pose.auto_reference) && job.motion.empty()))
+        (job.pose.takes_pose_out() && (job.pose.reference >= 0 || job.pose.auto_reference) && job.motion.empty()))
       tracking.emplace("tracking", "frames", quiet);
     std::optional<ProgressBar> bar;  // made at the first frame rendered, so that its rate is the rendering's
     int finished = 0;
@@ -150,22 +150,22 @@ void add_animate_command(CLI::App& app) {
     if (r.limited > 0)
       std::fprintf(stderr,
                    "rotowarp animate: fold guard: %d frame%s would have folded or stretched the picture over 10 times "
-                   "(least Jacobian determinant %.3g); their motion was scaled back, to %.0f %% at least (--allow-folds "
-                   "renders them as solved)\n",
-                   r.limited, r.limited == 1 ? "" : "s", r.least_det, 100 * r.least_limit);
+                   "(least Jacobian determinant %.3g); their motion was scaled back, to %.0f %% at least, and the "
+                   "head's move to %.0f %% (--allow-folds renders them as solved)\n",
+                   r.limited, r.limited == 1 ? "" : "s", r.least_det, 100 * r.least_limit, 100 * r.least_head_limit);
     if (job.allow_folds && r.under_margin > 0)
       std::fprintf(stderr, "rotowarp animate: warning: %d frame%s fold%s the picture over itself or nearly (least Jacobian "
                    "determinant %.3g; %d at or under 0)\n",
                    r.under_margin, r.under_margin == 1 ? "" : "s", r.under_margin == 1 ? "s" : "", r.least_det, r.folded);
-    if (job.pose.mode == PoseMode::Still && !r.pose_removed) say_pose_not_removed("animate");
+    if (job.pose.takes_pose_out() && !r.pose_removed) say_pose_not_removed("animate");
     const int n = r.rendered + r.skipped;
     std::fprintf(stderr,
                  "rotowarp animate: %d frames of %dx%d at %.3g fps (%d rendered, %d already done) in %.1f s, %.1f "
-                 "frames/s\n  decode %.0f ms, track %.0f ms, retarget %.0f ms, solve %.0f ms, warp %.0f ms, encode "
-                 "%.0f ms -> %s\n",
+                 "frames/s\n  decode %.0f ms, track %.0f ms, retarget %.0f ms, pose %.0f ms, solve %.0f ms, fold guard %.0f ms, "
+                 "warp %.0f ms, encode %.0f ms -> %s\n",
                  n, r.width, r.height, r.fps, r.rendered, r.skipped, r.total_ms / 1000,
-                 r.total_ms > 0 ? 1000.0 * n / r.total_ms : 0.0, r.decode_ms, r.track_ms, r.retarget_ms, r.solve_ms,
-                 r.warp_ms, r.encode_ms, job.output.c_str());
+                 r.total_ms > 0 ? 1000.0 * n / r.total_ms : 0.0, r.decode_ms, r.track_ms, r.retarget_ms, r.pose_ms,
+                 r.solve_ms, r.guard_ms, r.warp_ms, r.encode_ms, job.output.c_str());
     if (!job.contact_sheet.empty()) std::fprintf(stderr, "  contact sheet -> %s\n", job.contact_sheet.c_str());
   });
 }

@@ -12,8 +12,14 @@ namespace rw::app {
 void add_pose_options(CLI::App* cmd, PoseTransfer& transfer, std::string& mode) {
   cmd->add_option("--pose", mode,
                   "still: the driver's expression alone, its head's turns, moves and size taken out (its pose per frame "
-                  "from the brows' ends, eyes' corners and nose); absolute: its curves as tracked, head motion and all")
-      ->check(CLI::IsMember({"still", "absolute"}))
+                  "from the brows' ends, eyes' corners and nose); follow: that expression, and the target's head moved "
+                  "by the driver's pose, fading out before the held border; absolute: the driver's curves as tracked, "
+                  "head motion and all")
+      ->check(CLI::IsMember({"still", "follow", "absolute"}))
+      ->capture_default_str();
+  cmd->add_option("--pose-strength", transfer.follow.strength,
+                  "With --pose follow: the share of the driver's pose the target's head takes (its turn, its size's "
+                  "change, its move; the size is held within 0.8 and 1.25 times)")
       ->capture_default_str();
   cmd->add_option_function<std::string>(
       "--reference",
@@ -40,9 +46,14 @@ void add_pose_options(CLI::App* cmd, PoseTransfer& transfer, std::string& mode) 
 }
 
 void apply_pose_mode(const std::string& mode, PoseTransfer& transfer) {
-  transfer.mode = mode == "absolute" ? PoseMode::Absolute : PoseMode::Still;
+  transfer.mode = mode == "absolute" ? PoseMode::Absolute : mode == "follow" ? PoseMode::Follow : PoseMode::Still;
   if (transfer.mode == PoseMode::Absolute && (transfer.reference >= 0 || transfer.auto_reference || !transfer.head.rigid.empty()))
-    throw UserError("--reference and --rigid are for --pose still: --pose absolute takes the driver's curves as they are");
+    throw UserError("--reference and --rigid are for --pose still or follow: --pose absolute takes the driver's curves "
+                    "as they are");
+  const double f = transfer.follow.strength;
+  if (!(f >= 0 && f <= 2))
+    throw UserError("--pose-strength must be a number from 0 to 2 (1: the driver's whole pose)");
+  if (f != 1 && transfer.mode != PoseMode::Follow) throw UserError("--pose-strength is for --pose follow");
 }
 
 void say_pose_not_removed(const char* command) {
@@ -83,7 +94,7 @@ void add_retarget_command(CLI::App& app) {
                  "%.3g px; %d frames, %d curves, %zu points a frame onto %dx%d; fit %.1f ms, map %.1f ms -> %s\n",
                  r.pairs, r.levels, r.coarsest_spacing, r.finest_spacing, r.max_residual, r.frames, r.curves,
                  r.points_per_frame, r.width, r.height, r.fit_ms, r.map_ms, job.output.c_str());
-    if (job.pose.mode == PoseMode::Still && !r.pose_removed) say_pose_not_removed("retarget");
+    if (job.pose.takes_pose_out() && !r.pose_removed) say_pose_not_removed("retarget");
     if (job.pose.auto_reference) std::fprintf(stderr, "rotowarp retarget: --reference auto: frame %d\n", r.reference);
     if (!r.reversed.empty())
       std::fprintf(stderr, "rotowarp retarget: drawn the other way round in %s, paired end to end: %s\n",

@@ -10,7 +10,8 @@ namespace rw::app {
 // `--keyframe N=FILE.drawing.json` of track and animate; a UserError naming the option if not.
 Keyframe parse_keyframe(const std::string& text);
 
-// `--pose still|absolute`, `--reference N` and `--rigid NAME,...` of animate and retarget, into
+// `--pose still|follow|absolute`, `--pose-strength F`, `--reference N|auto` and `--rigid NAME,...`
+// of animate, retarget and the preview, into
 // `transfer` (the mode once the command line is parsed: apply_pose_mode in the callback).
 void add_pose_options(CLI::App* cmd, PoseTransfer& transfer, std::string& mode);
 void apply_pose_mode(const std::string& mode, PoseTransfer& transfer);

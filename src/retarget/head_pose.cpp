@@ -23,17 +23,18 @@ std::vector<RigidPoint> default_rigid_points(const std::vector<Curve>& curves) {
     if (n == 0) continue;
     if (starts_with(k.name, "nose")) {
       for (size_t i = 0; i < n; ++i) out.push_back({c, i});
-    } else if ((starts_with(k.name, "brow") || starts_with(k.name, "eye")) && !k.closed) {
+    } else if (starts_with(k.name, "brow") && !k.closed) {
       out.push_back({c, 0});
       if (n > 1) out.push_back({c, n - 1});
     } else if (starts_with(k.name, "eye")) {
-      // A closed eye starts at a corner (DESIGN.md's drawings: the outer one); the other is the
-      // point farthest from it.
-      size_t far = 0;
-      for (size_t i = 1; i < n; ++i)
-        if (glm::distance(k.points[i], k.points[0]) > glm::distance(k.points[far], k.points[0])) far = i;
-      out.push_back({c, 0});
-      if (far != 0) out.push_back({c, far});
+      // The corners: the two points farthest apart, whether the eye is drawn closed or as an open
+      // lid (and a motion, which keeps no flags, reads every curve as open).
+      size_t a = 0, b = 0;
+      for (size_t i = 0; i < n; ++i)
+        for (size_t j = i + 1; j < n; ++j)
+          if (glm::distance(k.points[i], k.points[j]) > glm::distance(k.points[a], k.points[b])) a = i, b = j;
+      out.push_back({c, a});
+      if (b != a) out.push_back({c, b});
     }
   }
   return out;
@@ -91,6 +92,18 @@ std::vector<HeadPoseFit> motion_poses(const Motion& motion, const HeadPoseOption
   return out;
 }
 
+std::vector<Affine2> head_poses(const Motion& motion, const HeadPoseOptions& options) {
+  std::vector<Affine2> poses;
+  const bool stored = options.rigid.empty() &&
+                      std::all_of(motion.frames.begin(), motion.frames.end(), [](const MotionFrame& f) { return f.pose.has_value(); });
+  if (stored) {
+    for (const MotionFrame& f : motion.frames) poses.push_back(from_motion_pose(*f.pose));
+  } else {
+    for (const HeadPoseFit& f : motion_poses(motion, options)) poses.push_back(f.pose);
+  }
+  return poses;
+}
+
 bool add_head_poses(Motion& motion, const HeadPoseOptions& options) {
   if (motion.frames.empty()) return false;
   // A drawing of no face's features (an arm, a tail) has no pose to find.
@@ -107,14 +120,7 @@ Motion expression_motion(const Motion& motion, int reference, const HeadPoseOpti
   if (ref == motion.frames.end())
     throw UserError("--reference " + std::to_string(reference) + ": the driver has no such frame (it holds frames " +
                     std::to_string(motion.frames.front().index) + " to " + std::to_string(motion.frames.back().index) + ")");
-  std::vector<Affine2> poses;
-  const bool stored = options.rigid.empty() &&
-                      std::all_of(motion.frames.begin(), motion.frames.end(), [](const MotionFrame& f) { return f.pose.has_value(); });
-  if (stored) {
-    for (const MotionFrame& f : motion.frames) poses.push_back(from_motion_pose(*f.pose));
-  } else {
-    for (const HeadPoseFit& f : motion_poses(motion, options)) poses.push_back(f.pose);
-  }
+  const std::vector<Affine2> poses = head_poses(motion, options);
   const std::vector<Curve>& first = motion.frames.front().curves;
   const size_t r = size_t(ref - motion.frames.begin());
   const Affine2 back_r = poses[r].inverse();
@@ -133,7 +139,7 @@ std::vector<Curve> expression_curves(const std::vector<Curve>& first, const std:
 }
 
 bool removes_pose(const std::vector<Curve>& curves, const PoseTransfer& transfer) {
-  if (transfer.mode == PoseMode::Absolute) return false;
+  if (!transfer.takes_pose_out()) return false;
   return !transfer.head.rigid.empty() || has_default_rigid_points(curves);
 }
 

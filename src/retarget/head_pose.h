@@ -7,8 +7,8 @@
 // relative motion).
 //
 // The rigid points, by default: the ends of every open curve named "brow…", the corners of every
-// curve named "eye…" (its ends, or for a closed eye its first point and the point farthest from
-// it) and every point of the curves named "nose…": the features that move with the skull and not
+// curve named "eye…" (its two points farthest apart, drawn closed or open: a motion keeps no
+// flags) and every point of the curves named "nose…": the features that move with the skull and not
 // with the expression. Naming curves instead (`--rigid NAME,...`) takes all their points.
 #include <cstddef>
 #include <optional>
@@ -34,9 +34,19 @@ struct HeadPoseOptions {
 };
 
 // What of the driver's head motion reaches the target (`animate`, `retarget` --pose): `still`
-// the expression alone (expression_motion), the target's head held; `absolute` the driver's
-// curves as they are, head motion and all (the thesis' transfer, aᵏ = M(sᵏ)), for comparison.
-enum class PoseMode { Still, Absolute };
+// the expression alone (expression_motion), the target's head held; `follow` the expression,
+// and the target's head moved by the driver's pose (retarget/head_follow.h); `absolute` the
+// driver's curves as they are, head motion and all (the thesis' transfer, aᵏ = M(sᵏ)), for
+// comparison.
+enum class PoseMode { Still, Follow, Absolute };
+
+// `--pose follow`: how much of the driver's pose the target's head takes (`--pose-strength`), and
+// the bounds of its size: a driver who leans into the camera would otherwise grow the target's
+// head past its canvas, the held border pinching what is round it.
+struct FollowOptions {
+  double strength = 1;
+  double min_scale = 0.8, max_scale = 1.25;
+};
 
 // The driver's pose settings of `animate` and `retarget`.
 struct PoseTransfer {
@@ -46,6 +56,8 @@ struct PoseTransfer {
   // found by the command, which then sets `reference`.
   bool auto_reference = false;
   HeadPoseOptions head;
+  FollowOptions follow;
+  bool takes_pose_out() const { return mode != PoseMode::Absolute; }
 };
 
 // The rigid points of `curves` (a motion's first frame). Throws UserError for a named curve that
@@ -65,6 +77,10 @@ HeadPoseFit fit_head_pose(const std::vector<Curve>& first, const std::vector<Cur
 // Every frame's pose from the motion's first frame (the first's is the identity).
 std::vector<HeadPoseFit> motion_poses(const Motion& motion, const HeadPoseOptions& options);
 
+// Every frame's pose from the first as a similarity: the motion's own ("pose" of every frame)
+// unless curves are named or a frame has none, when they are fitted (motion_poses).
+std::vector<Affine2> head_poses(const Motion& motion, const HeadPoseOptions& options);
+
 // Every frame's pose written into the motion (MotionFrame::pose). Without names, a drawing with
 // too few default rigid points gets none and false is returned; named curves that are not
 // there, or too few points on them, throw as rigid_points does.
@@ -74,8 +90,7 @@ bool add_head_poses(Motion& motion, const HeadPoseOptions& options);
 // its pose P_k into the first frame's, less what the reference frame r holds beyond the first
 // once its own pose is taken out, so that the reference is the rest:
 //   ŝᵏ = s⁰ + P_k⁻¹(sᵏ) − P_r⁻¹(sʳ).
-// The poses are the motion's own ("pose" of every frame) unless curves are named, when they are
-// fitted (motion_poses). `reference` is a frame index of the motion; UserError if it has none.
+// The poses are head_poses'. `reference` is a frame index of the motion; UserError if it has none.
 Motion expression_motion(const Motion& motion, int reference, const HeadPoseOptions& options);
 
 // Whether `transfer` takes the head's pose out of a driver drawn with `curves`: --pose still, and

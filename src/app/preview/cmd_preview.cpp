@@ -86,6 +86,21 @@ std::vector<Curve> transferred(const PreviewState& s, const std::vector<Curve>& 
   return expression_curves(first, curves, ref == s.motion.frames.end() ? first : ref->curves, s.pose.head);
 }
 
+// With --pose follow, the driver frame's head pose from the reference's, carried onto the target's
+// head (as `animate`); otherwise no move.
+HeadMove head_move(const PreviewState& s, const std::vector<Curve>& curves) {
+  const std::vector<Curve>& first = s.motion.frames.front().curves;
+  if (s.pose.mode != PoseMode::Follow || !removes_pose(first, s.pose) || !s.renderer) return {};
+  const int reference = s.pose.auto_reference ? reference_like_target(s.motion, s.target_drawing.drawing()) : s.pose.reference;
+  const auto ref = std::find_if(s.motion.frames.begin(), s.motion.frames.end(),
+                                [&](const MotionFrame& f) { return f.index == reference; });
+  const std::vector<RigidPoint> rigid = rigid_points(first, s.pose.head.rigid);
+  const Affine2 now = fit_head_pose(first, curves, rigid, s.pose.head).pose;
+  const Affine2 at_reference =
+      ref == s.motion.frames.end() ? Affine2{} : fit_head_pose(first, ref->curves, rigid, s.pose.head).pose;
+  return carry_pose(head_carry(first, rigid, s.renderer->map()), now, at_reference, s.pose.follow);
+}
+
 // The driver's frame 0 as a drawing: the motion's curves, the target's flags.
 Drawing driver0(const PreviewState& s) {
   return motion_frame_drawing(s.motion, s.motion.frames.front(), s.target_drawing.drawing());
@@ -569,7 +584,8 @@ void add_preview_command(CLI::App& app) {
         if (s.renderer) {
           const Key key{s.generation, s.frame, s.target_drawing.revision(), moving};
           if (key != result_key) {
-            result = &s.renderer->render_on_device(s.renderer->frame_target(transferred(s, driver)), moving);
+            result = &s.renderer->render_on_device(s.renderer->frame_target(transferred(s, driver)), moving,
+                                                   head_move(s, driver));
             result_key = key;
           }
           window.picture(*result, s.target.width, s.target.height, l.result_x, l.y);
@@ -716,7 +732,9 @@ void add_preview_command(CLI::App& app) {
         if (s.renderer && !s.motion.frames.empty() && !dragging && interactive_frame()) {
           const Key key{s.generation, s.frame, s.target_drawing.revision(), true};
           if (key != result_key) {
-            result = &s.renderer->render_on_device(s.renderer->frame_target(transferred(s, s.motion.frames[size_t(s.frame)].curves)), true);
+            const std::vector<Curve>& driver = s.motion.frames[size_t(s.frame)].curves;
+            result = &s.renderer->render_on_device(s.renderer->frame_target(transferred(s, driver)), true,
+                                                   head_move(s, driver));
             result_key = key;
           }
         }
