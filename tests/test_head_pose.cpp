@@ -47,22 +47,36 @@ double max_error(const Affine2& a, const Affine2& b, const std::vector<Curve>& o
 
 }  // namespace
 
-TEST_CASE("head pose: the rigid points are the brows' ends, the eyes' corners and the nose", "[cpu][pose]") {
+TEST_CASE("head pose: the rigid points are the eyes' corners and the nose, or the brows' ends", "[cpu][pose]") {
   const Drawing d = read_drawing(ROTOWARP_ASSETS "/astronaut.drawing.json");
   const std::vector<RigidPoint> r = rigid_points(d.curves, {});
-  // brow_left, brow_right: 2 ends each; eye_left, eye_right (closed, 8 points): 2 corners each;
-  // nose: its 5 points. The mouth, jaw and head are not rigid.
-  CHECK(r.size() == 2 + 2 + 2 + 2 + 5);
+  // eye_left, eye_right (closed, 8 points): 2 corners each; nose: its middle point. The brows,
+  // the mouth, the jaw and the head are not rigid.
+  CHECK(r.size() == 2 + 2 + 1);
   for (const RigidPoint& p : r) {
     const Curve& c = d.curves[p.curve];
-    CHECK((c.name.rfind("brow", 0) == 0 || c.name.rfind("eye", 0) == 0 || c.name == "nose"));
-    if (c.name.rfind("brow", 0) == 0) CHECK((p.point == 0 || p.point + 1 == c.points.size()));
+    CHECK((c.name.rfind("eye", 0) == 0 || c.name == "nose"));
+    if (c.name == "nose") CHECK(p.point == c.points.size() / 2);
   }
-  // An eye's second corner is the point farthest from its first.
-  for (const RigidPoint& p : r) {
-    const Curve& c = d.curves[p.curve];
-    if (c.name != "eye_left" || p.point == 0) continue;
-    for (const glm::dvec2& q : c.points) CHECK(glm::distance(q, c.points[0]) <= glm::distance(c.points[p.point], c.points[0]));
+  // With one eye and no nose, the brows' ends come in.
+  std::vector<Curve> few;
+  for (const Curve& c : d.curves)
+    if (c.name != "nose" && c.name != "eye_right") few.push_back(c);
+  const std::vector<RigidPoint> with_brows = rigid_points(few, {});
+  CHECK(with_brows.size() == 2 + 2 + 2);
+  for (const RigidPoint& p : with_brows)
+    if (few[p.curve].name.rfind("brow", 0) == 0) CHECK((p.point == 0 || p.point + 1 == few[p.curve].points.size()));
+  // An eye's corners are its two points farthest apart, drawn closed or read from a motion (open).
+  for (const bool closed : {true, false}) {
+    std::vector<Curve> curves = d.curves;
+    for (Curve& c : curves) c.closed = c.closed && closed;
+    std::vector<glm::dvec2> corners;
+    for (const RigidPoint& p : rigid_points(curves, {}))
+      if (curves[p.curve].name == "eye_left") corners.push_back(curves[p.curve].points[p.point]);
+    REQUIRE(corners.size() == 2);
+    const Curve& eye = *d.find("eye_left");
+    for (const glm::dvec2& a : eye.points)
+      for (const glm::dvec2& b : eye.points) CHECK(glm::distance(a, b) <= glm::distance(corners[0], corners[1]) + 1e-12);
   }
   // Named curves: all their points.
   CHECK(rigid_points(d.curves, {"jaw", "nose"}).size() == 7 + 5);
@@ -89,9 +103,9 @@ TEST_CASE("head pose: a known similarity is found under an expression and a rais
     for (size_t i = 1; i < eye.points.size(); ++i)
       if (i != 4) eye.points[i].y = mid + 0.2 * (eye.points[i].y - mid);
     const HeadPoseFit fit = fit_head_pose(d.curves, moved(expr, truth), rigid, {});
-    // The raised brow's two ends disagree; every other rigid point is exact.
-    CHECK(fit.points == 13);
-    CHECK(fit.inliers == 11);
+    // The raised brow is no rigid point; the blink leaves the eye's corners: every one is exact.
+    CHECK(fit.points == 5);
+    CHECK(fit.inliers == 5);
     CHECK(max_error(fit.pose, truth, d.curves) < 1e-6);
     // What the file holds reads back as the same map.
     CHECK(max_error(from_motion_pose(to_motion_pose(fit.pose)), truth, d.curves) < 1e-6);
@@ -188,13 +202,13 @@ TEST_CASE("head pose: the expression alone, from the first frame or another refe
   // The preview's frame-by-frame form gives the same.
   CHECK(farthest(expression_curves(both.frames[0].curves, both.frames[4].curves, both.frames[2].curves, {}), want) < 1e-6);
   CHECK_THROWS_WITH(expression_motion(both, 3, {}), Catch::Contains("--reference 3: the driver has no such frame"));
-  // A brow rising about as far as the threshold is taken in part: measured 0.12 px off at 1.5 px,
-  // within the 0.5 px that the animate issue asks of the target's curves.
+  // A brow rising about as far as RANSAC's threshold: it was taken in part (0.12 px off) while
+  // its ends were rigid points; now they are not, and it is exactly the expression.
   brow = 1.5;
   Motion slight = both;
   for (int k = 0; k < 5; ++k) slight.frames[size_t(k)].curves = moved(expression(k), head[size_t(k)]);
   const Motion es = expression_motion(slight, 10, {});
-  for (int k = 0; k < 5; ++k) CHECK(farthest(es.frames[size_t(k)].curves, expression(k)) < 0.25);
+  for (int k = 0; k < 5; ++k) CHECK(farthest(es.frames[size_t(k)].curves, expression(k)) < 1e-6);
   // --pose absolute leaves the motion as it is.
   PoseTransfer absolute;
   absolute.mode = PoseMode::Absolute;

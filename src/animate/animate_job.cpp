@@ -48,6 +48,7 @@ class Driver {
   int first_index = 0, last_index = -1;  // −1: not known
   double fps = 25;
   double decode_ms = 0, track_ms = 0;
+  double pose_ms = 0;  // taking the head's pose out (and finding --reference auto's frame)
 };
 
 class MotionDriver : public Driver {
@@ -77,6 +78,7 @@ class MotionDriver : public Driver {
   // The motion as tracked (kept for the contact sheet) and as `transfer` passes it on, with
   // --reference auto's frame found against the target.
   void take(Motion tracked, const PoseTransfer& transfer, const Drawing& target) {
+    const auto t0 = Clock::now();
     pose_removed = removes_pose(tracked.frames.front().curves, transfer);
     PoseTransfer t = transfer;
     if (t.auto_reference && t.takes_pose_out()) {
@@ -91,6 +93,7 @@ class MotionDriver : public Driver {
         if (tracked.frames[k].index == r) reference_head = poses_[k];
     }
     as_tracked_ = std::move(tracked);
+    pose_ms += ms_since(t0);
   }
   void take_range() {
     first_index = motion_.frames.front().index;
@@ -146,10 +149,12 @@ class VideoDriver : public Driver {
     curves = tracker_->current().curves;
     shown = curves;
     if (pose_removed) {
+      const auto t0 = Clock::now();
       head = fit_head_pose(frame0.curves, curves, rigid_, head_).pose;
       const Affine2 back = head.inverse();
       for (Curve& c : curves)
         for (glm::dvec2& p : c.points) p = back(p);
+      pose_ms += ms_since(t0);
     }
     picture = &frame_.image;
     return true;
@@ -307,7 +312,9 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
   rep.fps = driver->fps;
   rep.pose_removed = driver->pose_removed;
   rep.reference = driver->reference;
-  rep.decode_ms += ms_since(t0);
+  // Reading the files; what the driver timed itself (its first frame decoded, tracked, its pose
+  // taken out) is added from its own figures at the end.
+  rep.decode_ms += ms_since(t0) - driver->decode_ms - driver->track_ms - driver->pose_ms;
 
   // The map, and the curves it carries: those of the driver that the target has too.
   t0 = Clock::now();
@@ -438,6 +445,7 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
   rep.encode_ms += ms_since(t0);
   rep.decode_ms += driver->decode_ms;
   rep.track_ms += driver->track_ms;
+  rep.pose_ms += driver->pose_ms;
   rep.solve_ms = renderer.solve_ms();
   rep.pose_ms += renderer.follow_ms();
   rep.guard_ms = renderer.guard_ms();

@@ -1,3 +1,4 @@
+#include <cmath>
 #include <cstdio>
 #include <optional>
 #include <stdexcept>
@@ -147,12 +148,16 @@ void add_animate_command(CLI::App& app) {
     for (const std::string& name : r.dropped) std::fprintf(stderr, "rotowarp animate: left out the curve %s\n", name.c_str());
     if (job.pose.auto_reference && r.reference >= 0)
       std::fprintf(stderr, "rotowarp animate: --reference auto: frame %d stands for the rest\n", r.reference);
-    if (r.limited > 0)
+    if (r.limited > 0) {
+      const std::string head = job.pose.mode == PoseMode::Follow
+                                   ? ", and the head's move to " + std::to_string(int(std::lround(100 * r.least_head_limit))) + " %"
+                                   : "";
       std::fprintf(stderr,
                    "rotowarp animate: fold guard: %d frame%s would have folded or stretched the picture over 10 times "
-                   "(least Jacobian determinant %.3g); their motion was scaled back, to %.0f %% at least, and the "
-                   "head's move to %.0f %% (--allow-folds renders them as solved)\n",
-                   r.limited, r.limited == 1 ? "" : "s", r.least_det, 100 * r.least_limit, 100 * r.least_head_limit);
+                   "(least Jacobian determinant %.3g); their motion was scaled back, to %.0f %% at least%s (--allow-folds "
+                   "renders them as solved)\n",
+                   r.limited, r.limited == 1 ? "" : "s", r.least_det, 100 * r.least_limit, head.c_str());
+    }
     if (job.allow_folds && r.under_margin > 0)
       std::fprintf(stderr, "rotowarp animate: warning: %d frame%s fold%s the picture over itself or nearly (least Jacobian "
                    "determinant %.3g; %d at or under 0)\n",

@@ -238,6 +238,7 @@ void add_bench_command(CLI::App& app) {
   add_bench_track_command(*cmd);
   add_bench_retarget_command(*cmd);
   add_bench_preview_command(*cmd);
+  add_bench_animate_command(*cmd);
   cmd->callback([cmd] {
     if (!cmd->get_subcommands().empty()) return;  // bench snap, track, retarget or preview ran instead
     gpu::Context ctx;

@@ -12,7 +12,7 @@ namespace rw::app {
 void add_pose_options(CLI::App* cmd, PoseTransfer& transfer, std::string& mode) {
   cmd->add_option("--pose", mode,
                   "still: the driver's expression alone, its head's turns, moves and size taken out (its pose per frame "
-                  "from the brows' ends, eyes' corners and nose); follow: that expression, and the target's head moved "
+                  "from the eyes' corners and nose); follow: that expression, and the target's head moved "
                   "by the driver's pose, fading out before the held border; absolute: the driver's curves as tracked, "
                   "head motion and all")
       ->check(CLI::IsMember({"still", "follow", "absolute"}))

@@ -60,7 +60,7 @@ void add_track_command(CLI::App& app) {
                 "device such as lavapipe 4-5x slower than the CPU, see bench track)");
   cmd->add_option("--rigid", job.rigid,
                   "Curves that move with the head, comma-separated, for the head's pose written per frame (default: the "
-                  "brows' ends, the eyes' corners and the nose, by their names)")
+                  "eyes' corners and the nose's middle, by their names; the brows' ends where those are too few)")
       ->delimiter(',');
   cmd->add_flag("-q,--quiet", quiet, "Print nothing on success");
   cmd->callback([] {

@@ -36,4 +36,5 @@ void add_bench_snap_command(CLI::App& bench);
 void add_bench_track_command(CLI::App& bench);
 void add_bench_retarget_command(CLI::App& bench);
 void add_bench_preview_command(CLI::App& bench);
+void add_bench_animate_command(CLI::App& bench);
 }  // namespace rw::app

@@ -16,16 +16,18 @@ bool starts_with(const std::string& s, const char* prefix) { return s.rfind(pref
 
 // The default rigid points (the header's), however few.
 std::vector<RigidPoint> default_rigid_points(const std::vector<Curve>& curves) {
-  std::vector<RigidPoint> out;
+  std::vector<RigidPoint> out, brows;
   for (size_t c = 0; c < curves.size(); ++c) {
     const Curve& k = curves[c];
     const size_t n = k.points.size();
     if (n == 0) continue;
     if (starts_with(k.name, "nose")) {
-      for (size_t i = 0; i < n; ++i) out.push_back({c, i});
+      // Its middle point only: a nose's line of nostrils widens with a smile or a sneer (by 40 %
+      // on Megamind shot 4, frames 230–243), and five points of it outvoted the eyes' corners.
+      out.push_back({c, n / 2});
     } else if (starts_with(k.name, "brow") && !k.closed) {
-      out.push_back({c, 0});
-      if (n > 1) out.push_back({c, n - 1});
+      brows.push_back({c, 0});
+      if (n > 1) brows.push_back({c, n - 1});
     } else if (starts_with(k.name, "eye")) {
       // The corners: the two points farthest apart, whether the eye is drawn closed or as an open
       // lid (and a motion, which keeps no flags, reads every curve as open).
@@ -37,6 +39,10 @@ std::vector<RigidPoint> default_rigid_points(const std::vector<Curve>& curves) {
       if (b != a) out.push_back({c, b});
     }
   }
+  // The brows' ends only where the eyes and nose give too few: brows are expression first. On
+  // Megamind shot 4 both rise and fall together by 14–26 px against the eyes (frames 233–269), a
+  // motion as rigid among its four ends as the head's, and RANSAC took it for the head's in turn.
+  if (out.size() < 3) out.insert(out.end(), brows.begin(), brows.end());
   return out;
 }
 

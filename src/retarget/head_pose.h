@@ -6,10 +6,12 @@
 // once that pose is taken back out is the expression (LivePortrait's and First Order Motion's
 // relative motion).
 //
-// The rigid points, by default: the ends of every open curve named "brow…", the corners of every
-// curve named "eye…" (its two points farthest apart, drawn closed or open: a motion keeps no
-// flags) and every point of the curves named "nose…": the features that move with the skull and not
-// with the expression. Naming curves instead (`--rigid NAME,...`) takes all their points.
+// The rigid points, by default: the corners of every curve named "eye…" (its two points farthest
+// apart, drawn closed or open: a motion keeps no flags) and the middle point of every curve named
+// "nose…", the features that move with the skull and not with the expression; the ends of the
+// open curves named "brow…" only where those give fewer than 3 points (brows rise and fall with
+// the expression, together, and pass for a turn of the head). Naming curves instead
+// (`--rigid NAME,...`) takes all their points.
 #include <cstddef>
 #include <optional>
 #include <string>
