@@ -310,3 +310,100 @@ TEST_CASE("retarget command: --pose still leaves the driver's head motion out", 
   CHECK(bad.status != 0);
   CHECK(bad.err.find("--reference and --rigid are for --pose still") != std::string::npos);
 }
+
+namespace {
+
+// A closed eye's lids: the curve split at its two points farthest apart (its corners), as
+// (x, y) polylines sorted by x; the one above first.
+std::pair<std::vector<glm::dvec2>, std::vector<glm::dvec2>> lids(const Curve& eye) {
+  const size_t n = eye.points.size();
+  size_t a = 0, b = 0;
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = i + 1; j < n; ++j)
+      if (glm::distance(eye.points[i], eye.points[j]) > glm::distance(eye.points[a], eye.points[b])) a = i, b = j;
+  std::vector<glm::dvec2> one, two;
+  for (size_t i = a; i != b; i = (i + 1) % n) one.push_back(eye.points[i]);
+  one.push_back(eye.points[b]);
+  for (size_t i = b; i != a; i = (i + 1) % n) two.push_back(eye.points[i]);
+  two.push_back(eye.points[a]);
+  for (auto* lid : {&one, &two})
+    std::sort(lid->begin(), lid->end(), [](glm::dvec2 p, glm::dvec2 q) { return p.x < q.x; });
+  double y1 = 0, y2 = 0;
+  for (const glm::dvec2& p : one) y1 += p.y / double(one.size());
+  for (const glm::dvec2& p : two) y2 += p.y / double(two.size());
+  return y1 < y2 ? std::pair{one, two} : std::pair{two, one};
+}
+
+// The least and the greatest gap from the upper lid's points down to the lower lid (interpolated
+// at their x, within its span): negative where the lids have crossed.
+std::pair<double, double> lid_gaps(const Curve& eye) {
+  const auto [upper, lower] = lids(eye);
+  double least = 1e9, most = -1e9;
+  for (const glm::dvec2& p : upper) {
+    for (size_t i = 0; i + 1 < lower.size(); ++i) {
+      if (p.x < lower[i].x || p.x > lower[i + 1].x || lower[i + 1].x == lower[i].x) continue;
+      const double t = (p.x - lower[i].x) / (lower[i + 1].x - lower[i].x);
+      const double gap = lower[i].y + t * (lower[i + 1].y - lower[i].y) - p.y;
+      least = std::min(least, gap);
+      most = std::max(most, gap);
+      break;
+    }
+  }
+  return {least, most};
+}
+
+}  // namespace
+
+// A wide-eyed driver onto a small-eyed cat: the astronaut with her eyes drawn 2.5 times as tall
+// (17 px), the cat's drawn 0.4 times as tall (23 px). The map carries the driver's eye onto the
+// cat's, contour onto contour, so its displacements inside are scaled by the eyes' own ratio, not
+// the faces' (3.9): a full blink of the driver (both lids onto the eye's middle line) shuts the
+// cat's eye and goes no further (the lids meet, they do not cross). Scaled by the faces' ratio
+// instead, the blink's 8.5 px a lid would be 33 px of the cat's, and its lids would pass each
+// other by 43 px. Eyes opened 30 % wider open the cat's 30 % wider (CrossMap::carry; through M
+// alone, 1.9–2.1 times).
+TEST_CASE("retarget command: a wide-eyed driver's blink shuts a small-eyed cat's eye without overshooting",
+          "[cpu][cli][retarget][pose]") {
+  Sandbox box;
+  auto eyes_times = [](Drawing d, double f) {
+    for (Curve& c : d.curves) {
+      if (c.name.rfind("eye_", 0) != 0) continue;
+      double middle = 0;
+      for (const glm::dvec2& q : c.points) middle += q.y / double(c.points.size());
+      for (glm::dvec2& p : c.points) p.y = middle + f * (p.y - middle);
+    }
+    return d;
+  };
+  const Drawing driver = eyes_times(read_drawing(ROTOWARP_ASSETS "/astronaut.drawing.json"), 2.5);
+  const Drawing cat = eyes_times(read_drawing(ROTOWARP_ASSETS "/cat.drawing.json"), 0.4);
+  write_drawing(box.path("driver.drawing.json"), driver);
+  write_drawing(box.path("cat.drawing.json"), cat);
+  Motion m{driver.width, driver.height, 24, {}};
+  m.frames.push_back({0, driver.curves});
+  m.frames.push_back({1, eyes_times(driver, 0.0).curves});  // shut: every lid point on the middle line
+  m.frames.push_back({2, eyes_times(driver, 1.3).curves});  // wide open
+  write_motion(box.path("m.motion.json"), m);
+  const Run r = run_rotowarp(box, args(box, box.path("m.motion.json"), box.path("driver.drawing.json"),
+                                       box.path("cat.drawing.json")) + " --ignore-unmatched");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const Motion out = read_motion(box.path("out.motion.json"));
+  for (const std::string eye : {"eye_left", "eye_right"}) {
+    INFO(eye);
+    auto curve = [&](int k) {
+      for (const Curve& c : out.frames[size_t(k)].curves)
+        if (c.name == eye) return c;
+      FAIL("no " << eye);
+      return Curve{};
+    };
+    const auto rest = lid_gaps(curve(0)), shut = lid_gaps(curve(1)), wide = lid_gaps(curve(2));
+    CHECK(rest.second > 15);                                 // the small-eyed cat's eye, open
+    CHECK(shut.first > -0.5);                                // shut, the lids not crossed
+    CHECK(shut.second < 0.25 * rest.second);                 // and shut
+    // In proportion to the driver's, within 5 % (the cat's eye is not an affine image of hers).
+    CHECK(wide.second < 1.35 * rest.second);
+    CHECK(wide.second > 1.25 * rest.second);
+    WARN(eye << ": the cat's eye " << rest.second << " px open; shut by the blink to " << shut.first << " to "
+             << shut.second << " px; opened to " << wide.second << " px (" << wide.second / rest.second << " times)");
+  }
+}

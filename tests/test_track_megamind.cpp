@@ -27,6 +27,7 @@
 #include <set>
 
 #include "drawing/drawing_io.h"
+#include "retarget/reference_frame.h"
 #include "temp_dir.h"
 #include "track/curve_shape.h"
 #include "track/curve_ties.h"
@@ -290,4 +291,40 @@ TEST_CASE("track on Megamind_bugy.avi with a keyframe: the damaged frames are na
   INFO("drift median " << f.drift_median << ", 95th percentile " << f.drift_p95);
   CHECK(f.drift_median <= 0.055);
   CHECK(f.drift_p95 <= 0.15);
+}
+
+// --reference auto on a clip whose first frame is not neutral: shot 2 from frame 116 (a smile,
+// teeth showing), onto a target drawn neutral (the shot's frame 98, mouth closed:
+// megamind_shot2.drawing.json). The outside truth of "neutral" here is dlib's inner lips: the
+// frame picked must have its mouth among the quarter most closed of the clip's trusted frames,
+// where the clip's first frame is above the median. (Looked at: it picks frame 126, lips
+// together, brows at rest.) On shot 4 it is as good as the tracking, which does not follow
+// blinks: from frame 230 onto frame 200's drawing it picks 256, where the man's eyes are shut.
+TEST_CASE("reference auto on Megamind: from a smile, a frame with the mouth closed", "[cpu][track][pose][slow][real]") {
+  const Landmarks l = read_landmarks(ROTOWARP_TEST_DATA "/megamind_shot2.landmarks.json");
+  test::TempDir dir;
+  TrackedMotion t = track_motion(shot_job("shot2", l, dir.file("m.motion.json")));
+  Motion cut = t.motion;
+  const int first = 116;
+  cut.frames.erase(cut.frames.begin(), std::find_if(cut.frames.begin(), cut.frames.end(),
+                                                    [&](const MotionFrame& f) { return f.index == first; }));
+  REQUIRE(cut.frames.front().index == first);
+  const int picked = reference_like_target(cut, read_drawing(ROTOWARP_TEST_DATA "/megamind_shot2.drawing.json"));
+  // dlib's mouth opening over the inter-ocular distance, on the trusted frames of the cut.
+  std::map<int, double> opening;
+  for (const auto& [k, p] : l.frames)
+    if (k >= first && !l.untrusted.count(k) && l.trusted(k, 62) && l.trusted(k, 66))
+      opening[k] = glm::distance(p[62], p[66]) / glm::distance(p[36], p[45]);
+  std::vector<double> sorted;
+  for (const auto& [k, v] : opening) sorted.push_back(v);
+  std::sort(sorted.begin(), sorted.end());
+  REQUIRE(sorted.size() > 15);
+  REQUIRE(opening.count(picked));
+  REQUIRE(opening.count(first));
+  const double quarter = sorted[sorted.size() / 4], median = sorted[sorted.size() / 2];
+  CHECK(opening[picked] <= quarter);
+  CHECK(opening[first] >= median);
+  WARN("--reference auto from frame " << first << ": frame " << picked << ", dlib's mouth opening " << opening[picked]
+                                      << " (the clip's quarter most closed under " << quarter << "; frame " << first << ": "
+                                      << opening[first] << ", median " << median << ")");
 }

@@ -69,9 +69,9 @@ std::vector<Curve> FrameRenderer::target_curves_uncontrolled(const std::vector<C
   for (const Curve& c : driver) {
     if (std::find(keep.begin(), keep.end(), c.name) == keep.end()) continue;
     const Curve* t = target_.find(c.name);
+    const Curve* rest = driver0_.find(c.name);
     Curve m{c.name, t ? t->closed : false, t ? t->tear : false, {}, {}};
-    m.points.reserve(c.points.size());
-    for (const glm::dvec2& p : c.points) m.points.push_back(map_(p));
+    m.points = map_.carry(c.name, c.points, rest ? &rest->points : nullptr);
     out.push_back(std::move(m));
   }
   return out;

@@ -123,10 +123,13 @@ void add_bench_animate_command(CLI::App& bench) {
       follow.pose.mode = PoseMode::Follow;
       const Stages followed = median_run(ctx, follow, repeat, limited);
       print("--pose follow", size, size, followed, limited);
-      std::printf("  pose, expression and fold guard add %+.1f %% (still), %+.1f %% (follow) to a frame: %.2f and %.2f "
-                  "ms in their own stages\n",
+      // The whole frames' ratio moves by a few per cent from run to run on a shared machine; the
+      // stages' own timers are the steadier figure.
+      std::printf("  pose, expression and fold guard: %+.1f %% (still), %+.1f %% (follow) on the whole frame; in their "
+                  "own stages %.2f ms (%.1f %%) and %.2f ms (%.1f %%) of a frame without them\n",
                   100 * (still.total / plain.total - 1), 100 * (followed.total / plain.total - 1), still.pose + still.guard,
-                  followed.pose + followed.guard);
+                  100 * (still.pose + still.guard) / plain.total, followed.pose + followed.guard,
+                  100 * (followed.pose + followed.guard) / plain.total);
     }
     if (frames_8k > 0) {
       job.out_width = 7680;

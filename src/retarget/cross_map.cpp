@@ -5,6 +5,7 @@
 #include <glm/geometric.hpp>
 
 #include "drawing/resample.h"
+#include "track/robust_fit.h"
 #include "io/user_error.h"
 
 namespace rw {
@@ -22,6 +23,16 @@ Drawing common_curves(const Drawing& d, const Drawing& other, std::vector<std::s
       dropped.push_back(c.name);
   }
   return out;
+}
+
+// Whether p is inside the closed polygon (even-odd).
+bool inside(const std::vector<glm::dvec2>& polygon, glm::dvec2 p) {
+  bool in = false;
+  for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
+    const glm::dvec2 a = polygon[i], b = polygon[j];
+    if ((a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y)) in = !in;
+  }
+  return in;
 }
 
 }  // namespace
@@ -50,6 +61,8 @@ CrossMap fit_cross_map(const Drawing& source, const Drawing& target_as_drawn, co
   std::vector<glm::dvec2> points, values;
   for (const CurvePair& p : pairs) {
     map.paired.push_back(p.name);
+    if (p.closed && p.from.size() >= 3)
+      map.closed_linear.emplace_back(p.name, fit_affine_towards(p.from, p.to, std::vector<double>(p.from.size(), 1.0), glm::dmat2(1.0), 0.0).linear);
     for (std::size_t i = 0; i < p.from.size(); ++i) {
       points.push_back(p.from[i]);
       values.push_back(p.to[i] - p.from[i]);
@@ -59,6 +72,20 @@ CrossMap fit_cross_map(const Drawing& source, const Drawing& target_as_drawn, co
   map.displacement = MultilevelBspline::fit(points, values, glm::dvec2(0.0),
                                             glm::dvec2(source.width - 1.0, source.height - 1.0), options.mba);
   return map;
+}
+
+std::vector<glm::dvec2> CrossMap::carry(const std::string& name, const std::vector<glm::dvec2>& now,
+                                        const std::vector<glm::dvec2>* rest) const {
+  std::vector<glm::dvec2> out;
+  out.reserve(now.size());
+  const auto linear = std::find_if(closed_linear.begin(), closed_linear.end(), [&](const auto& c) { return c.first == name; });
+  if (linear == closed_linear.end() || !rest || rest->size() != now.size()) {
+    for (const glm::dvec2& p : now) out.push_back((*this)(p));
+    return out;
+  }
+  for (std::size_t i = 0; i < now.size(); ++i)
+    out.push_back(inside(*rest, now[i]) ? (*this)(now[i]) : (*this)((*rest)[i]) + linear->second * (now[i] - (*rest)[i]));
+  return out;
 }
 
 bool runs_the_other_way(const Curve& a, const Curve& b) {

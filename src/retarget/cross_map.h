@@ -4,8 +4,10 @@
 // source frame, D the multilevel B-spline approximation of the displacements tᵢ − s⁰ᵢ at
 // corresponding points. A tracked source drawing sᵏ then becomes the target drawing M(sᵏ).
 #include <string>
+#include <utility>
 #include <vector>
 
+#include <glm/mat2x2.hpp>
 #include <glm/vec2.hpp>
 
 #include "drawing/drawing.h"
@@ -25,12 +27,27 @@ struct CrossMapOptions {
 
 struct CrossMap {
   MultilevelBspline displacement;  // D, over the source canvas
+  // Of every closed curve paired (an eye, a mouth drawn round), the linear part of the best
+  // affine map from the source's curve onto the target's (least squares over the pairs).
+  std::vector<std::pair<std::string, glm::dmat2>> closed_linear;
   std::vector<std::string> paired;     // curve names the map was fitted on, in the source's order
   std::vector<std::string> unmatched;  // names in one drawing only, left out (ignore_unmatched)
   std::vector<std::string> reversed;   // open curves the target runs the other way, paired end to end
   std::size_t points = 0;              // corresponding point pairs
 
   glm::dvec2 operator()(glm::dvec2 p) const { return p + displacement.eval(p); }
+
+  // A source curve of a later frame carried onto the target: point by point through M, except
+  // the points of a closed curve that move out of its frame-0 contour `rest` (the same count):
+  // M(rest) + L·(now − rest), L its closed_linear, a change of shape in proportion to the two
+  // curves' own sizes. M is fitted on the contours: inside an eye it carries the driver's eye onto
+  // the target's (a blink shuts the target's eye exactly, its lids meeting), but beyond the
+  // contour its scale is the face's, and a lid opened past its rest took the face's ratio (on the
+  // cat 3.9, where the eyes' is 1.35): a wide-eyed driver's eyes opened 30 % wider opened the
+  // cat's 1.9–2.1 times (tests/test_retarget_cli.cpp). Continuous across the contour: both
+  // are M(rest) there.
+  std::vector<glm::dvec2> carry(const std::string& name, const std::vector<glm::dvec2>& now,
+                                const std::vector<glm::dvec2>* rest) const;
 };
 
 // Pairs the curves of `source` and `target` by name and fits D on the pairs, over the source

@@ -64,7 +64,7 @@ void follow_driver_pose(const Motion& motion, const PoseTransfer& pose, const Cr
 }
 
 Motion retarget_motion(const Motion& motion, const CrossMap& map, const Drawing& target,
-                       const std::vector<std::string>& keep) {
+                       const std::vector<std::string>& keep, const std::vector<Curve>* rest) {
   Motion out;
   out.width = target.width;
   out.height = target.height;
@@ -77,8 +77,11 @@ Motion retarget_motion(const Motion& motion, const CrossMap& map, const Drawing&
       if (std::find(keep.begin(), keep.end(), c.name) == keep.end()) continue;
       Curve m;
       m.name = c.name;
-      m.points.reserve(c.points.size());
-      for (const glm::dvec2& p : c.points) m.points.push_back(map(p));
+      const Curve* r = nullptr;
+      if (rest)
+        for (const Curve& k : *rest)
+          if (k.name == c.name) r = &k;
+      m.points = map.carry(c.name, c.points, r ? &r->points : nullptr);
       g.curves.push_back(std::move(m));
     }
     out.frames.push_back(std::move(g));
@@ -135,7 +138,7 @@ RetargetReport run_retarget_job(const RetargetJob& job) {
   rep.pose_removed = removes_pose(motion.frames.front().curves, job.pose);
   PoseTransfer pose = job.pose;
   if (pose.auto_reference && pose.takes_pose_out()) rep.reference = pose.reference = reference_like_target(motion, target);
-  Motion out = retarget_motion(transferred_motion(motion, pose), map, target, keep);
+  Motion out = retarget_motion(transferred_motion(motion, pose), map, target, keep, &motion.frames.front().curves);
   if (rep.pose_removed && pose.mode == PoseMode::Follow) follow_driver_pose(motion, pose, map, target, keep, out);
   rep.map_ms = ms_since(t0);
   rep.frames = int(out.frames.size());

@@ -15,9 +15,10 @@ namespace rw {
 // Every frame of `motion` through the map, on the target's canvas: the same frame indices and
 // fps, the motion's curves in its order with the motion's point counts (the tracked points
 // are mapped one by one; the target drawing's own counts only enter the fit), except the
-// curves not in `keep`, which are left out.
+// curves not in `keep`, which are left out. With `rest`, the curves the map was fitted on (the
+// motion's frame 0 as tracked), closed curves change shape in proportion (CrossMap::carry).
 Motion retarget_motion(const Motion& motion, const CrossMap& map, const Drawing& target,
-                       const std::vector<std::string>& keep);
+                       const std::vector<std::string>& keep, const std::vector<Curve>* rest = nullptr);
 
 // `--pose follow` on a retargeted expression (`out`, from retarget_motion of the motion with its
 // pose taken out): every frame's curves moved by the driver's pose of that frame from the
