@@ -20,6 +20,7 @@
 #include "animate_fixtures.h"
 #include "cli_sandbox.h"
 #include "shifted_frames.h"
+#include "similarity_fixture.h"
 #include "drawing/drawing_io.h"
 #include "image/flo.h"
 #include "image/image_io.h"
@@ -346,10 +347,7 @@ TEST_CASE("animate: --pose follow moves the head region by the driver's pose", "
   std::vector<Affine2> poses;
   Motion m{d.width, d.height, 24, {}};
   for (int k = 0; k < 3; ++k) {
-    const double a = turns[k] * 3.14159265358979 / 180;
-    Affine2 s;
-    s.linear = scales[k] * glm::dmat2(std::cos(a), std::sin(a), -std::sin(a), std::cos(a));
-    s.shift = centre + shifts[k] - s.linear * centre;
+    const Affine2 s = test::similarity(turns[k], scales[k], centre, shifts[k]);
     poses.push_back(s);
     MotionFrame f{k, d.curves};
     for (Curve& c : f.curves)

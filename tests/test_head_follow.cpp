@@ -10,19 +10,13 @@
 #include <glm/geometric.hpp>
 
 #include "drawing/drawing_io.h"
+#include "similarity_fixture.h"
 #include "retarget/head_follow.h"
 
 using namespace rw;
+using test::similarity;
 
 namespace {
-
-Affine2 similarity(double degrees, double scale, glm::dvec2 centre, glm::dvec2 shift) {
-  const double a = degrees * std::numbers::pi / 180.0;
-  Affine2 m;
-  m.linear = glm::dmat2(scale * std::cos(a), scale * std::sin(a), -scale * std::sin(a), scale * std::cos(a));
-  m.shift = centre + shift - m.linear * centre;
-  return m;
-}
 
 // The astronaut's drawing and the same drawing twice the size, moved (40, 10): a map M(p) = 2p + (40, 10).
 struct Doubled {

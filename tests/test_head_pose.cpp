@@ -9,21 +9,14 @@
 #include <glm/geometric.hpp>
 
 #include "drawing/drawing_io.h"
+#include "similarity_fixture.h"
 #include "io/user_error.h"
 #include "retarget/head_pose.h"
 
 using namespace rw;
+using test::similarity;
 
 namespace {
-
-Affine2 similarity(double degrees, double scale, glm::dvec2 centre, glm::dvec2 shift) {
-  // About `centre`: p ↦ s·R·(p − centre) + centre + shift.
-  const double a = degrees * std::numbers::pi / 180.0;
-  Affine2 m;
-  m.linear = glm::dmat2(scale * std::cos(a), scale * std::sin(a), -scale * std::sin(a), scale * std::cos(a));
-  m.shift = centre + shift - m.linear * centre;
-  return m;
-}
 
 std::vector<Curve> moved(const std::vector<Curve>& curves, const Affine2& m) {
   std::vector<Curve> out = curves;

@@ -183,6 +183,31 @@ TEST_CASE("preview: a dragged point moves the result in the next frame shown", "
   CHECK(max_difference(a, b, 195, 135, 255, 180) >= 6);
 }
 
+// --pose follow in the preview is animate's: the frame shown is the frame animate renders, the
+// head moved by the driver's pose.
+TEST_CASE("preview: --pose follow shows animate's frame", "[gpu][cli][preview][pose]") {
+  Sandbox box;
+  SyntheticDrive drive;
+  drive.turn_degrees = 6;
+  drive.scale = 0.05;
+  drive.shift_x = 10;
+  const std::string common = face_motion_args(box, drive, 8) + " --stats";
+  const PreviewRun follow = run_script(box, common + " --pose follow", "follow", "frame 4\n");
+  run_script(box, common, "still", "frame 4\n");
+  int x, y, w, h, frame;
+  parse_stats(follow.out, x, y, w, h, frame);
+  CHECK(frame == 4);
+  REQUIRE(w == 512);
+  const Image shown = crop(load_image(box.path("follow.png")), x, y, w, h);
+  const Run a = test::run_rotowarp(box, "animate --motion " + box.path("m.motion.json") + " --target " + kFace +
+                                             " --target-drawing " + kFaceDrawing + " --pose follow --frames 4:4 -o " +
+                                             box.path("frames") + " -q");
+  INFO(a.err);
+  REQUIRE(a.status == 0);
+  CHECK(max_difference(shown, load_image(box.path("frames/000004.png"))) <= 1);
+  CHECK(max_difference(shown, crop(load_image(box.path("still.png")), x, y, w, h)) > 20);  // the head has moved
+}
+
 TEST_CASE("preview: opens empty, and refuses a bad script with one line", "[gpu][cli][preview]") {
   Sandbox box;
   const PreviewRun empty = run_preview(box, "--screenshot " + box.path("empty.png"));
