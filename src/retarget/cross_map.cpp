@@ -83,8 +83,25 @@ std::vector<glm::dvec2> CrossMap::carry(const std::string& name, const std::vect
     for (const glm::dvec2& p : now) out.push_back((*this)(p));
     return out;
   }
-  for (std::size_t i = 0; i < now.size(); ++i)
-    out.push_back(inside(*rest, now[i]) ? (*this)(now[i]) : (*this)((*rest)[i]) + linear->second * (now[i] - (*rest)[i]));
+  // The curve's move as a whole, its centroid's, is the face's to scale; only its change of shape
+  // is the curve's own.
+  glm::dvec2 c0(0.0), c(0.0);
+  for (std::size_t i = 0; i < now.size(); ++i) c0 += (*rest)[i], c += now[i];
+  c0 /= double(now.size());
+  c /= double(now.size());
+  const glm::dvec2 moved = c - c0, whole = (*this)(c) - (*this)(c0);
+  std::vector<glm::dvec2> contour = *rest;
+  for (glm::dvec2& p : contour) p += moved;
+  for (std::size_t i = 0; i < now.size(); ++i) {
+    const glm::dvec2 at = (*this)((*rest)[i]), by_map = (*this)(now[i]) - at;
+    if (inside(contour, now[i])) {
+      out.push_back(at + by_map);
+      continue;
+    }
+    // M's displacement, no longer than the curve's own proportion would make it.
+    const double own = glm::length(whole + linear->second * (now[i] - (*rest)[i] - moved)), m = glm::length(by_map);
+    out.push_back(at + (m > own ? by_map * (own / m) : by_map));
+  }
   return out;
 }
 

@@ -38,14 +38,18 @@ struct CrossMap {
   glm::dvec2 operator()(glm::dvec2 p) const { return p + displacement.eval(p); }
 
   // A source curve of a later frame carried onto the target: point by point through M, except
-  // the points of a closed curve that move out of its frame-0 contour `rest` (the same count):
-  // M(rest) + L·(now − rest), L its closed_linear, a change of shape in proportion to the two
-  // curves' own sizes. M is fitted on the contours: inside an eye it carries the driver's eye onto
-  // the target's (a blink shuts the target's eye exactly, its lids meeting), but beyond the
-  // contour its scale is the face's, and a lid opened past its rest took the face's ratio (on the
-  // cat 3.9, where the eyes' is 1.35): a wide-eyed driver's eyes opened 30 % wider opened the
-  // cat's 1.9–2.1 times (tests/test_retarget_cli.cpp). Continuous across the contour: both
-  // are M(rest) there.
+  // that the points of a closed curve that move out of its frame-0 contour `rest` (the same
+  // count; the contour moved with the curve's centroid c) move no farther than the curve's own
+  // proportion takes them: M's displacement, shortened where it is longer than
+  // M(c) − M(c⁰) + L·(now − rest − (c − c⁰)), L its closed_linear (the curve's move as a whole
+  // through M, its change of shape in proportion to the two curves' sizes). M is fitted on the
+  // contours: inside an eye it carries the driver's eye onto the target's (a blink shuts the
+  // target's eye exactly, its lids meeting), but beyond the contour its scale is the face's, and
+  // a lid opened past its rest took the face's ratio (on the cat 3.9, where the eyes' is 1.35): a
+  // wide-eyed driver's eyes opened 30 % wider opened a small-eyed cat's 1.9–2.1 times
+  // (tests/test_retarget_cli.cpp). The other way, a small-eyed driver onto a big-eyed cat, M's is
+  // the shorter and is kept: L alone made the cat's eyes as tall as its forehead where Megamind's
+  // tracked eyes narrow and open as he turns (shot 4, frame 269).
   std::vector<glm::dvec2> carry(const std::string& name, const std::vector<glm::dvec2>& now,
                                 const std::vector<glm::dvec2>* rest) const;
 };
