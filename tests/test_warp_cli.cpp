@@ -126,7 +126,8 @@ TEST_CASE("warp command: bad input is refused with one line and no output", "[gp
 TEST_CASE("commands: --help works for each", "[cpu][cli]") {
   Sandbox box;
   for (const char* sub :
-       {"", "info", "warp", "snap", "track", "bench", "bench snap", "bench track", "bench retarget", "bench preview"}) {
+       {"", "info", "warp", "snap", "track", "retarget", "animate", "encode", "demo", "bench", "bench snap", "bench track",
+        "bench retarget", "bench preview", "bench animate"}) {
     INFO(sub);
     const Run r = run_rotowarp(box, std::string(sub) + " --help");
     CHECK(r.status == 0);
@@ -149,6 +150,13 @@ void check_bench_prints(const std::string& args, std::initializer_list<const cha
 TEST_CASE("commands: bench preview solves a short drive", "[gpu][cli]") {
   check_bench_prints("bench preview --frames 2 --rounds 1", {"on the host (the prefetch, one thread):", "on the device (",
                                                              "factored (the host's)", "inverted (the device's)"});
+}
+
+// The benchmark of animate runs its three ways at a size and at 8K, printing every stage.
+TEST_CASE("commands: bench animate renders a stored motion by stage", "[gpu][cli][animate]") {
+  check_bench_prints("bench animate --sizes 64 --frames 2 --repeat 1 --frames-8k 1",
+                     {"no pose, no fold guard", "--pose still (default)", "--pose follow", "fold guard", "encode",
+                      "pose, expression and fold guard:", "7680x4320", "s a 7680x4320 frame"});
 }
 
 TEST_CASE("commands: bench track times both trackers and the keyframe alignment on both sides", "[gpu][cli][track]") {
