@@ -205,5 +205,5 @@ TEST_CASE("head pose: the expression alone, from the first frame or another refe
   // --pose absolute leaves the motion as it is.
   PoseTransfer absolute;
   absolute.mode = PoseMode::Absolute;
-  CHECK(farthest(transferred_motion(both, absolute).frames[3].curves, both.frames[3].curves) == 0);
+  CHECK(farthest(transferred_motion(both, absolute).motion.frames[3].curves, both.frames[3].curves) == 0);
 }

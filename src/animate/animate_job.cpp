@@ -85,12 +85,11 @@ class MotionDriver : public Driver {
       reference = t.reference = reference_like_target(tracked, target);
       t.auto_reference = false;
     }
-    motion_ = transferred_motion(tracked, t);
+    TransferredMotion expression = transferred_motion(tracked, t);
+    motion_ = std::move(expression.motion);
     if (pose_removed && t.mode == PoseMode::Follow) {
-      poses_ = head_poses(tracked, t.head);
-      const int r = t.reference >= 0 ? t.reference : tracked.frames.front().index;
-      for (size_t k = 0; k < tracked.frames.size(); ++k)
-        if (tracked.frames[k].index == r) reference_head = poses_[k];
+      poses_ = std::move(expression.poses);
+      reference_head = poses_[expression.reference];
     }
     as_tracked_ = std::move(tracked);
     pose_ms += ms_since(t0);

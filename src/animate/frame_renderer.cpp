@@ -136,34 +136,35 @@ Field FrameRenderer::solve(const Drawing& to, bool interactive) {
   return field;
 }
 
-Field FrameRenderer::followed_field(Field expression, const HeadMove& head, double f) {
-  unresolved_ = 0;
+Field FrameRenderer::followed_field(Field expression, const HeadMove& head, double f, bool& folded) {
+  folded = false;
   if (!head.moves() || f == 0) return expression;
   const auto t0 = Clock::now();
   const double sx = double(width_) / target_.width, sy = double(height_) / target_.height;
   std::size_t unresolved = 0;
   Field out = follow_field(expression, on_scaled_canvas(head.similarity(f), sx, sy), region_.scaled(sx, sy), &unresolved);
   follow_ms_ += ms_since(t0);
-  unresolved_ = unresolved;
+  folded = unresolved > 0;
   return out;
 }
 
-double FrameRenderer::least_det(const Field& field) const {
+double FrameRenderer::least_det(const Field& field, bool folded) const {
   // A head's move that folds its band over itself leaves nodes with no inverse (follow_field).
-  return unresolved_ > 0 ? std::min(0.0, check_folds(field, settings_.folds.margin).min_det)
-                         : check_folds(field, settings_.folds.margin).min_det;
+  const double d = check_folds(field, settings_.folds.margin).min_det;
+  return folded ? std::min(0.0, d) : d;
 }
 
 Field FrameRenderer::guarded_solve(const Drawing& to, bool interactive, const HeadMove& head) {
   auto t0 = Clock::now();
   Field expression = solve(to, interactive);
   solve_ms_ += ms_since(t0);
-  Field field = followed_field(expression, head, 1);
+  bool folded = false;
+  Field field = followed_field(expression, head, 1, folded);
   last_field_ = field;
   last_limit_ = last_head_limit_ = 1;
   const FoldGuard& g = settings_.folds;
   t0 = Clock::now();
-  last_min_det_ = least_det(field);
+  last_min_det_ = least_det(field, folded);
   if (!g.on || last_min_det_ >= g.margin) {
     guard_ms_ += ms_since(t0);
     return field;
@@ -175,8 +176,8 @@ Field FrameRenderer::guarded_solve(const Drawing& to, bool interactive, const He
     Field best = expression;
     for (int k = 0; k < g.steps; ++k) {
       const double mid = 0.5 * (lo + hi);
-      Field f = followed_field(expression, head, mid);
-      if (least_det(f) >= g.margin) {
+      Field f = followed_field(expression, head, mid, folded);
+      if (least_det(f, folded) >= g.margin) {
         lo = mid;
         best = std::move(f);
       } else {
@@ -200,8 +201,8 @@ Field FrameRenderer::guarded_solve(const Drawing& to, bool interactive, const He
   for (int k = 0; k < g.steps; ++k) {
     const double mid = 0.5 * (lo + hi);
     Field e = solve(scaled(mid), interactive);
-    Field f = followed_field(e, head, mid);
-    if (least_det(f) >= g.margin) {
+    Field f = followed_field(e, head, mid, folded);
+    if (least_det(f, folded) >= g.margin) {
       lo = mid;
       best = std::move(f);
       best_expression = std::move(e);

@@ -120,9 +120,11 @@ class FrameRenderer {
   Field solve(const Drawing& to, bool interactive = false);
   // solve, the head's move, then the fold guard (settings().folds), which scales both back.
   Field guarded_solve(const Drawing& to, bool interactive, const HeadMove& head);
-  Field followed_field(Field expression, const HeadMove& head, double f);
-  // The least Jacobian determinant of the field just followed (0 at most where its move folded).
-  double least_det(const Field& field) const;
+  // The expression's field followed by `f` of the head's move; `folded` where the move folds its
+  // band over itself.
+  Field followed_field(Field expression, const HeadMove& head, double f, bool& folded);
+  // The field's least Jacobian determinant, 0 at most where its move `folded`.
+  double least_det(const Field& field, bool folded) const;
   DrawingSolve solve_settings(bool interactive) const;
   void drop_prefetch();
   std::vector<Curve> target_curves_uncontrolled(const std::vector<Curve>& driver) const;
@@ -146,7 +148,6 @@ class FrameRenderer {
   Field last_interactive_, last_field_;
   double last_limit_ = 1, last_head_limit_ = 1, last_min_det_ = 1;
   int limited_frames_ = 0;
-  std::size_t unresolved_ = 0;  // of the field last followed
   std::future<Field> prefetched_;
   Drawing prefetched_to_;
 };

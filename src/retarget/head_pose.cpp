@@ -58,6 +58,27 @@ std::vector<Curve> expression_of(const std::vector<Curve>& first, const std::vec
   return out;
 }
 
+// The position in the motion of the frame with index `reference`; UserError if it has none.
+size_t frame_position(const Motion& motion, int reference) {
+  const auto ref = std::find_if(motion.frames.begin(), motion.frames.end(), [&](const MotionFrame& f) { return f.index == reference; });
+  if (ref == motion.frames.end())
+    throw UserError("--reference " + std::to_string(reference) + ": the driver has no such frame (it holds frames " +
+                    std::to_string(motion.frames.front().index) + " to " + std::to_string(motion.frames.back().index) + ")");
+  return size_t(ref - motion.frames.begin());
+}
+
+// expression_motion with its poses found and the reference frame at position r.
+Motion expression_with(const Motion& motion, size_t r, const std::vector<Affine2>& poses) {
+  Motion out = motion;
+  const std::vector<Curve>& first = motion.frames.front().curves;
+  const Affine2 back_r = poses[r].inverse();
+  for (size_t k = 0; k < motion.frames.size(); ++k) {
+    out.frames[k].curves = expression_of(first, motion.frames[k].curves, motion.frames[r].curves, poses[k].inverse(), back_r);
+    out.frames[k].pose.reset();  // what is left has no pose
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<RigidPoint> rigid_points(const std::vector<Curve>& curves, const std::vector<std::string>& names) {
@@ -120,28 +141,21 @@ bool add_head_poses(Motion& motion, const HeadPoseOptions& options) {
 }
 
 Motion expression_motion(const Motion& motion, int reference, const HeadPoseOptions& options) {
-  Motion out = motion;
-  if (motion.frames.empty()) return out;
-  const auto ref = std::find_if(motion.frames.begin(), motion.frames.end(), [&](const MotionFrame& f) { return f.index == reference; });
-  if (ref == motion.frames.end())
-    throw UserError("--reference " + std::to_string(reference) + ": the driver has no such frame (it holds frames " +
-                    std::to_string(motion.frames.front().index) + " to " + std::to_string(motion.frames.back().index) + ")");
-  const std::vector<Affine2> poses = head_poses(motion, options);
-  const std::vector<Curve>& first = motion.frames.front().curves;
-  const size_t r = size_t(ref - motion.frames.begin());
-  const Affine2 back_r = poses[r].inverse();
-  for (size_t k = 0; k < motion.frames.size(); ++k) {
-    out.frames[k].curves = expression_of(first, motion.frames[k].curves, ref->curves, poses[k].inverse(), back_r);
-    out.frames[k].pose.reset();  // what is left has no pose
-  }
-  return out;
+  if (motion.frames.empty()) return motion;
+  return expression_with(motion, frame_position(motion, reference), head_poses(motion, options));
 }
 
 std::vector<Curve> expression_curves(const std::vector<Curve>& first, const std::vector<Curve>& now,
                                      const std::vector<Curve>& reference, const HeadPoseOptions& options) {
   const std::vector<RigidPoint> rigid = rigid_points(first, options.rigid);
-  return expression_of(first, now, reference, fit_head_pose(first, now, rigid, options).pose.inverse(),
-                       fit_head_pose(first, reference, rigid, options).pose.inverse());
+  return expression_curves(first, now, reference, fit_head_pose(first, now, rigid, options).pose,
+                           fit_head_pose(first, reference, rigid, options).pose);
+}
+
+std::vector<Curve> expression_curves(const std::vector<Curve>& first, const std::vector<Curve>& now,
+                                     const std::vector<Curve>& reference, const Affine2& now_pose,
+                                     const Affine2& reference_pose) {
+  return expression_of(first, now, reference, now_pose.inverse(), reference_pose.inverse());
 }
 
 bool removes_pose(const std::vector<Curve>& curves, const PoseTransfer& transfer) {
@@ -149,9 +163,13 @@ bool removes_pose(const std::vector<Curve>& curves, const PoseTransfer& transfer
   return !transfer.head.rigid.empty() || has_default_rigid_points(curves);
 }
 
-Motion transferred_motion(const Motion& motion, const PoseTransfer& transfer) {
-  if (motion.frames.empty() || !removes_pose(motion.frames.front().curves, transfer)) return motion;
-  return expression_motion(motion, transfer.reference >= 0 ? transfer.reference : motion.frames.front().index, transfer.head);
+TransferredMotion transferred_motion(const Motion& motion, const PoseTransfer& transfer) {
+  TransferredMotion out{motion, {}, 0};
+  if (motion.frames.empty() || !removes_pose(motion.frames.front().curves, transfer)) return out;
+  out.reference = frame_position(motion, transfer.reference >= 0 ? transfer.reference : motion.frames.front().index);
+  out.poses = head_poses(motion, transfer.head);
+  out.motion = expression_with(motion, out.reference, out.poses);
+  return out;
 }
 
 MotionPose to_motion_pose(const Affine2& s) {

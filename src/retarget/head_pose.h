@@ -104,10 +104,21 @@ bool removes_pose(const std::vector<Curve>& curves, const PoseTransfer& transfer
 // (the preview's, frame by frame as the driver is edited): s⁰ + P⁻¹(now) − P_r⁻¹(reference).
 std::vector<Curve> expression_curves(const std::vector<Curve>& first, const std::vector<Curve>& now,
                                      const std::vector<Curve>& reference, const HeadPoseOptions& options);
+// The same with both poses given (fitted once by a caller that also needs them).
+std::vector<Curve> expression_curves(const std::vector<Curve>& first, const std::vector<Curve>& now,
+                                     const std::vector<Curve>& reference, const Affine2& now_pose,
+                                     const Affine2& reference_pose);
 
-// The motion as `transfer` says it reaches the target: itself (absolute), or expression_motion
-// with the reference (its first frame unless one is given).
-Motion transferred_motion(const Motion& motion, const PoseTransfer& transfer);
+// The motion as `transfer` says it reaches the target: itself (absolute, or no head to take out),
+// or expression_motion with the reference (its first frame unless one is given); with the head's
+// poses taken out (head_poses; empty where none was) and the reference frame's position, which
+// --pose follow puts back on the target.
+struct TransferredMotion {
+  Motion motion;
+  std::vector<Affine2> poses;
+  std::size_t reference = 0;
+};
+TransferredMotion transferred_motion(const Motion& motion, const PoseTransfer& transfer);
 
 // The pose as the motion file writes it: p ↦ scale · R(rotation) · p + translation, rotation
 // in degrees (counter-clockwise on the page's axes, x right and y down: towards +y from +x).

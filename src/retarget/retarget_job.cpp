@@ -46,21 +46,17 @@ void check_has_motion_curves(const Motion& motion, const Drawing& d, const std::
 
 }  // namespace
 
-void follow_driver_pose(const Motion& motion, const PoseTransfer& pose, const CrossMap& map, const Drawing& target,
-                        const std::vector<std::string>& keep, Motion& out) {
-  const std::vector<Affine2> poses = head_poses(motion, pose.head);
-  const int r = pose.reference >= 0 ? pose.reference : motion.frames.front().index;
-  Affine2 reference;
-  for (size_t k = 0; k < motion.frames.size(); ++k)
-    if (motion.frames[k].index == r) reference = poses[k];
+void follow_driver_pose(const Motion& motion, const TransferredMotion& expression, const PoseTransfer& pose,
+                        const CrossMap& map, const Drawing& target, const std::vector<std::string>& keep, Motion& out) {
   const std::vector<Curve>& first = motion.frames.front().curves;
   const HeadCarry carry = head_carry(first, rigid_points(first, pose.head.rigid), map);
   Motion rest_motion = motion;
   rest_motion.frames.resize(1);
   const HeadRegion region = head_region(retarget_motion(rest_motion, map, target, keep).frames.front().curves,
                                         target.width, target.height);
+  const Affine2& reference = expression.poses[expression.reference];
   for (size_t k = 0; k < out.frames.size(); ++k)
-    follow_curves(out.frames[k].curves, carry_pose(carry, poses[k], reference, pose.follow).similarity(), region);
+    follow_curves(out.frames[k].curves, carry_pose(carry, expression.poses[k], reference, pose.follow).similarity(), region);
 }
 
 Motion retarget_motion(const Motion& motion, const CrossMap& map, const Drawing& target,
@@ -138,8 +134,9 @@ RetargetReport run_retarget_job(const RetargetJob& job) {
   rep.pose_removed = removes_pose(motion.frames.front().curves, job.pose);
   PoseTransfer pose = job.pose;
   if (pose.auto_reference && pose.takes_pose_out()) rep.reference = pose.reference = reference_like_target(motion, target);
-  Motion out = retarget_motion(transferred_motion(motion, pose), map, target, keep, &motion.frames.front().curves);
-  if (rep.pose_removed && pose.mode == PoseMode::Follow) follow_driver_pose(motion, pose, map, target, keep, out);
+  const TransferredMotion expression = transferred_motion(motion, pose);
+  Motion out = retarget_motion(expression.motion, map, target, keep, &motion.frames.front().curves);
+  if (rep.pose_removed && pose.mode == PoseMode::Follow) follow_driver_pose(motion, expression, pose, map, target, keep, out);
   rep.map_ms = ms_since(t0);
   rep.frames = int(out.frames.size());
   rep.curves = int(out.frames.front().curves.size());

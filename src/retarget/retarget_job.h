@@ -20,11 +20,12 @@ namespace rw {
 Motion retarget_motion(const Motion& motion, const CrossMap& map, const Drawing& target,
                        const std::vector<std::string>& keep, const std::vector<Curve>* rest = nullptr);
 
-// `--pose follow` on a retargeted expression (`out`, from retarget_motion of the motion with its
-// pose taken out): every frame's curves moved by the driver's pose of that frame from the
-// reference's, carried onto the target (retarget/head_follow.h), as animate's frames show them.
-void follow_driver_pose(const Motion& motion, const PoseTransfer& pose, const CrossMap& map, const Drawing& target,
-                        const std::vector<std::string>& keep, Motion& out);
+// `--pose follow` on a retargeted expression (`out`, from retarget_motion of `expression`, the
+// motion with its pose taken out): every frame's curves moved by the driver's pose of that frame
+// from the reference's, carried onto the target (retarget/head_follow.h), as animate's frames
+// show them.
+void follow_driver_pose(const Motion& motion, const TransferredMotion& expression, const PoseTransfer& pose,
+                        const CrossMap& map, const Drawing& target, const std::vector<std::string>& keep, Motion& out);
 
 struct RetargetJob {
   std::string motion, source, target, output;

@@ -74,31 +74,28 @@ struct PreviewState {
   bool ready() const { return !motion.frames.empty() && target.width > 0 && !target_drawing.drawing().curves.empty(); }
 };
 
-// What a driver frame's curves give the target: with --pose still (the default), the expression
-// alone, the head's pose taken out against the first frame and the reference (as `animate`).
-std::vector<Curve> transferred(const PreviewState& s, const std::vector<Curve>& curves) {
+// What a driver frame's curves give the target (as `animate`): with --pose still (the default),
+// the expression alone, the head's pose taken out against the first frame and the reference;
+// with --pose follow, also the head's pose from the reference's, carried onto the target's head.
+struct Transferred {
+  std::vector<Curve> curves;
+  HeadMove head;
+};
+Transferred transferred(const PreviewState& s, const std::vector<Curve>& curves) {
   const std::vector<Curve>& first = s.motion.frames.front().curves;
-  if (!removes_pose(first, s.pose)) return curves;
+  if (!removes_pose(first, s.pose)) return {curves, {}};
   // --reference auto: found again against the target drawing as it is now (it may be edited).
   const int reference = s.pose.auto_reference ? reference_like_target(s.motion, s.target_drawing.drawing()) : s.pose.reference;
   const auto ref = std::find_if(s.motion.frames.begin(), s.motion.frames.end(),
                                 [&](const MotionFrame& f) { return f.index == reference; });
-  return expression_curves(first, curves, ref == s.motion.frames.end() ? first : ref->curves, s.pose.head);
-}
-
-// With --pose follow, the driver frame's head pose from the reference's, carried onto the target's
-// head (as `animate`); otherwise no move.
-HeadMove head_move(const PreviewState& s, const std::vector<Curve>& curves) {
-  const std::vector<Curve>& first = s.motion.frames.front().curves;
-  if (s.pose.mode != PoseMode::Follow || !removes_pose(first, s.pose) || !s.renderer) return {};
-  const int reference = s.pose.auto_reference ? reference_like_target(s.motion, s.target_drawing.drawing()) : s.pose.reference;
-  const auto ref = std::find_if(s.motion.frames.begin(), s.motion.frames.end(),
-                                [&](const MotionFrame& f) { return f.index == reference; });
+  const std::vector<Curve>& at_reference = ref == s.motion.frames.end() ? first : ref->curves;
   const std::vector<RigidPoint> rigid = rigid_points(first, s.pose.head.rigid);
   const Affine2 now = fit_head_pose(first, curves, rigid, s.pose.head).pose;
-  const Affine2 at_reference =
-      ref == s.motion.frames.end() ? Affine2{} : fit_head_pose(first, ref->curves, rigid, s.pose.head).pose;
-  return carry_pose(head_carry(first, rigid, s.renderer->map()), now, at_reference, s.pose.follow);
+  const Affine2 then = fit_head_pose(first, at_reference, rigid, s.pose.head).pose;
+  Transferred t{expression_curves(first, curves, at_reference, now, then), {}};
+  if (s.pose.mode == PoseMode::Follow && s.renderer)
+    t.head = carry_pose(head_carry(first, rigid, s.renderer->map()), now, then, s.pose.follow);
+  return t;
 }
 
 // The driver's frame 0 as a drawing: the motion's curves, the target's flags.
@@ -584,8 +581,8 @@ void add_preview_command(CLI::App& app) {
         if (s.renderer) {
           const Key key{s.generation, s.frame, s.target_drawing.revision(), moving};
           if (key != result_key) {
-            result = &s.renderer->render_on_device(s.renderer->frame_target(transferred(s, driver)), moving,
-                                                   head_move(s, driver));
+            const Transferred t = transferred(s, driver);
+            result = &s.renderer->render_on_device(s.renderer->frame_target(t.curves), moving, t.head);
             result_key = key;
           }
           window.picture(*result, s.target.width, s.target.height, l.result_x, l.y);
@@ -701,7 +698,7 @@ void add_preview_command(CLI::App& app) {
       // drag is solved after the mouse moved instead.
       if (s.renderer && !s.motion.frames.empty() && (s.playing || frames_left > 1) && !dragging) {
         const int next = (s.frame + 1) % int(s.motion.frames.size());
-        s.renderer->prefetch(s.renderer->frame_target(transferred(s, s.motion.frames[size_t(next)].curves)));
+        s.renderer->prefetch(s.renderer->frame_target(transferred(s, s.motion.frames[size_t(next)].curves).curves));
       }
       const auto tp = Clock::now();
       window.end_frame(take || last_shot ? &shot : nullptr);
@@ -732,9 +729,8 @@ void add_preview_command(CLI::App& app) {
         if (s.renderer && !s.motion.frames.empty() && !dragging && interactive_frame()) {
           const Key key{s.generation, s.frame, s.target_drawing.revision(), true};
           if (key != result_key) {
-            const std::vector<Curve>& driver = s.motion.frames[size_t(s.frame)].curves;
-            result = &s.renderer->render_on_device(s.renderer->frame_target(transferred(s, driver)), true,
-                                                   head_move(s, driver));
+            const Transferred t = transferred(s, s.motion.frames[size_t(s.frame)].curves);
+            result = &s.renderer->render_on_device(s.renderer->frame_target(t.curves), true, t.head);
             result_key = key;
           }
         }
