@@ -446,6 +446,7 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
   rep.track_ms += driver->track_ms;
   rep.pose_ms += driver->pose_ms;
   rep.solve_ms = renderer.solve_ms();
+  rep.solves = renderer.solve_tally();
   rep.pose_ms += renderer.follow_ms();
   rep.guard_ms = renderer.guard_ms();
   rep.warp_ms = renderer.warp_ms();

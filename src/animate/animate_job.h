@@ -83,6 +83,7 @@ struct AnimateReport {
   int under_margin = 0, limited = 0, folded = 0;  // folded: rendered with a fold (allow_folds)
   double least_limit = 1, least_det = 1;         // least_det: of the fields as first solved
   double least_head_limit = 1;                   // of --pose follow's move (last_head_limit)
+  SolveTally solves;                             // cycles and work units (the fold guard's solves too)
 };
 
 // progress(frames done, frames to do, −1 when unknown) after every frame of the range; with

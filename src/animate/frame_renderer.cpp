@@ -129,8 +129,9 @@ Field FrameRenderer::solve(const Drawing& to, bool interactive) {
     drop_prefetch();
     // The solver ignores a warm start on another grid.
     const Field* warm = interactive && !last_interactive_.d.empty() ? &last_interactive_ : nullptr;
-    field = solve_drawings(solver_, from_, to, driver0_path_, driver0_path_, width_, height_, solve_settings(interactive),
-                           warm);
+    const DrawingSolve settings = solve_settings(interactive);
+    field = solve_drawings(solver_, from_, to, driver0_path_, driver0_path_, width_, height_, settings, warm);
+    (interactive ? interactive_tally_ : tally_).add(solver_.last_stats(), settings.tolerance > 0);
   }
   if (interactive) last_interactive_ = field;
   return field;

@@ -113,6 +113,10 @@ class FrameRenderer {
   double last_head_limit() const { return last_head_limit_; }
   double last_min_det() const { return last_min_det_; }
   int limited_frames() const { return limited_frames_; }  // renders the guard scaled back
+  // The cycles and work units of the device's solves (the fold guard's included): of rendered
+  // frames, and of interactive ones (the preview's coarser grid).
+  const SolveTally& solve_tally() const { return tally_; }
+  const SolveTally& interactive_tally() const { return interactive_tally_; }
   // Frames whose field came from prefetch (solve_ms then counts only the wait for it).
   int prefetched_frames() const { return prefetched_frames_; }
 
@@ -148,6 +152,7 @@ class FrameRenderer {
   Field last_interactive_, last_field_;
   double last_limit_ = 1, last_head_limit_ = 1, last_min_det_ = 1;
   int limited_frames_ = 0;
+  SolveTally tally_, interactive_tally_;
   std::future<Field> prefetched_;
   Drawing prefetched_to_;
 };

@@ -81,10 +81,7 @@ void add_animate_command(CLI::App& app) {
       ->type_name("N=FILE");
   cmd->add_flag("--no-snap", no_snap, "Take the source drawing as already on the first frame's edges");
   cmd->add_flag("--ignore-unmatched", job.ignore_unmatched, "Leave out curves that only one drawing has");
-  cmd->add_option("--grid", job.solve.grid, "Solve grid: at most N nodes along the long side (0: default, 129)")
-      ->capture_default_str();
-  cmd->add_option("--beta", job.solve.beta, "Spring stiffness pulling the field onto the drawn points")->capture_default_str();
-  cmd->add_option("--spacing", job.solve.spacing, "Pixels between the points curves are resampled to")->capture_default_str();
+  add_solve_options(cmd, job.solve);
   cmd->add_flag("--free-border", free_border, "Let the image's border move with the curves (default: held still)");
   static std::string pose_mode = "still";
   add_pose_options(cmd, job.pose, pose_mode);
@@ -167,10 +164,10 @@ void add_animate_command(CLI::App& app) {
     std::fprintf(stderr,
                  "rotowarp animate: %d frames of %dx%d at %.3g fps (%d rendered, %d already done) in %.1f s, %.1f "
                  "frames/s\n  decode %.0f ms, track %.0f ms, retarget %.0f ms, pose %.0f ms, solve %.0f ms, fold guard %.0f ms, "
-                 "warp %.0f ms, encode %.0f ms -> %s\n",
+                 "warp %.0f ms, encode %.0f ms -> %s\n  solve: %s\n",
                  n, r.width, r.height, r.fps, r.rendered, r.skipped, r.total_ms / 1000,
                  r.total_ms > 0 ? 1000.0 * n / r.total_ms : 0.0, r.decode_ms, r.track_ms, r.retarget_ms, r.pose_ms,
-                 r.solve_ms, r.guard_ms, r.warp_ms, r.encode_ms, job.output.c_str());
+                 r.solve_ms, r.guard_ms, r.warp_ms, r.encode_ms, job.output.c_str(), r.solves.text(job.solve.tolerance).c_str());
     if (!job.contact_sheet.empty()) std::fprintf(stderr, "  contact sheet -> %s\n", job.contact_sheet.c_str());
   });
 }

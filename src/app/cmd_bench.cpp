@@ -219,7 +219,9 @@ void add_bench_command(CLI::App& app) {
   static int points = 300, repeat = 5, warp_size = 4096, cycles = -1, gamma = 0;
   static double beta = 0, tolerance = 0;
   static int gamma_levels = 0, coarsest = 0;
-  static bool no_warp = false, no_solve = false;
+  static bool no_warp = false, no_solve = false, no_drawings = false;
+  static std::string drawing_sizes = "512,2048,7680x4320";
+  static int drawing_grid = 0;
   cmd->add_option("--sizes", sizes, "Output sizes (square), comma-separated")->capture_default_str();
   cmd->add_option("--grids", grids, "Solve grids (nodes on the long side), comma-separated")->capture_default_str();
   cmd->add_option("--points", points, "Constraints per solve")->capture_default_str();
@@ -232,6 +234,11 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--coarsest", coarsest, "Coarsest level, solved directly: at most this many nodes (default 300)");
   cmd->add_option("--tolerance", tolerance,
                   "Iterate until a step changes no canvas node by more than this (px), at most 60 steps");
+  cmd->add_option("--drawing-sizes", drawing_sizes,
+                  "Canvases the real drawings are solved on (N or WxH, comma-separated; the drawings scaled)")
+      ->capture_default_str();
+  cmd->add_option("--drawing-grid", drawing_grid, "The real drawings' solve grid (0: default)");
+  cmd->add_flag("--no-drawings", no_drawings, "Skip the real drawings");
   cmd->add_flag("--no-warp", no_warp, "Skip the warp benchmark");
   cmd->add_flag("--no-solve", no_solve, "Skip the solve benchmark");
   add_bench_snap_command(*cmd);
@@ -245,6 +252,7 @@ void add_bench_command(CLI::App& app) {
     std::printf("device: %s (%s)\n", ctx.device_name().c_str(), ctx.driver_info().c_str());
     std::printf("work unit (WU): one smoothing step over the finest grid; residuals count 1, transfers 0.5\n");
     if (!no_solve) bench_solve(ctx, parse_list(sizes), parse_list(grids), points, repeat, cycles, gamma, gamma_levels, beta, tolerance, coarsest);
+    if (!no_drawings) bench_drawings(ctx, drawing_sizes, repeat, drawing_grid);
     if (!no_warp) bench_warp(ctx, warp_size, repeat);
   });
 }

@@ -16,21 +16,21 @@ void add_warp_command(CLI::App& app) {
   cmd->add_option("--to", job.to, "Drawing of where its curves should go (same curve names)")->required();
   cmd->add_option("-o,--output", job.output, "Output image (PNG)")->required();
   cmd->add_option("--flow-out", job.flow_out, "Also write the backward displacement field (Middlebury .flo)");
-  cmd->add_option("--grid", job.solve.grid, "Solve grid: at most N nodes along the long side (0: default, 129)")
-      ->capture_default_str();
-  cmd->add_option("--beta", job.solve.beta, "Spring stiffness pulling the field onto the drawn points")->capture_default_str();
-  cmd->add_option("--spacing", job.solve.spacing, "Pixels between the points curves are resampled to")->capture_default_str();
+  add_solve_options(cmd, job.solve);
   cmd->add_flag("--pin-border", job.solve.pin_border, "Hold the image's border still (as `animate` does by default)");
   cmd->add_flag("-q,--quiet", quiet, "Print nothing on success");
   cmd->callback([] {
     gpu::Context ctx;
     const WarpReport r = run_warp_job(ctx, job);
+    SolveTally tally;
+    tally.add(r.stats, job.solve.tolerance > 0);
     if (!quiet)
       std::fprintf(stderr,
                    "rotowarp warp: %dx%d, %zu constraints, solve grid %dx%d (%.2f px per node, %d levels), "
-                   "%.1f work units; load %.0f ms, solve %.0f ms, warp %.0f ms, write %.0f ms -> %s\n",
+                   "%s; load %.0f ms, solve %.0f ms, warp %.0f ms, write %.0f ms -> %s\n",
                    r.width, r.height, r.constraints, r.grid.nx, r.grid.ny, r.grid.step, r.grid.levels,
-                   r.stats.work_units, r.load_ms, r.solve_ms, r.warp_ms, r.write_ms, job.output.c_str());
+                   tally.text(job.solve.tolerance).c_str(), r.load_ms, r.solve_ms, r.warp_ms, r.write_ms,
+                   job.output.c_str());
   });
 }
 

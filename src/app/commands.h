@@ -3,7 +3,9 @@
 
 #include <string>
 
+#include "gpu/context.h"
 #include "retarget/head_pose.h"
+#include "solve/thin_plate.h"
 #include "track/track_job.h"
 
 namespace rw::app {
@@ -31,10 +33,14 @@ void add_encode_command(CLI::App& app);
 void add_preview_command(CLI::App& app);
 #endif
 void add_bench_command(CLI::App& app);
+// --grid, --beta, --spacing and --tolerance of `warp`, `animate` and `preview` (solve_options.cpp).
+void add_solve_options(CLI::App* cmd, DrawingSolve& solve);
 // `rotowarp bench snap`, a subcommand of bench.
 void add_bench_snap_command(CLI::App& bench);
 void add_bench_track_command(CLI::App& bench);
 void add_bench_retarget_command(CLI::App& bench);
 void add_bench_preview_command(CLI::App& bench);
 void add_bench_animate_command(CLI::App& bench);
+// `rotowarp bench`'s table of real drawings (cmd_bench_drawing.cpp); sizes as --drawing-sizes takes them.
+void bench_drawings(const gpu::Context& ctx, const std::string& sizes, int repeat, int grid);
 }  // namespace rw::app

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+
+#include <glm/geometric.hpp>
 
 namespace rw {
 
@@ -64,6 +67,55 @@ FieldAccuracy field_accuracy(const Field& field, const std::vector<float>& tps, 
     acc.max_constraint = std::max(acc.max_constraint, double(glm::length(glm::dvec2(v) - c.value)));
   }
   return acc;
+}
+
+AccuracySamples accuracy_samples(int width, int height, const std::vector<PlateConstraint>& constraints, int stride,
+                                 int radius) {
+  AccuracySamples s;
+  stride = std::max(1, stride);
+  for (int y = 0; y < height; y += stride)
+    for (int x = 0; x < width; x += stride) s.points.push_back({x, y});
+  s.lattice = s.points.size();
+  if (stride == 1) return s;  // every pixel already
+  std::vector<uint8_t> taken(size_t(width) * height, 0);
+  for (const PlateConstraint& c : constraints) {
+    if (c.pos.x <= 0 || c.pos.y <= 0 || c.pos.x >= width - 1 || c.pos.y >= height - 1) continue;  // a pin
+    const int cx = int(std::lround(c.pos.x)), cy = int(std::lround(c.pos.y));
+    for (int y = std::max(0, cy - radius); y <= std::min(height - 1, cy + radius); ++y)
+      for (int x = std::max(0, cx - radius); x <= std::min(width - 1, cx + radius); ++x) {
+        uint8_t& t = taken[size_t(y) * width + x];
+        if (t || (x % stride == 0 && y % stride == 0)) continue;
+        t = 1;
+        s.points.push_back({x, y});
+      }
+  }
+  return s;
+}
+
+SampledError sampled_error(const Field& field, const AccuracySamples& samples, const std::vector<glm::dvec2>& truth,
+                           const std::vector<glm::dvec2>& hull) {
+  SampledError e;
+  double sum = 0;
+  size_t count = 0;
+  for (size_t k = 0; k < samples.points.size(); ++k) {
+    const glm::dvec2 p = samples.points[k];
+    if (!inside_convex(hull, p)) continue;
+    const double d = glm::length(glm::dvec2(field.sample(float(p.x), float(p.y))) - truth[k]);
+    e.max_hull = std::max(e.max_hull, d);
+    if (k < samples.lattice) {
+      sum += d;
+      ++count;
+    }
+  }
+  e.mean_hull = count ? sum / double(count) : 0.0;
+  return e;
+}
+
+double constraint_miss(const Field& field, const std::vector<PlateConstraint>& constraints) {
+  double m = 0;
+  for (const auto& c : constraints)
+    m = std::max(m, glm::length(glm::dvec2(field.sample(float(c.pos.x), float(c.pos.y))) - c.value));
+  return m;
 }
 
 }  // namespace rw

@@ -22,6 +22,26 @@ struct FieldAccuracy {
 FieldAccuracy field_accuracy(const Field& field, const std::vector<float>& tps_pixels, int width, int height,
                              const std::vector<PlateConstraint>& constraints);
 
+// Where a field is compared with another on a canvas too big to compare at every pixel: the
+// pixels of a lattice `stride` apart (first, `lattice` of them), then every pixel within
+// `radius` of a constraint that is not on the canvas' border, where the field bends most.
+struct AccuracySamples {
+  std::vector<glm::dvec2> points;
+  size_t lattice = 0;
+};
+AccuracySamples accuracy_samples(int width, int height, const std::vector<PlateConstraint>& constraints, int stride,
+                                 int radius);
+
+// |Δ − truth| at the samples inside the constraints' hull: the mean over the lattice, the
+// largest over all of them. Euclidean lengths.
+struct SampledError {
+  double mean_hull = 0, max_hull = 0;
+};
+SampledError sampled_error(const Field& field, const AccuracySamples& samples, const std::vector<glm::dvec2>& truth,
+                           const std::vector<glm::dvec2>& hull);
+// max |Δ(p_k) − d_k| over the constraints, px.
+double constraint_miss(const Field& field, const std::vector<PlateConstraint>& constraints);
+
 // Convex hull of the constraint positions, counter-clockwise (Andrew's monotone chain).
 std::vector<glm::dvec2> convex_hull(std::vector<glm::dvec2> points);
 bool inside_convex(const std::vector<glm::dvec2>& hull, glm::dvec2 p);

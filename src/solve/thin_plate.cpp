@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "gpu/kernels/plate.h"
 #include "io/user_error.h"
@@ -22,6 +23,8 @@ void DrawingSolve::check() const {
   if (grid < 0 || grid == 1) throw UserError("--grid must be at least 2 nodes (or 0 for the default)");
   if (!(beta > 0) || !std::isfinite(beta)) throw UserError("--beta must be a positive number");
   if (!(spacing > 0) || !std::isfinite(spacing)) throw UserError("--spacing must be a positive number");
+  if (!(tolerance >= 0) || !std::isfinite(tolerance))
+    throw UserError("--tolerance must be a number of px, at least 0 (0: the fixed schedule)");
 }
 
 DrawingProblem drawing_problem(const Drawing& from, const Drawing& to, const std::string& from_path,
@@ -31,6 +34,15 @@ DrawingProblem drawing_problem(const Drawing& from, const Drawing& to, const std
   if (settings.pin_border) pin_border(p.constraints, width, height);
   p.options.grid = settings.grid;
   p.options.plate.beta = settings.beta;
+  if (settings.tolerance > 0) {
+    MultigridOptions& mg = p.options.multigrid;
+    mg.min_cycles = 1;
+    mg.max_cycles = DrawingSolve::kToleranceCycles;
+    mg.tolerance = settings.tolerance;
+    // The tolerance asked for replaces the torn plate's own (ThinPlateOptions).
+    p.options.tear_steps = DrawingSolve::kToleranceCycles;
+    p.options.tear_tolerance = settings.tolerance;
+  }
   return p;
 }
 
@@ -58,7 +70,9 @@ PlateProblem plate_problem(const PlateGrid& grid, const std::vector<PlateConstra
       warm->origin_y == grid.origin_y) {
     p.u = warm->d;
     p.mg.fmg = false;
-    p.mg.min_cycles = p.mg.max_cycles = p.mg.warm_cycles;
+    p.mg.min_cycles = p.mg.warm_cycles;
+    // A tolerance asked for (DrawingSolve::tolerance) holds a warm start too.
+    if (!(options.multigrid.tolerance > 0)) p.mg.max_cycles = p.mg.warm_cycles;
   }
   if (!tears.empty()) {
     p.mg.max_cycles = std::max(p.mg.max_cycles, options.tear_steps);
@@ -93,6 +107,35 @@ Field solve_drawings_on_host(const Drawing& from, const Drawing& to, const std::
                              const Field* warm) {
   const DrawingProblem p = drawing_problem(from, to, from_path, to_path, width, height, settings);
   return solve_on_host(width, height, p.constraints, p.tears, p.options, warm);
+}
+
+void SolveTally::add(const SolveStats& s, bool tolerance) {
+  ++solves;
+  cycles += s.cycles;
+  most_cycles = std::max(most_cycles, s.cycles);
+  work_units += s.work_units;
+  if (tolerance && !s.converged) ++unconverged;
+}
+
+std::string SolveTally::text(double tolerance) const {
+  char buf[256];
+  if (solves <= 1)
+    std::snprintf(buf, sizeof buf, "%ld cycle%s, %.1f work units", cycles, cycles == 1 ? "" : "s", work_units);
+  else
+    std::snprintf(buf, sizeof buf, "%.1f cycles (at most %d), %.1f work units a solve", double(cycles) / solves,
+                  most_cycles, work_units / solves);
+  std::string t = buf;
+  if (tolerance > 0) {
+    if (unconverged == 0)
+      std::snprintf(buf, sizeof buf, " (converged to %g px)", tolerance);
+    else
+      std::snprintf(buf, sizeof buf, " (%d of %d solves not converged to %g px within %d cycles)", unconverged, solves,
+                    tolerance, DrawingSolve::kToleranceCycles);
+    t += buf;
+  } else {
+    t += " (the fixed schedule)";
+  }
+  return t;
 }
 
 void pin_border(std::vector<PlateConstraint>& constraints, int width, int height, int per_side) {

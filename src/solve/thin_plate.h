@@ -54,8 +54,13 @@ struct DrawingSolve {
   double beta = 10.0;       // spring stiffness (plate_system.h)
   double spacing = 2.0;     // px between resampled curve points
   bool pin_border = false;  // hold the canvas' border still (pin_border above)
+  // 0: the fixed schedule (MultigridOptions' default: the same work every frame). Above 0: cycles
+  // until one changes no canvas node by more than this many px, at most kToleranceCycles; the
+  // solve's stats say how many it took and whether it got there.
+  double tolerance = 0;
+  static constexpr int kToleranceCycles = 200;
 
-  // UserError for a value out of range, naming its flag (--grid, --beta, --spacing).
+  // UserError for a value out of range, naming its flag (--grid, --beta, --spacing, --tolerance).
   void check() const;
 };
 
@@ -73,6 +78,18 @@ DrawingProblem drawing_problem(const Drawing& from, const Drawing& to, const std
 // The grid a width × height canvas is solved on under `options` (its grid cap, margin and
 // coarsest level), by ThinPlateSolver::solve and solve_on_host alike.
 PlateGrid solve_grid(int width, int height, const ThinPlateOptions& options);
+
+// What the solves of a run took, for the commands' summaries: their cycles after full multigrid
+// and work units (SolveStats), and, under a tolerance, how many stopped short of it.
+struct SolveTally {
+  int solves = 0, unconverged = 0, most_cycles = 0;
+  long cycles = 0;
+  double work_units = 0;
+  void add(const SolveStats& s, bool tolerance);
+  // "N cycles, W work units (converged to T px)", or per solve for several; "did not converge
+  // within ..." where some stopped at kToleranceCycles.
+  std::string text(double tolerance) const;
+};
 
 class ThinPlateSolver;
 

@@ -70,6 +70,7 @@ struct PreviewState {
   std::string status;  // the last problem, shown in the window
   int generation = 0;  // counts loads and renderers: what was made before is stale
   PoseTransfer pose;   // what of the driver's head motion reaches the target (--pose), as `animate`
+  DrawingSolve solve{.pin_border = true};  // --grid, --beta, --spacing, --tolerance, as `animate`
 
   bool ready() const { return !motion.frames.empty() && target.width > 0 && !target_drawing.drawing().curves.empty(); }
 };
@@ -114,6 +115,7 @@ void update_renderer(const gpu::Context& ctx, PreviewState& s, bool bgra) {
   } else {
     RenderSettings settings;
     settings.cross.ignore_unmatched = true;
+    settings.solve = s.solve;
     settings.bgra = bgra;
     settings.host_prefetch = ctx.properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
     s.renderer = std::make_unique<FrameRenderer>(ctx, driver0(s), s.motion_path, s.target, t, s.target_drawing_path,
@@ -421,6 +423,8 @@ void add_preview_command(CLI::App& app) {
   static PoseTransfer pose;
   static std::string pose_mode = "still";
   add_pose_options(cmd, pose, pose_mode);
+  static DrawingSolve solve{.pin_border = true};
+  add_solve_options(cmd, solve);
   cmd->add_option("--width", width, "Window width (default: fitted to the panes)");
   cmd->add_option("--height", height, "Window height (default: fitted to the panes)");
   cmd->callback([] {
@@ -436,6 +440,8 @@ void add_preview_command(CLI::App& app) {
     PreviewState s;
     apply_pose_mode(pose_mode, pose);
     s.pose = pose;
+    solve.check();
+    s.solve = solve;
     std::optional<EdgeImage> target_edges;  // for snapping, made on first need
     int edges_generation = -1;
     bool show_field = false;
@@ -751,6 +757,10 @@ void add_preview_command(CLI::App& app) {
         std::printf("per frame: solve %.1f ms, warp %.1f ms, driver pane %.1f ms, compose and present %.1f ms, all %.1f ms\n",
                     s.renderer->solve_ms() / shown_frames, s.renderer->warp_ms() / shown_frames,
                     host_ms_total / shown_frames, present_ms_total / shown_frames, frame_ms_total / shown_frames);
+      if (s.renderer && s.renderer->solve_tally().solves > 0)
+        std::printf("solves at rest: %s\n", s.renderer->solve_tally().text(s.solve.tolerance).c_str());
+      if (s.renderer && s.renderer->interactive_tally().solves > 0)
+        std::printf("interactive solves: %s\n", s.renderer->interactive_tally().text(s.solve.tolerance).c_str());
       if (s.renderer && s.renderer->limited_frames() > 0)
         std::printf("%d frames limited by the fold guard (their motion scaled back until the field did not fold)\n",
                     s.renderer->limited_frames());

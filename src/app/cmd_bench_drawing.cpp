@@ -1,0 +1,200 @@
+// The solve on real drawings (issue 18), beside `rotowarp bench`'s scattered points: the bundled
+// astronaut's drawing under an expression, under the demo's peak frame, and with the lips torn,
+// at several canvas sizes (the drawings scaled, bench_drawings.h), the border pinned and the
+// curves resampled at the default spacing, as `animate` solves a frame. Each row is held to
+// the exact thin-plate spline of its constraints (without tears) and to the converged solve of
+// the same energy, at every pixel of a 512² canvas and, beyond, at a lattice and every pixel
+// near a constraint (field_accuracy.h).
+#include <algorithm>
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/bench_drawings.h"
+#include "app/bench_timing.h"
+#include "app/commands.h"
+#include "io/user_error.h"
+#include "gpu/context.h"
+#include "solve/field_accuracy.h"
+#include "solve/thin_plate.h"
+#include "solve/tps_exact.h"
+
+namespace rw::app {
+
+namespace {
+
+struct CanvasSize {
+  int width, height;
+};
+
+std::vector<CanvasSize> parse_canvases(const std::string& s) {
+  std::vector<CanvasSize> out;
+  size_t a = 0;
+  while (a < s.size()) {
+    size_t b = s.find(',', a);
+    if (b == std::string::npos) b = s.size();
+    const std::string item = s.substr(a, b - a);
+    const size_t x = item.find('x');
+    const int w = std::stoi(item.substr(0, x));
+    const int h = x == std::string::npos ? w : std::stoi(item.substr(x + 1));
+    if (w < 16 || h < 16) throw UserError("--drawing-sizes: each size must be at least 16 px: " + item);
+    out.push_back({w, h});
+    a = b + 1;
+  }
+  return out;
+}
+
+std::string canvas_text(CanvasSize c) {
+  return c.width == c.height ? std::to_string(c.width) : std::to_string(c.width) + "x" + std::to_string(c.height);
+}
+
+// A lattice fine enough for the mean, and every pixel within 1 px of a constraint for the max.
+AccuracySamples samples_for(CanvasSize c, const std::vector<PlateConstraint>& cs) {
+  const int stride = std::max(1, std::max(c.width, c.height) / 512);
+  return accuracy_samples(c.width, c.height, cs, stride, 1);
+}
+
+std::vector<glm::dvec2> field_at(const Field& f, const AccuracySamples& s) {
+  std::vector<glm::dvec2> out;
+  out.reserve(s.points.size());
+  for (const glm::dvec2 p : s.points) out.push_back(glm::dvec2(f.sample(float(p.x), float(p.y))));
+  return out;
+}
+
+// The exact spline takes each position once: curves that share an end (the lips' corners) give
+// it twice, with one value (averaged where the two disagree).
+void unique_positions(const std::vector<PlateConstraint>& cs, std::vector<glm::dvec2>& pts, std::vector<glm::dvec2>& vals) {
+  std::vector<PlateConstraint> sorted = cs;
+  std::sort(sorted.begin(), sorted.end(), [](const PlateConstraint& a, const PlateConstraint& b) {
+    return a.pos.x < b.pos.x || (a.pos.x == b.pos.x && a.pos.y < b.pos.y);
+  });
+  pts.clear();
+  vals.clear();
+  std::vector<int> count;
+  for (const PlateConstraint& c : sorted) {
+    if (!pts.empty() && glm::length(pts.back() - c.pos) < 1e-6) {
+      vals.back() += c.value;
+      ++count.back();
+      continue;
+    }
+    pts.push_back(c.pos);
+    vals.push_back(c.value);
+    count.push_back(1);
+  }
+  for (size_t k = 0; k < vals.size(); ++k) vals[k] /= count[k];
+}
+
+struct SolveRow {
+  Field field;
+  SolveStats stats;
+  PlateGrid grid;
+  double ms = 0;
+};
+
+SolveRow timed_solve(ThinPlateSolver& solver, CanvasSize c, const DrawingProblem& p, const ThinPlateOptions& o,
+                     int repeat) {
+  SolveRow r;
+  r.ms = median_ms(repeat, [&] { r.field = solver.solve(c.width, c.height, p.constraints, p.tears, o); });
+  r.stats = solver.last_stats();
+  r.grid = solver.last_grid();
+  return r;
+}
+
+ThinPlateOptions converged_options(ThinPlateOptions o) {
+  o.multigrid.min_cycles = 1;
+  o.multigrid.max_cycles = 200;
+  o.multigrid.tolerance = 1e-4;
+  o.tear_steps = 200;
+  o.tear_tolerance = 1e-4;
+  return o;
+}
+
+}  // namespace
+
+void bench_drawings(const gpu::Context& ctx, const std::string& sizes, int repeat, int grid) {
+  const std::vector<CanvasSize> canvases = parse_canvases(sizes);
+  ThinPlateSolver solver(ctx);
+  std::printf("\nthin-plate solve of real drawings: the astronaut's drawing (assets/) warped onto another, the border\n"
+              "pinned, curves resampled every 2 px; against the exact spline (ex) and the converged solve of the same\n"
+              "energy (cv, tolerance 1e-4 px); mean over a lattice inside the hull, max there and within 1 px of\n"
+              "every constraint; cons: the largest miss at a constraint. Medians of %d runs.\n",
+              repeat);
+  std::printf("%-22s %-9s %6s %-9s %-5s | %-9s %8s %6s %6s | %7s %7s %7s %7s\n", "drawing", "canvas", "cons", "grid",
+              "step", "solve", "ms", "WU", "cycles", "cons", "ex mean", "ex max", "cv max");
+  for (const DrawingCase& dc : real_drawing_cases(ROTOWARP_ASSETS_DIR)) {
+    std::optional<Field> at_512;
+    double scale_512 = 0;
+    for (const CanvasSize c : canvases) {
+      const Drawing from = drawing_on_canvas(dc.from, c.width, c.height);
+      const Drawing to = drawing_on_canvas(dc.to, c.width, c.height);
+      DrawingSolve settings;
+      settings.pin_border = true;
+      settings.grid = grid;
+      const DrawingProblem p = drawing_problem(from, to, "from", "to", c.width, c.height, settings);
+      const AccuracySamples samples = samples_for(c, p.constraints);
+      std::vector<glm::dvec2> pts;
+      for (const auto& k : p.constraints) pts.push_back(k.pos);
+      const std::vector<glm::dvec2> hull = convex_hull(pts);
+
+      std::vector<glm::dvec2> exact;
+      double exact_ms = 0;
+      if (!dc.tears) {
+        std::vector<glm::dvec2> unique, vals;
+        unique_positions(p.constraints, unique, vals);
+        const auto t0 = BenchClock::now();
+        const ThinPlateSpline tps = ThinPlateSpline::fit(unique, vals);
+        exact = tps.eval_points(samples.points);
+        exact_ms = ms_since(t0);
+      }
+      const SolveRow converged = timed_solve(solver, c, p, converged_options(p.options), 1);
+      const std::vector<glm::dvec2> conv_at = field_at(converged.field, samples);
+      const SolveRow def = timed_solve(solver, c, p, p.options, repeat);
+
+      const auto row = [&](const char* what, const SolveRow& r) {
+        const SampledError ex = exact.empty() ? SampledError{} : sampled_error(r.field, samples, exact, hull);
+        const SampledError cv = sampled_error(r.field, samples, conv_at, hull);
+        char grid[24];
+        std::snprintf(grid, sizeof grid, "%dx%d", r.grid.nx, r.grid.ny);
+        char ex_mean[16] = "-", ex_max[16] = "-";
+        if (!exact.empty()) {
+          std::snprintf(ex_mean, sizeof ex_mean, "%.3f", ex.mean_hull);
+          std::snprintf(ex_max, sizeof ex_max, "%.3f", ex.max_hull);
+        }
+        std::printf("%-22s %-9s %6zu %-9s %-5.2f | %-9s %8.1f %6.1f %6d | %7.3f %7s %7s %7.3f\n", dc.name.c_str(),
+                    canvas_text(c).c_str(), p.constraints.size(), grid, r.grid.step, what, r.ms, r.stats.work_units,
+                    r.stats.cycles, constraint_miss(r.field, p.constraints), ex_mean, ex_max, cv.max_hull);
+      };
+      row("default", def);
+      row("converged", converged);
+      if (!exact.empty()) std::printf("%-22s %-9s exact spline: fit and %zu samples in %.0f ms\n", "", canvas_text(c).c_str(),
+                                      samples.points.size(), exact_ms);
+
+      // The same picture at two sizes: the larger field, scaled back, against the 512² one.
+      const double s = canvas_scale(dc.from, c.width, c.height);
+      if (c.width == dc.from.width && c.height == dc.from.height) {
+        at_512 = def.field;
+        scale_512 = s;
+      } else if (at_512) {
+        const Drawing small = drawing_on_canvas(dc.to, dc.from.width, dc.from.height);
+        std::vector<glm::dvec2> small_pts;
+        for (const Curve& cv : small.curves) small_pts.insert(small_pts.end(), cv.points.begin(), cv.points.end());
+        const std::vector<glm::dvec2> small_hull = convex_hull(small_pts);
+        const double k = s / scale_512;
+        const glm::dvec2 offset((c.width - s * dc.from.width) / 2, (c.height - s * dc.from.height) / 2);
+        double worst = 0;
+        for (int y = 0; y < dc.from.height; ++y)
+          for (int x = 0; x < dc.from.width; ++x) {
+            if (!inside_convex(small_hull, {x, y})) continue;
+            const glm::dvec2 big = offset + k * glm::dvec2(x, y);
+            const glm::dvec2 a = glm::dvec2(def.field.sample(float(big.x), float(big.y))) / k;
+            worst = std::max(worst, glm::length(a - glm::dvec2(at_512->sample(float(x), float(y)))));
+          }
+        std::printf("%-22s %-9s default against 512² scaled, inside the curves' hull: max %.3f px (of 512² field)\n", "",
+                    canvas_text(c).c_str(), worst);
+      }
+    }
+  }
+}
+
+}  // namespace rw::app

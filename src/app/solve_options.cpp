@@ -1,0 +1,15 @@
+#include "app/commands.h"
+
+namespace rw::app {
+
+void add_solve_options(CLI::App* cmd, DrawingSolve& solve) {
+  cmd->add_option("--grid", solve.grid, "Solve grid: at most N nodes along the long side (0: default, 129)")
+      ->capture_default_str();
+  cmd->add_option("--beta", solve.beta, "Spring stiffness pulling the field onto the drawn points")->capture_default_str();
+  cmd->add_option("--spacing", solve.spacing, "Pixels between the points curves are resampled to")->capture_default_str();
+  cmd->add_option("--tolerance", solve.tolerance,
+                  "Solve until a cycle changes the field by no more than this many px (0: a fixed schedule)")
+      ->capture_default_str();
+}
+
+}  // namespace rw::app
