@@ -203,3 +203,105 @@ TEST_CASE("thin plate: the host solve gives the device's field, cold and warm", 
   CHECK(none.nx == device_a.nx);
   CHECK(std::all_of(none.d.begin(), none.d.end(), [](const glm::vec2& v) { return v == glm::vec2(0); }));
 }
+
+namespace {
+// Two drawings of a face on a 96 × 72 canvas: the mouth opened 3 px and moved, an eye closed a
+// little; curves resampled at the default spacing.
+Drawing small_face(double open) {
+  Drawing d;
+  d.width = 96;
+  d.height = 72;
+  d.curves.push_back({"mouth_upper", false, false, {{30, 48 - open}, {48, 46 - open}, {66, 48 - open}}});
+  d.curves.push_back({"mouth_lower", false, false, {{30, 48}, {48, 51 + open}, {66, 48}}});
+  d.curves.push_back({"eye", true, false, {{30, 22}, {38, 18 + open / 2}, {46, 22}, {38, 25}}});
+  return d;
+}
+
+float max_node_gap(const Field& f, const std::vector<glm::dvec2>& u) {
+  float worst = 0;
+  for (size_t k = 0; k < u.size(); ++k) worst = std::max(worst, glm::length(f.d[k] - glm::vec2(u[k])));
+  return worst;
+}
+}  // namespace
+
+// --tolerance (DrawingSolve::tolerance): the solve cycles until one changes no canvas node by
+// more, says so, and lands within a few tolerances of the direct solve of the same energy; the
+// fixed schedule (0) takes its one step after full multigrid whatever the drawing.
+TEST_CASE("thin plate: a tolerance cycles to the converged field, the default does not", "[gpu][solve]") {
+  ThinPlateSolver solver(test::gpu_context());
+  DrawingSolve settings;
+  settings.pin_border = true;
+  const Drawing from = small_face(0), to = small_face(3);
+  const DrawingProblem fixed = drawing_problem(from, to, "a", "b", 96, 72, settings);
+  CHECK(fixed.options.multigrid.max_cycles == 1);
+  const Field f_fixed = solver.solve(96, 72, fixed.constraints, fixed.tears, fixed.options);
+  CHECK(solver.last_stats().cycles == 1);
+
+  settings.tolerance = 1e-4;
+  const DrawingProblem tight = drawing_problem(from, to, "a", "b", 96, 72, settings);
+  const Field f_tight = solver.solve(96, 72, tight.constraints, tight.tears, tight.options);
+  const SolveStats s = solver.last_stats();
+  CHECK(s.converged);
+  CHECK(s.cycles > 1);
+  CHECK(s.cycles < DrawingSolve::kToleranceCycles);
+  REQUIRE(!s.corrections.empty());
+  CHECK(s.corrections.back() <= 1e-4);
+  SolveTally tally;
+  tally.add(s, true);
+  CHECK(tally.text(1e-4).find("converged to 0.0001 px") != std::string::npos);
+
+  const PlateSystem sys = build_plate_system(solver.last_grid(), tight.constraints, tight.tears, tight.options.plate,
+                                             CoarseSolve::factor);
+  const std::vector<glm::dvec2> direct = solve_plate_direct(sys);
+  CHECK(max_node_gap(f_tight, direct) < 2e-3f);
+  // The fixed schedule is measurably off here: the converged field is not what it gives for free.
+  CHECK(max_node_gap(f_fixed, direct) > 10 * max_node_gap(f_tight, direct));
+
+  // A warm start held to the same tolerance ends there too.
+  const Field warm = solver.solve(96, 72, tight.constraints, tight.tears, tight.options, &f_fixed);
+  CHECK(solver.last_stats().converged);
+  CHECK(max_node_gap(warm, direct) < 2e-3f);
+
+  // A torn mouth: the tolerance replaces the torn plate's own.
+  Drawing tf = from, tt = to;
+  for (Drawing* d : {&tf, &tt}) d->curves[0].tear = true;
+  const DrawingProblem torn = drawing_problem(tf, tt, "a", "b", 96, 72, settings);
+  REQUIRE(!torn.tears.empty());
+  solver.solve(96, 72, torn.constraints, torn.tears, torn.options);
+  CHECK(solver.last_stats().converged);
+  CHECK(solver.last_stats().corrections.back() <= 1e-4);
+}
+
+TEST_CASE("thin plate: --tolerance out of range is refused naming the flag", "[cpu][solve]") {
+  for (const double t : {-1.0, std::nan(""), double(INFINITY)}) {
+    DrawingSolve s;
+    s.tolerance = t;
+    CHECK_THROWS_WITH(s.check(), Catch::Contains("--tolerance"));
+  }
+}
+
+// The samples a big canvas is compared at: the lattice first, then every pixel near a curve
+// point (not the border's pins), each once.
+TEST_CASE("field accuracy: samples of a lattice and around the constraints", "[cpu][solve]") {
+  std::vector<PlateConstraint> cs{{{50.3, 40.6}, {1, 0}}, {{0, 10}, {0, 0}}};
+  const AccuracySamples s = accuracy_samples(100, 80, cs, 8, 2);
+  CHECK(s.lattice == size_t(13 * 10));
+  // 5 × 5 pixels around (50, 41), less the lattice's own (48, 40): 24; none around the pin.
+  CHECK(s.points.size() == s.lattice + 24);
+  for (size_t k = s.lattice; k < s.points.size(); ++k) {
+    CHECK(std::abs(s.points[k].x - 50) <= 2);
+    CHECK(std::abs(s.points[k].y - 41) <= 2);
+  }
+  CHECK(accuracy_samples(100, 80, cs, 1, 2).points.size() == size_t(100 * 80));
+
+  // Errors: a field of (1, 0) everywhere against a truth of (1, 0) but 0.5 px off at one sample.
+  Field f(11, 9, 0, 0, 10);
+  for (auto& v : f.d) v = glm::vec2(1, 0);
+  std::vector<glm::dvec2> truth(s.points.size(), glm::dvec2(1, 0));
+  truth[s.lattice + 3] = glm::dvec2(1, 0.5);
+  const std::vector<glm::dvec2> hull{{0, 0}, {99, 0}, {99, 79}, {0, 79}};
+  const SampledError e = sampled_error(f, s, truth, hull);
+  CHECK(e.max_hull == Approx(0.5));
+  CHECK(e.mean_hull == Approx(0.0));  // the mean is the lattice's
+  CHECK(constraint_miss(f, cs) == Approx(1.0));
+}

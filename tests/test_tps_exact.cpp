@@ -219,3 +219,15 @@ TEST_CASE("tps rejects degenerate input", "[cpu]") {
   CHECK_THROWS_AS(fit(V{{0, 0}, {1, 0}, {0, nan}}, three_values), std::invalid_argument);
   CHECK_THROWS_AS(fit(V{{0, 0}, {1, 0}, {0, 1}}, V{{0, 0}, {nan, 1}, {2, 2}}), std::invalid_argument);
 }
+
+TEST_CASE("tps eval_points is eval at each point, on any number of threads", "[cpu]") {
+  const Samples s = random_samples(50, 77u);
+  const ThinPlateSpline tps = ThinPlateSpline::fit(s.points, s.values);
+  std::vector<glm::dvec2> at;
+  for (int k = 0; k < 1000; ++k) at.push_back({std::fmod(k * 7.3, 500.0), std::fmod(k * 3.1, 400.0)});
+  for (const int threads : {1, 3}) {
+    const std::vector<glm::dvec2> out = tps.eval_points(at, threads);
+    REQUIRE(out.size() == at.size());
+    for (size_t k = 0; k < at.size(); k += 37) CHECK(out[k] == tps.eval(at[k]));
+  }
+}

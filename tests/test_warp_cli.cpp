@@ -78,6 +78,25 @@ TEST_CASE("warp command: warps, and writes the field as .flo", "[gpu][cli]") {
   CHECK(flo[(size_t(37) * 64 + 32) * 2 + 1] == Approx(-4.0).margin(0.1));
 }
 
+// --tolerance: the summary says how many cycles the solve took and that it converged; the
+// fixed schedule says it is one; a negative tolerance is refused naming the flag.
+TEST_CASE("warp command: --tolerance solves to it and says so", "[gpu][cli]") {
+  Sandbox box;
+  make_inputs(box);
+  const Run fixed = run_rotowarp(box, warp_args(box, "face.png", "a.drawing.json", "b.drawing.json", "f.png"));
+  REQUIRE(fixed.status == 0);
+  CHECK(fixed.err.find("1 cycle, ") != std::string::npos);
+  CHECK(fixed.err.find("(the fixed schedule)") != std::string::npos);
+  const Run tight =
+      run_rotowarp(box, warp_args(box, "face.png", "a.drawing.json", "b.drawing.json", "t.png") + " --tolerance 0.001");
+  INFO(tight.err);
+  REQUIRE(tight.status == 0);
+  CHECK(tight.err.find("(converged to 0.001 px)") != std::string::npos);
+  CHECK(tight.err.find("1 cycle, ") == std::string::npos);
+  check_refused(box, run_rotowarp(box, warp_args(box, "face.png", "a.drawing.json", "b.drawing.json") + " --tolerance -1"),
+                "", "--tolerance");
+}
+
 TEST_CASE("warp command: the same inputs give the same bytes", "[gpu][cli]") {
   Sandbox box;
   make_inputs(box);
@@ -150,6 +169,14 @@ void check_bench_prints(const std::string& args, std::initializer_list<const cha
 TEST_CASE("commands: bench preview solves a short drive", "[gpu][cli]") {
   check_bench_prints("bench preview --frames 2 --rounds 1", {"on the host (the prefetch, one thread):", "on the device (",
                                                              "factored (the host's)", "inverted (the device's)"});
+}
+
+// The real drawings of `rotowarp bench`: each case at two canvases, against the exact spline
+// (untorn) and the converged solve, the larger held to the smaller.
+TEST_CASE("commands: bench solves the real drawings at two sizes", "[gpu][cli]") {
+  check_bench_prints("bench --no-solve --no-warp --drawing-sizes 64,128 --repeat 1",
+                     {"expression ", "demo frame ", "expression, lips torn", "| default ", "| converged ", "exact spline: fit",
+                      "default against 64 scaled, inside the curves' hull"});
 }
 
 // The benchmark of animate runs its three ways at a size and at 8K, printing every stage.

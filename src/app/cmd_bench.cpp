@@ -230,7 +230,7 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--cycles", cycles, "Run exactly this many cycles after FMG (default: until converged)");
   cmd->add_option("--gamma", gamma, "Coarse visits per cycle below the finest level (1: V, 2: W; default 2)");
   cmd->add_option("--gamma-levels", gamma_levels, "Levels below the finest that get --gamma visits (deeper: one)");
-  cmd->add_option("--beta", beta, "Spring stiffness (default 10)");
+  cmd->add_option("--beta", beta, "Spring stiffness, of both tables (default 10)");
   cmd->add_option("--coarsest", coarsest, "Coarsest level, solved directly: at most this many nodes (default 300)");
   cmd->add_option("--tolerance", tolerance,
                   "Iterate until a step changes no canvas node by more than this (px), at most 60 steps");
@@ -252,7 +252,7 @@ void add_bench_command(CLI::App& app) {
     std::printf("device: %s (%s)\n", ctx.device_name().c_str(), ctx.driver_info().c_str());
     std::printf("work unit (WU): one smoothing step over the finest grid; residuals count 1, transfers 0.5\n");
     if (!no_solve) bench_solve(ctx, parse_list(sizes), parse_list(grids), points, repeat, cycles, gamma, gamma_levels, beta, tolerance, coarsest);
-    if (!no_drawings) bench_drawings(ctx, drawing_sizes, repeat, drawing_grid);
+    if (!no_drawings) bench_drawings(ctx, drawing_sizes, repeat, drawing_grid, beta);
     if (!no_warp) bench_warp(ctx, warp_size, repeat);
   });
 }

@@ -112,7 +112,7 @@ ThinPlateOptions converged_options(ThinPlateOptions o) {
 
 }  // namespace
 
-void bench_drawings(const gpu::Context& ctx, const std::string& sizes, int repeat, int grid) {
+void bench_drawings(const gpu::Context& ctx, const std::string& sizes, int repeat, int grid, double beta) {
   const std::vector<CanvasSize> canvases = parse_canvases(sizes);
   ThinPlateSolver solver(ctx);
   std::printf("\nthin-plate solve of real drawings: the astronaut's drawing (assets/) warped onto another, the border\n"
@@ -123,14 +123,17 @@ void bench_drawings(const gpu::Context& ctx, const std::string& sizes, int repea
   std::printf("%-22s %-9s %6s %-9s %-5s | %-9s %8s %6s %6s | %7s %7s %7s %7s\n", "drawing", "canvas", "cons", "grid",
               "step", "solve", "ms", "WU", "cycles", "cons", "ex mean", "ex max", "cv max");
   for (const DrawingCase& dc : real_drawing_cases(ROTOWARP_ASSETS_DIR)) {
-    std::optional<Field> at_512;
-    double scale_512 = 0;
+    // The first canvas is the one the others are held to, scaled.
+    std::optional<Field> first;
+    double first_scale = 0;
+    CanvasSize first_canvas{0, 0};
     for (const CanvasSize c : canvases) {
       const Drawing from = drawing_on_canvas(dc.from, c.width, c.height);
       const Drawing to = drawing_on_canvas(dc.to, c.width, c.height);
       DrawingSolve settings;
       settings.pin_border = true;
       settings.grid = grid;
+      if (beta > 0) settings.beta = beta;
       const DrawingProblem p = drawing_problem(from, to, "from", "to", c.width, c.height, settings);
       const AccuracySamples samples = samples_for(c, p.constraints);
       std::vector<glm::dvec2> pts;
@@ -170,28 +173,32 @@ void bench_drawings(const gpu::Context& ctx, const std::string& sizes, int repea
       if (!exact.empty()) std::printf("%-22s %-9s exact spline: fit and %zu samples in %.0f ms\n", "", canvas_text(c).c_str(),
                                       samples.points.size(), exact_ms);
 
-      // The same picture at two sizes: the larger field, scaled back, against the 512² one.
+      // The same picture at two sizes: this field, scaled back, against the first canvas' inside
+      // the hull of the curves there (both the default solve).
       const double s = canvas_scale(dc.from, c.width, c.height);
-      if (c.width == dc.from.width && c.height == dc.from.height) {
-        at_512 = def.field;
-        scale_512 = s;
-      } else if (at_512) {
-        const Drawing small = drawing_on_canvas(dc.to, dc.from.width, dc.from.height);
+      if (!first) {
+        first = def.field;
+        first_scale = s;
+        first_canvas = c;
+      } else {
+        const Drawing small = drawing_on_canvas(dc.to, first_canvas.width, first_canvas.height);
         std::vector<glm::dvec2> small_pts;
         for (const Curve& cv : small.curves) small_pts.insert(small_pts.end(), cv.points.begin(), cv.points.end());
         const std::vector<glm::dvec2> small_hull = convex_hull(small_pts);
-        const double k = s / scale_512;
-        const glm::dvec2 offset((c.width - s * dc.from.width) / 2, (c.height - s * dc.from.height) / 2);
+        const double k = s / first_scale;
+        const glm::dvec2 shift = glm::dvec2(c.width - s * dc.from.width, c.height - s * dc.from.height) / 2.0 -
+                                 k * glm::dvec2(first_canvas.width - first_scale * dc.from.width,
+                                                first_canvas.height - first_scale * dc.from.height) / 2.0;
         double worst = 0;
-        for (int y = 0; y < dc.from.height; ++y)
-          for (int x = 0; x < dc.from.width; ++x) {
+        for (int y = 0; y < first_canvas.height; ++y)
+          for (int x = 0; x < first_canvas.width; ++x) {
             if (!inside_convex(small_hull, {x, y})) continue;
-            const glm::dvec2 big = offset + k * glm::dvec2(x, y);
+            const glm::dvec2 big = shift + k * glm::dvec2(x, y);
             const glm::dvec2 a = glm::dvec2(def.field.sample(float(big.x), float(big.y))) / k;
-            worst = std::max(worst, glm::length(a - glm::dvec2(at_512->sample(float(x), float(y)))));
+            worst = std::max(worst, glm::length(a - glm::dvec2(first->sample(float(x), float(y)))));
           }
-        std::printf("%-22s %-9s default against 512² scaled, inside the curves' hull: max %.3f px (of 512² field)\n", "",
-                    canvas_text(c).c_str(), worst);
+        std::printf("%-22s %-9s default against %s scaled, inside the curves' hull: max %.3f px of the %s field\n", "",
+                    canvas_text(c).c_str(), canvas_text(first_canvas).c_str(), worst, canvas_text(first_canvas).c_str());
       }
     }
   }

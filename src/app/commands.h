@@ -42,5 +42,5 @@ void add_bench_retarget_command(CLI::App& bench);
 void add_bench_preview_command(CLI::App& bench);
 void add_bench_animate_command(CLI::App& bench);
 // `rotowarp bench`'s table of real drawings (cmd_bench_drawing.cpp); sizes as --drawing-sizes takes them.
-void bench_drawings(const gpu::Context& ctx, const std::string& sizes, int repeat, int grid);
+void bench_drawings(const gpu::Context& ctx, const std::string& sizes, int repeat, int grid, double beta);
 }  // namespace rw::app
