@@ -143,3 +143,37 @@ TEST_CASE("frame renderer: the fold guard keeps the field one-to-one", "[gpu][an
   CHECK(r.last_limit() == 1);
   CHECK(r.last_min_det() >= settings.folds.margin);
 }
+
+// A drag in the preview: the target's lower lip pulled 8.5 px down in four steps, each frame
+// interactive (warm-started from the one before). Each is within 0.5 px of field, at every pixel,
+// of the frame at rest that follows once the point is let go (`animate`'s), where both are solved
+// to a tolerance (--tolerance 0.01: measured 0.008 px). Under the fixed schedule they part by up to
+// 1.4 px: neither is converged, and a warm start and a cold one stop at different places.
+TEST_CASE("frame renderer: an interactive frame while dragging is within 0.5 px of the final one", "[gpu][animate]") {
+  const Setup s;
+  RenderSettings settings;
+  settings.solve.tolerance = 0.01;
+  FrameRenderer r = s.renderer(settings);
+  const std::vector<Curve>& driver = s.motion.frames[3].curves;
+  Drawing edited = s.face;
+  Curve* lip = nullptr;
+  for (Curve& c : edited.curves)
+    if (c.name == "mouth_lower") lip = &c;
+  REQUIRE(lip);
+  const glm::dvec2 from = lip->points[3], to = from + glm::dvec2(0, 8.5);
+  float worst = 0;
+  for (int step = 1; step <= 4; ++step) {
+    lip->points[3] = from + (to - from) * (step / 4.0);
+    r.set_target_drawing(edited);
+    r.render_on_device(r.frame_target(driver), true);
+    const std::vector<float> moving = r.last_field().per_pixel(s.target.width, s.target.height);
+    FrameRenderer rest = s.renderer(settings);
+    rest.set_target_drawing(edited);
+    rest.render_on_device(rest.frame_target(driver), false);
+    const std::vector<float> final_field = rest.last_field().per_pixel(s.target.width, s.target.height);
+    for (size_t k = 0; k < moving.size(); k += 2)
+      worst = std::max(worst, std::hypot(moving[k] - final_field[k], moving[k + 1] - final_field[k + 1]));
+  }
+  INFO("worst gap " << worst << " px");
+  CHECK(worst <= 0.5f);
+}

@@ -161,6 +161,44 @@ TEST_CASE("preview: a scripted drag and 10 frames, screenshot against rotowarp w
   CHECK(max_difference(b, load_image(box.path("warp.png"))) <= 1);
 }
 
+// Played frames are the frames `animate` renders: rendered once into the playback cache before
+// they play, then played from it at the window's rate; an edit of the target drops them.
+TEST_CASE("preview: played frames are animate's, at 30 fps or more once rendered", "[gpu][cli][preview]") {
+  Sandbox box;
+  SyntheticDrive drive;
+  drive.period = 8;
+  drive.jaw_px = 10;
+  const std::string common = face_motion_args(box, drive, 8) + " --stats";
+  // 16 frames: the 8 of the clip rendered first, then played twice round; the last shown is 7.
+  const PreviewRun played = run_script(box, common, "played", "play 16\n");
+  INFO(played.out);
+  int x, y, w, h, frame;
+  parse_stats(played.out, x, y, w, h, frame);
+  REQUIRE(w == 512);
+  CHECK(frame == 7);
+  CHECK(played.out.find("8 frames rendered for playback") != std::string::npos);
+  double fps = 0;
+  std::istringstream lines(played.out);
+  for (std::string line; std::getline(lines, line);)
+    if (line.size() > 4 && line.compare(line.size() - 4, 4, " fps") == 0) fps = std::stod(line);
+  CHECK(fps >= 30.0);
+  const Run a = test::run_rotowarp(box, "animate --motion " + box.path("m.motion.json") + " --target " + kFace +
+                                             " --target-drawing " + kFaceDrawing + " --frames 5:7 -o " +
+                                             box.path("frames") + " -q");
+  INFO(a.err);
+  REQUIRE(a.status == 0);
+  const Image shown = crop(load_image(box.path("played.png")), x, y, w, h);
+  CHECK(max_difference(shown, load_image(box.path("frames/000007.png"))) <= 1);
+
+  // Frame 5 played after an edit: the edit's, not the frame kept before it.
+  const std::string drag = "drag target mouth_lower 3 224 161\n";
+  run_script(box, common, "after", "play 8\n" + drag + "frame 5\nplay 1\n");
+  run_script(box, common, "rest", drag + "frame 5\n");
+  const Image after = crop(load_image(box.path("after.png")), x, y, w, h);
+  CHECK(max_difference(after, crop(load_image(box.path("rest.png")), x, y, w, h)) <= 1);
+  CHECK(max_difference(after, load_image(box.path("frames/000005.png")), 195, 135, 255, 180) > 10);
+}
+
 // A drag shows in the first frame presented after it: the script's edit, then the screenshot of
 // the next frame shown, against the same frame without the edit.
 TEST_CASE("preview: a dragged point moves the result in the next frame shown", "[gpu][cli][preview]") {

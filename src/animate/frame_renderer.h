@@ -39,8 +39,12 @@ struct FoldGuard {
 struct RenderSettings {
   DrawingSolve solve{.pin_border = true};  // as `warp --pin-border`
   // The solve grid of an interactive frame (render_on_device with interactive set: the preview
-  // while it plays or a point is dragged), warm-started from the interactive frame before.
-  int interactive_grid = 65;
+  // while a point is dragged), warm-started from the interactive frame before; 0: the frame's
+  // own (solve.grid). Measured on the astronaut, her lower lip dragged 8.5 px down in 8 steps
+  // (test_frame_renderer.cpp): on a 65-node grid the frames were up to 1.5 px of field from the
+  // frame at rest that follows, on the frame's own grid 1.4 px under the fixed schedule (neither
+  // converged) and 0.008 px with --tolerance 0.01.
+  int interactive_grid = 0;
   FoldGuard folds;
   CurveControls controls;
   CrossMapOptions cross;

@@ -11,6 +11,8 @@
 
 #include <Eigen/Dense>
 
+#include "io/parallel_for.h"
+
 namespace rw {
 namespace {
 
@@ -174,23 +176,7 @@ glm::dvec2 ThinPlateSpline::eval(glm::dvec2 p) const {
 
 std::vector<glm::dvec2> ThinPlateSpline::eval_points(std::span<const glm::dvec2> points, int threads) const {
   std::vector<glm::dvec2> out(points.size());
-  std::atomic<size_t> next{0};
-  constexpr size_t kChunk = 256;
-  auto work = [&]() {
-    for (size_t a = next.fetch_add(kChunk); a < points.size(); a = next.fetch_add(kChunk))
-      for (size_t k = a; k < std::min(points.size(), a + kChunk); ++k) out[k] = eval(points[k]);
-  };
-  const unsigned count = std::max(1u, threads > 0 ? unsigned(threads) : std::thread::hardware_concurrency());
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < count; ++t) {
-    try {
-      pool.emplace_back(work);
-    } catch (const std::system_error&) {
-      break;
-    }
-  }
-  work();
-  for (std::thread& t : pool) t.join();
+  parallel_for(points.size(), [&](size_t k) { out[k] = eval(points[k]); }, 64, threads > 0 ? unsigned(threads) : 0);
   return out;
 }
 

@@ -31,7 +31,7 @@ struct ThinPlateSpline {
   void eval_grid(int width, int height, double origin_x, double origin_y, double step, std::vector<float>& out_xy,
                  int threads = 0) const;
 
-  // f at every point, on `threads` std::threads as eval_grid shares its rows (0: all cores).
+  // f at every point, shared among `threads` threads (parallel_for; 0: the machine's cores).
   std::vector<glm::dvec2> eval_points(std::span<const glm::dvec2> points, int threads = 0) const;
 
   std::size_t size() const { return centres_.size(); }

@@ -20,6 +20,7 @@
 #include "animate/contact_sheet.h"
 #include "animate/frame_renderer.h"
 #include "app/commands.h"
+#include "app/preview/playback_cache.h"
 #include "app/preview/preview_window.h"
 #include "app/preview/x11_request_length.h"
 #include "drawing/drawing_io.h"
@@ -117,7 +118,6 @@ void update_renderer(const gpu::Context& ctx, PreviewState& s, bool bgra) {
     settings.cross.ignore_unmatched = true;
     settings.solve = s.solve;
     settings.bgra = bgra;
-    settings.host_prefetch = ctx.properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
     s.renderer = std::make_unique<FrameRenderer>(ctx, driver0(s), s.motion_path, s.target, t, s.target_drawing_path,
                                                  s.target.width, s.target.height, settings);
     ++s.generation;
@@ -494,9 +494,12 @@ void add_preview_command(CLI::App& app) {
       return next_action < actions.size() && actions[next_action].kind == UiActionKind::screenshot;
     };
     const auto final_shot = [&] { return !screenshot.empty() && frames_left <= 1 && next_action >= actions.size(); };
-    const auto interactive_frame = [&] {
-      return (s.playing || frames_left > 0 || dragging.has_value()) && !script_shot() && !final_shot();
-    };
+    // Interactive (FrameRenderer: warm-started from the frame before) only while a point is
+    // dragged: played frames come from the playback cache, rendered as `animate` renders them.
+    const auto interactive_frame = [&] { return dragging.has_value() && !script_shot() && !final_shot(); };
+    PlaybackCache played;
+    int rendered_for_play = 0;  // frames the cache was filled with (--stats)
+    double fill_ms = 0;
     for (;;) {
       window.poll();
       if (window.should_close()) break;
@@ -554,6 +557,10 @@ void add_preview_command(CLI::App& app) {
       const bool take = script_shot();
       const bool last_shot = final_shot();
       const bool moving = interactive_frame();
+      const bool play_now = (s.playing || frames_left > 0) && !dragging;
+      // Before a frame is played the frames to play are rendered and kept, one a window frame so
+      // that the window stays live: the whole clip for Play, the next N for a script's `play N`.
+      bool filling = false;
       if (!s.motion.frames.empty()) {
         s.frame = std::clamp(s.frame, 0, int(s.motion.frames.size()) - 1);
         const std::vector<Curve>& driver = s.motion.frames[size_t(s.frame)].curves;
@@ -585,13 +592,46 @@ void add_preview_command(CLI::App& app) {
         }
         host_ms_total += ms_since(th);
         if (s.renderer) {
-          const Key key{s.generation, s.frame, s.target_drawing.revision(), moving};
-          if (key != result_key) {
-            const Transferred t = transferred(s, driver);
-            result = &s.renderer->render_on_device(s.renderer->frame_target(t.curves), moving, t.head);
-            result_key = key;
+          played.made_from(s.generation, s.target_drawing.revision());
+          const int frames = int(s.motion.frames.size());
+          const size_t frame_bytes = size_t(s.target.width) * s.target.height * 4;
+          const int missing =
+              play_now ? played.first_missing(s.frame, frames_left > 0 ? frames_left : frames, frames, frame_bytes) : -1;
+          if (missing >= 0) {
+            const auto tf = Clock::now();
+            Image out = Image::blank(s.target.width, s.target.height);
+            const Transferred t = transferred(s, s.motion.frames[size_t(missing)].curves);
+            s.renderer->render(s.renderer->frame_target(t.curves), out, t.head);
+            played.keep(missing, std::move(out));
+            fill_ms += ms_since(tf);
+            ++rendered_for_play;
+            filling = true;
+            s.status = "rendering the frames to play: " + std::to_string(played.size()) + " of " +
+                       std::to_string(std::min(frames_left > 0 ? frames_left : frames, frames));
+          } else if (play_now && s.status.rfind("rendering the frames to play", 0) == 0) {
+            s.status.clear();
           }
-          window.picture(*result, s.target.width, s.target.height, l.result_x, l.y);
+          // Filling starts at the frame shown, so that one is kept from the first fill on.
+          const Image* kept = play_now ? played.find(s.frame) : nullptr;
+          if (play_now && !kept) {
+            // Past the cache's budget: rendered as played.
+            Image out = Image::blank(s.target.width, s.target.height);
+            const Transferred t = transferred(s, driver);
+            s.renderer->render(s.renderer->frame_target(t.curves), out, t.head);
+            window.picture(window.upload_as_is(2, out), s.target.width, s.target.height, l.result_x, l.y);
+            result_key = Key{-1, -1, 0, false};
+          } else if (kept) {
+            window.picture(window.upload_as_is(2, *kept), s.target.width, s.target.height, l.result_x, l.y);
+            result_key = Key{-1, -1, 0, false};
+          } else {
+            const Key key{s.generation, s.frame, s.target_drawing.revision(), moving};
+            if (key != result_key) {
+              const Transferred t = transferred(s, driver);
+              result = &s.renderer->render_on_device(s.renderer->frame_target(t.curves), moving, t.head);
+              result_key = key;
+            }
+            window.picture(*result, s.target.width, s.target.height, l.result_x, l.y);
+          }
         }
       }
       if (s.target.width > 0) {
@@ -698,14 +738,6 @@ void add_preview_command(CLI::App& app) {
         ImGui::Text("%s", s.status.c_str());
       ImGui::End();
 
-      // While a motion plays, the next frame is solved on the host as this one is composed and
-      // presented (FrameRenderer::prefetch; on a CPU device the solve takes the core that
-      // lavapipe and the X server leave idle: measured, 50–63 fps with it, 31–45 without). A
-      // drag is solved after the mouse moved instead.
-      if (s.renderer && !s.motion.frames.empty() && (s.playing || frames_left > 1) && !dragging) {
-        const int next = (s.frame + 1) % int(s.motion.frames.size());
-        s.renderer->prefetch(s.renderer->frame_target(transferred(s, s.motion.frames[size_t(next)].curves).curves));
-      }
       const auto tp = Clock::now();
       window.end_frame(take || last_shot ? &shot : nullptr);
       present_ms_total += ms_since(tp);
@@ -714,9 +746,9 @@ void add_preview_command(CLI::App& app) {
       const double ms = ms_since(frame_start);
       frame_start = Clock::now();
       ++shown_frames;
-      if (s.playing || frames_left > 0) {
+      if ((s.playing || frames_left > 0) && !filling) {
         // The frame rate while playing: a frame that made the renderer (fitting the map,
-        // compiling the kernels) is loading, not playing.
+        // compiling the kernels) is loading, not playing; nor is filling the playback cache.
         if (s.generation == generation) {
           play_seconds += ms / 1000;
           ++play_frames;
@@ -729,17 +761,6 @@ void add_preview_command(CLI::App& app) {
         }
         if (!s.motion.frames.empty()) s.frame = (s.frame + 1) % int(s.motion.frames.size());
         if (frames_left > 0) --frames_left;
-        // The next frame warped now, while the X server still takes in the one just presented:
-        // the first round trip of the next frame would wait for that anyway. Its field was
-        // solved ahead (prefetch).
-        if (s.renderer && !s.motion.frames.empty() && !dragging && interactive_frame()) {
-          const Key key{s.generation, s.frame, s.target_drawing.revision(), true};
-          if (key != result_key) {
-            const Transferred t = transferred(s, s.motion.frames[size_t(s.frame)].curves);
-            result = &s.renderer->render_on_device(s.renderer->frame_target(t.curves), true, t.head);
-            result_key = key;
-          }
-        }
       }
       if (take) {
         save_png(actions[next_action].path, shot);
@@ -764,9 +785,9 @@ void add_preview_command(CLI::App& app) {
       if (s.renderer && s.renderer->limited_frames() > 0)
         std::printf("%d frames limited by the fold guard (their motion scaled back until the field did not fold)\n",
                     s.renderer->limited_frames());
-      if (s.renderer && s.renderer->prefetched_frames() > 0)
-        std::printf("%d frames solved ahead on the host while the one before was presented\n",
-                    s.renderer->prefetched_frames());
+      if (rendered_for_play > 0)
+        std::printf("%d frames rendered for playback (as animate renders them), %.1f ms each\n", rendered_for_play,
+                    fill_ms / rendered_for_play);
       if (const X11RequestLength x = x11_request_length(); x.queries > 0)
         std::printf("X11 requests held to %u bytes (the server takes %llu): asked %llu times\n",
                     unsigned(kX11RequestWords * 4), (unsigned long long)x.server_words * 4,

@@ -339,17 +339,18 @@ void PreviewWindow::picture(const gpu::Buffer& rgba, int width, int height, int 
 }
 
 const gpu::Buffer& PreviewWindow::upload(int slot, const Image& image) {
+  if (!bgra_) return upload_as_is(slot, image);
+  staged_ = image;
+  staged_.swap_red_blue();
+  return upload_as_is(slot, staged_);
+}
+
+const gpu::Buffer& PreviewWindow::upload_as_is(int slot, const Image& image) {
   if (size_t(slot) >= uploads_.size()) uploads_.resize(size_t(slot) + 1);
   auto& b = uploads_[size_t(slot)];
   const VkDeviceSize bytes = image.rgba.size();
   if (!b || b->size() < bytes) b = std::make_unique<gpu::Buffer>(*ctx_, bytes, gpu::BufferRole::Upload);
-  if (bgra_) {
-    staged_ = image;
-    staged_.swap_red_blue();
-    b->upload(*ctx_, staged_.rgba.data(), bytes);
-  } else {
-    b->upload(*ctx_, image.rgba.data(), bytes);
-  }
+  b->upload(*ctx_, image.rgba.data(), bytes);
   return *b;
 }
 

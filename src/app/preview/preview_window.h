@@ -61,6 +61,9 @@ class PreviewWindow {
   void picture(const gpu::Buffer& rgba, int width, int height, int x, int y);
   // A host image for a picture: uploaded into a buffer the window keeps (slot picks which).
   const gpu::Buffer& upload(int slot, const Image& image);
+  // The same for an image already in the swapchain's byte order (bgra()): as the renderer warps
+  // it for this window.
+  const gpu::Buffer& upload_as_is(int slot, const Image& image);
   // Presents; with `screenshot`, also reads the canvas back into it.
   void end_frame(Image* screenshot = nullptr);
 
