@@ -220,8 +220,7 @@ void add_bench_command(CLI::App& app) {
   static double beta = 0, tolerance = 0;
   static int gamma_levels = 0, coarsest = 0;
   static bool no_warp = false, no_solve = false, no_drawings = false;
-  static std::string drawing_sizes = "512,2048,7680x4320";
-  static int drawing_grid = 0;
+  static DrawingBench drawings;
   cmd->add_option("--sizes", sizes, "Output sizes (square), comma-separated")->capture_default_str();
   cmd->add_option("--grids", grids, "Solve grids (nodes on the long side), comma-separated")->capture_default_str();
   cmd->add_option("--points", points, "Constraints per solve")->capture_default_str();
@@ -234,10 +233,11 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--coarsest", coarsest, "Coarsest level, solved directly: at most this many nodes (default 300)");
   cmd->add_option("--tolerance", tolerance,
                   "Iterate until a step changes no canvas node by more than this (px), at most 60 steps");
-  cmd->add_option("--drawing-sizes", drawing_sizes,
+  cmd->add_option("--drawing-sizes", drawings.sizes,
                   "Canvases the real drawings are solved on (N or WxH, comma-separated; the drawings scaled)")
       ->capture_default_str();
-  cmd->add_option("--drawing-grid", drawing_grid, "The real drawings' solve grid (0: default)");
+  cmd->add_option("--drawing-grid", drawings.grid, "The real drawings' solve grid (0: default)");
+  cmd->add_option("--drawing-spacing", drawings.spacing, "Pixels between the real drawings' resampled points (0: default)");
   cmd->add_flag("--no-drawings", no_drawings, "Skip the real drawings");
   cmd->add_flag("--no-warp", no_warp, "Skip the warp benchmark");
   cmd->add_flag("--no-solve", no_solve, "Skip the solve benchmark");
@@ -252,7 +252,9 @@ void add_bench_command(CLI::App& app) {
     std::printf("device: %s (%s)\n", ctx.device_name().c_str(), ctx.driver_info().c_str());
     std::printf("work unit (WU): one smoothing step over the finest grid; residuals count 1, transfers 0.5\n");
     if (!no_solve) bench_solve(ctx, parse_list(sizes), parse_list(grids), points, repeat, cycles, gamma, gamma_levels, beta, tolerance, coarsest);
-    if (!no_drawings) bench_drawings(ctx, drawing_sizes, repeat, drawing_grid, beta);
+    drawings.repeat = repeat;
+    drawings.beta = beta;
+    if (!no_drawings) bench_drawings(ctx, drawings);
     if (!no_warp) bench_warp(ctx, warp_size, repeat);
   });
 }

@@ -112,14 +112,15 @@ ThinPlateOptions converged_options(ThinPlateOptions o) {
 
 }  // namespace
 
-void bench_drawings(const gpu::Context& ctx, const std::string& sizes, int repeat, int grid, double beta) {
-  const std::vector<CanvasSize> canvases = parse_canvases(sizes);
+void bench_drawings(const gpu::Context& ctx, const DrawingBench& bench) {
+  const std::vector<CanvasSize> canvases = parse_canvases(bench.sizes);
+  const int repeat = bench.repeat;
   ThinPlateSolver solver(ctx);
   std::printf("\nthin-plate solve of real drawings: the astronaut's drawing (assets/) warped onto another, the border\n"
-              "pinned, curves resampled every 2 px; against the exact spline (ex) and the converged solve of the same\n"
+              "pinned, curves resampled every %g px; against the exact spline (ex) and the converged solve of the same\n"
               "energy (cv, tolerance 1e-4 px); mean over a lattice inside the hull, max there and within 1 px of\n"
               "every constraint; cons: the largest miss at a constraint. Medians of %d runs.\n",
-              repeat);
+              bench.spacing > 0 ? bench.spacing : DrawingSolve{}.spacing, repeat);
   std::printf("%-22s %-9s %6s %-9s %-5s | %-9s %8s %6s %6s | %7s %7s %7s %7s\n", "drawing", "canvas", "cons", "grid",
               "step", "solve", "ms", "WU", "cycles", "cons", "ex mean", "ex max", "cv max");
   for (const DrawingCase& dc : real_drawing_cases(ROTOWARP_ASSETS_DIR)) {
@@ -132,8 +133,9 @@ void bench_drawings(const gpu::Context& ctx, const std::string& sizes, int repea
       const Drawing to = drawing_on_canvas(dc.to, c.width, c.height);
       DrawingSolve settings;
       settings.pin_border = true;
-      settings.grid = grid;
-      if (beta > 0) settings.beta = beta;
+      settings.grid = bench.grid;
+      if (bench.beta > 0) settings.beta = bench.beta;
+      if (bench.spacing > 0) settings.spacing = bench.spacing;
       const DrawingProblem p = drawing_problem(from, to, "from", "to", c.width, c.height, settings);
       const AccuracySamples samples = samples_for(c, p.constraints);
       std::vector<glm::dvec2> pts;

@@ -41,6 +41,12 @@ void add_bench_track_command(CLI::App& bench);
 void add_bench_retarget_command(CLI::App& bench);
 void add_bench_preview_command(CLI::App& bench);
 void add_bench_animate_command(CLI::App& bench);
-// `rotowarp bench`'s table of real drawings (cmd_bench_drawing.cpp); sizes as --drawing-sizes takes them.
-void bench_drawings(const gpu::Context& ctx, const std::string& sizes, int repeat, int grid, double beta);
+// `rotowarp bench`'s table of real drawings (cmd_bench_drawing.cpp): sizes as --drawing-sizes
+// takes them; the solve's settings where they are not 0 (the defaults otherwise).
+struct DrawingBench {
+  std::string sizes = "512,2048,7680x4320";
+  int repeat = 5, grid = 0;
+  double beta = 0, spacing = 0;
+};
+void bench_drawings(const gpu::Context& ctx, const DrawingBench& bench);
 }  // namespace rw::app
