@@ -1,5 +1,5 @@
 // The frame renderer's interactive paths, held to its plain one: a frame prefetched on the host
-// (the preview's playing path) is the frame solved on the device, and a B, G, R, A output is the
+// (what the preview played before its playback cache) is the frame solved on the device, and a B, G, R, A output is the
 // R, G, B, A one with red and blue exchanged.
 #include <catch2/catch.hpp>
 

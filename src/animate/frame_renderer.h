@@ -80,8 +80,8 @@ class FrameRenderer {
   Drawing frame_target(const std::vector<Curve>& driver) const { return on_output(target_curves(driver)); }
 
   // Solve and warp towards `to` (on the output canvas): into `out` (its size the output's), or
-  // left on the device (gpu::WarpKernel::run_on_device). Interactive: on the coarser
-  // interactive_grid, warm-started; otherwise exactly as `animate` renders the frame. `head`
+  // left on the device (gpu::WarpKernel::run_on_device). Interactive: on interactive_grid,
+  // warm-started; otherwise exactly as `animate` renders the frame. `head`
   // (`--pose follow`, on the target's canvas) moves the head region after the expression.
   void render(const Drawing& to, Image& out, const HeadMove& head = {});
   const gpu::Buffer& render_on_device(const Drawing& to, bool interactive = false, const HeadMove& head = {});
@@ -118,7 +118,7 @@ class FrameRenderer {
   double last_min_det() const { return last_min_det_; }
   int limited_frames() const { return limited_frames_; }  // renders the guard scaled back
   // The cycles and work units of the device's solves (the fold guard's included): of rendered
-  // frames, and of interactive ones (the preview's coarser grid).
+  // frames, and of interactive ones (the preview's drags).
   const SolveTally& solve_tally() const { return tally_; }
   const SolveTally& interactive_tally() const { return interactive_tally_; }
   // Frames whose field came from prefetch (solve_ms then counts only the wait for it).

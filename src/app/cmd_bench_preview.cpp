@@ -1,8 +1,10 @@
 // rotowarp bench preview: what the preview's interactive frames cost to solve, the figures its
 // frame rate on a CPU device rests on. Each frame of the synthetic drive of the bundled astronaut
-// is solved as the preview solves it while a motion plays (the interactive grid, warm-started from
-// the frame before, the border pinned): on the host, as FrameRenderer::prefetch does on lavapipe,
-// and on the device; and the host's system built both ways its coarsest level may be solved.
+// is solved as the preview's interactive frames are (the interactive grid, warm-started from the
+// frame before, the border pinned): on the host, as FrameRenderer::prefetch does, and on the
+// device; and the host's system built both ways its coarsest level may be solved. The preview
+// played frames this way until it played `animate`'s frames from its playback cache; its drags
+// still solve so on the device.
 #include <cstdio>
 #include <vector>
 
