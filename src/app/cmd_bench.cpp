@@ -199,30 +199,20 @@ void bench_warp(const gpu::Context& ctx, int size, int repeat) {
 #endif
 }
 
-std::vector<int> parse_list(const std::string& s) {
-  std::vector<int> out;
-  size_t a = 0;
-  while (a < s.size()) {
-    size_t b = s.find(',', a);
-    if (b == std::string::npos) b = s.size();
-    out.push_back(std::stoi(s.substr(a, b - a)));
-    a = b + 1;
-  }
-  return out;
-}
-
 }  // namespace
 
 void add_bench_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("bench", "Benchmark the thin-plate solve against the exact spline, and the warp against OpenCV");
-  static std::string sizes = "512,1024,2048", grids = "129,257,513";
+  static std::vector<int> sizes = {512, 1024, 2048}, grids = {129, 257, 513};
   static int points = 300, repeat = 5, warp_size = 4096, cycles = -1, gamma = 0;
   static double beta = 0, tolerance = 0;
   static int gamma_levels = 0, coarsest = 0;
   static bool no_warp = false, no_solve = false, no_drawings = false;
   static DrawingBench drawings;
-  cmd->add_option("--sizes", sizes, "Output sizes (square), comma-separated")->capture_default_str();
-  cmd->add_option("--grids", grids, "Solve grids (nodes on the long side), comma-separated")->capture_default_str();
+  cmd->add_option("--sizes", sizes, "Output sizes (square), comma-separated")->delimiter(',')->capture_default_str();
+  cmd->add_option("--grids", grids, "Solve grids (nodes on the long side), comma-separated")
+      ->delimiter(',')
+      ->capture_default_str();
   cmd->add_option("--points", points, "Constraints per solve")->capture_default_str();
   cmd->add_option("--repeat", repeat, "Runs per figure (the median is printed)")->capture_default_str()->check(CLI::Range(1, 100));
   cmd->add_option("--warp-size", warp_size, "Side of the warped image")->capture_default_str();
@@ -235,6 +225,7 @@ void add_bench_command(CLI::App& app) {
                   "Iterate until a step changes no canvas node by more than this (px), at most 60 steps");
   cmd->add_option("--drawing-sizes", drawings.sizes,
                   "Canvases the real drawings are solved on (N or WxH, comma-separated; the drawings scaled)")
+      ->delimiter(',')
       ->capture_default_str();
   cmd->add_option("--drawing-grid", drawings.grid, "The real drawings' solve grid (0: default)");
   cmd->add_flag("--drawing-smooth", drawings.smooth,
@@ -253,7 +244,7 @@ void add_bench_command(CLI::App& app) {
     gpu::Context ctx;
     std::printf("device: %s (%s)\n", ctx.device_name().c_str(), ctx.driver_info().c_str());
     std::printf("work unit (WU): one smoothing step over the finest grid; residuals count 1, transfers 0.5\n");
-    if (!no_solve) bench_solve(ctx, parse_list(sizes), parse_list(grids), points, repeat, cycles, gamma, gamma_levels, beta, tolerance, coarsest);
+    if (!no_solve) bench_solve(ctx, sizes, grids, points, repeat, cycles, gamma, gamma_levels, beta, tolerance, coarsest);
     drawings.repeat = repeat;
     drawings.beta = beta;
     if (!no_drawings) bench_drawings(ctx, drawings);

@@ -29,19 +29,14 @@ struct CanvasSize {
   int width, height;
 };
 
-std::vector<CanvasSize> parse_canvases(const std::string& s) {
+std::vector<CanvasSize> parse_canvases(const std::vector<std::string>& items) {
   std::vector<CanvasSize> out;
-  size_t a = 0;
-  while (a < s.size()) {
-    size_t b = s.find(',', a);
-    if (b == std::string::npos) b = s.size();
-    const std::string item = s.substr(a, b - a);
+  for (const std::string& item : items) {
     const size_t x = item.find('x');
     const int w = std::stoi(item.substr(0, x));
     const int h = x == std::string::npos ? w : std::stoi(item.substr(x + 1));
     if (w < 16 || h < 16) throw UserError("--drawing-sizes: each size must be at least 16 px: " + item);
     out.push_back({w, h});
-    a = b + 1;
   }
   return out;
 }

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 
 #include <string>
+#include <vector>
 
 #include "gpu/context.h"
 #include "retarget/head_pose.h"
@@ -44,7 +45,7 @@ void add_bench_animate_command(CLI::App& bench);
 // `rotowarp bench`'s table of real drawings (cmd_bench_drawing.cpp): sizes as --drawing-sizes
 // takes them; the solve's settings where they are not 0 (the defaults otherwise).
 struct DrawingBench {
-  std::string sizes = "512,2048,7680x4320";
+  std::vector<std::string> sizes = {"512", "2048", "7680x4320"};  // N or WxH
   int repeat = 5, grid = 0;
   double beta = 0, spacing = 0;
   bool smooth = false;  // the curves read as smooth curves through their points (drawing/smooth_curve.h)

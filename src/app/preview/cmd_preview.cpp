@@ -595,14 +595,18 @@ void add_preview_command(CLI::App& app) {
           played.made_from(s.generation, s.target_drawing.revision());
           const int frames = int(s.motion.frames.size());
           const size_t frame_bytes = size_t(s.target.width) * s.target.height * 4;
+          // Frame k as `animate` renders it, in the window's byte order.
+          const auto rendered = [&](int k) {
+            Image out = Image::blank(s.target.width, s.target.height);
+            const Transferred t = transferred(s, s.motion.frames[size_t(k)].curves);
+            s.renderer->render(s.renderer->frame_target(t.curves), out, t.head);
+            return out;
+          };
           const int missing =
               play_now ? played.first_missing(s.frame, frames_left > 0 ? frames_left : frames, frames, frame_bytes) : -1;
           if (missing >= 0) {
             const auto tf = Clock::now();
-            Image out = Image::blank(s.target.width, s.target.height);
-            const Transferred t = transferred(s, s.motion.frames[size_t(missing)].curves);
-            s.renderer->render(s.renderer->frame_target(t.curves), out, t.head);
-            played.keep(missing, std::move(out));
+            played.keep(missing, rendered(missing));
             fill_ms += ms_since(tf);
             ++rendered_for_play;
             filling = true;
@@ -615,10 +619,7 @@ void add_preview_command(CLI::App& app) {
           const Image* kept = play_now ? played.find(s.frame) : nullptr;
           if (play_now && !kept) {
             // Past the cache's budget: rendered as played.
-            Image out = Image::blank(s.target.width, s.target.height);
-            const Transferred t = transferred(s, driver);
-            s.renderer->render(s.renderer->frame_target(t.curves), out, t.head);
-            window.picture(window.upload_as_is(2, out), s.target.width, s.target.height, l.result_x, l.y);
+            window.picture(window.upload_as_is(2, rendered(s.frame)), s.target.width, s.target.height, l.result_x, l.y);
             result_key = Key{-1, -1, 0, false};
           } else if (kept) {
             window.picture(window.upload_as_is(2, *kept), s.target.width, s.target.height, l.result_x, l.y);
