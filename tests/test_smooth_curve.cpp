@@ -54,11 +54,8 @@ std::vector<glm::dvec2> outline_spline(bool smooth, double spacing) {
   from.curves.push_back(c);
   Drawing to = from;
   for (glm::dvec2& p : to.curves[0].points) p += glm::dvec2(3 + 0.05 * (p.y - 64), 0.04 * (p.x - 64));
-  if (smooth) {
-    from = smoothed(from);
-    to = smoothed(to);
-  }
   DrawingSolve s;
+  s.polylines = !smooth;  // the solve reads curves smooth unless told
   s.spacing = spacing;
   s.pin_border = true;
   const DrawingProblem p = drawing_problem(from, to, "a", "b", 128, 128, s);

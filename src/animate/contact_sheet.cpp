@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "drawing/smooth_curve.h"
 #include "image/draw.h"
 #include "image/resize.h"
 
@@ -27,7 +28,9 @@ void draw_curves(Image& picture, int src_w, int src_h, const std::vector<Curve>&
   const double sx = double(picture.width) / src_w, sy = double(picture.height) / src_h;
   for (const Curve& c : curves) {
     std::vector<glm::dvec2> pts;
-    for (const glm::dvec2& p : c.points) pts.emplace_back((p.x + 0.5) * sx - 0.5, (p.y + 0.5) * sy - 0.5);
+    // As the solve reads it: smooth through its points (DrawingSolve::polylines).
+    for (const glm::dvec2& p : smooth_curve_points(c, 16, 1.0))
+      pts.emplace_back((p.x + 0.5) * sx - 0.5, (p.y + 0.5) * sy - 0.5);
     if (pts.size() == 1)
       draw_marker(picture, pts[0], colour, 3.0);
     else

@@ -228,8 +228,8 @@ void add_bench_command(CLI::App& app) {
       ->delimiter(',')
       ->capture_default_str();
   cmd->add_option("--drawing-grid", drawings.grid, "The real drawings' solve grid (0: default)");
-  cmd->add_flag("--drawing-smooth", drawings.smooth,
-                "Read the real drawings' curves as smooth curves through their points, not polylines");
+  cmd->add_flag("--drawing-polylines", drawings.polylines,
+                "Read the real drawings' curves as the polylines through their points, not smooth curves");
   cmd->add_option("--drawing-spacing", drawings.spacing, "Pixels between the real drawings' resampled points (0: default)");
   cmd->add_flag("--no-drawings", no_drawings, "Skip the real drawings");
   cmd->add_flag("--no-warp", no_warp, "Skip the warp benchmark");

@@ -14,7 +14,6 @@
 #include "app/bench_drawings.h"
 #include "app/bench_timing.h"
 #include "app/commands.h"
-#include "drawing/smooth_curve.h"
 #include "io/user_error.h"
 #include "gpu/context.h"
 #include "solve/field_accuracy.h"
@@ -116,7 +115,7 @@ void bench_drawings(const gpu::Context& ctx, const DrawingBench& bench) {
               "pinned, curves (%s) resampled every %g px; against the exact spline (ex) and the converged solve of the same\n"
               "energy (cv, tolerance 1e-4 px); mean over a lattice inside the hull, max there and within 1 px of\n"
               "every constraint; cons: the largest miss at a constraint. Medians of %d runs.\n",
-              bench.smooth ? "read smooth" : "polylines", bench.spacing > 0 ? bench.spacing : DrawingSolve{}.spacing, repeat);
+              bench.polylines ? "polylines" : "read smooth", bench.spacing > 0 ? bench.spacing : DrawingSolve{}.spacing, repeat);
   std::printf("%-22s %-9s %6s %-9s %-5s | %-9s %8s %6s %6s | %7s %7s %7s %7s\n", "drawing", "canvas", "cons", "grid",
               "step", "solve", "ms", "WU", "cycles", "cons", "ex mean", "ex max", "cv max");
   for (const DrawingCase& dc : real_drawing_cases(ROTOWARP_ASSETS_DIR)) {
@@ -125,11 +124,12 @@ void bench_drawings(const gpu::Context& ctx, const DrawingBench& bench) {
     double first_scale = 0;
     CanvasSize first_canvas{0, 0};
     for (const CanvasSize c : canvases) {
-      const Drawing from = drawing_on_canvas(bench.smooth ? smoothed(dc.from) : dc.from, c.width, c.height);
-      const Drawing to = drawing_on_canvas(bench.smooth ? smoothed(dc.to) : dc.to, c.width, c.height);
+      const Drawing from = drawing_on_canvas(dc.from, c.width, c.height);
+      const Drawing to = drawing_on_canvas(dc.to, c.width, c.height);
       DrawingSolve settings;
       settings.pin_border = true;
       settings.grid = bench.grid;
+      settings.polylines = bench.polylines;
       if (bench.beta > 0) settings.beta = bench.beta;
       if (bench.spacing > 0) settings.spacing = bench.spacing;
       const DrawingProblem p = drawing_problem(from, to, "from", "to", c.width, c.height, settings);

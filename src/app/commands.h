@@ -48,7 +48,7 @@ struct DrawingBench {
   std::vector<std::string> sizes = {"512", "2048", "7680x4320"};  // N or WxH
   int repeat = 5, grid = 0;
   double beta = 0, spacing = 0;
-  bool smooth = false;  // the curves read as smooth curves through their points (drawing/smooth_curve.h)
+  bool polylines = false;  // the curves read as polylines, not smooth curves (DrawingSolve::polylines)
 };
 void bench_drawings(const gpu::Context& ctx, const DrawingBench& bench);
 }  // namespace rw::app

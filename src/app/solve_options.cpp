@@ -10,6 +10,8 @@ void add_solve_options(CLI::App* cmd, DrawingSolve& solve) {
   cmd->add_option("--tolerance", solve.tolerance,
                   "Solve until a cycle changes the field by no more than this many px (0: a fixed schedule)")
       ->capture_default_str();
+  cmd->add_flag("--polylines", solve.polylines,
+                "Read curves as the straight lines between their points, not smooth curves through them");
 }
 
 }  // namespace rw::app

@@ -8,6 +8,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "drawing/smooth_curve.h"
+
 #include "drawing/drawing_io.h"
 #include "io/user_error.h"
 
@@ -91,7 +93,7 @@ void check_all_present(const Drawing& have, const Drawing& lack, const std::stri
 }  // namespace
 
 std::vector<CurvePair> pair_curves(const Drawing& from, const Drawing& to, const std::string& from_path,
-                                   const std::string& to_path, double spacing) {
+                                   const std::string& to_path, double spacing, bool smooth) {
   if (!(spacing > 0.0) || !std::isfinite(spacing)) throw std::invalid_argument("pair_curves: spacing must be positive");
   check_all_present(from, to, from_path, to_path);
   check_all_present(to, from, to_path, from_path);
@@ -143,8 +145,17 @@ std::vector<CurvePair> pair_curves(const Drawing& from, const Drawing& to, const
              << " px spacing, over the limit of " << max_paired_points;
         throw file_error(longer_path, what.str());
       }
-      pair.from = resample_by_arc_length(a.points, a.closed, n);
-      pair.to = resample_by_arc_length(b.points, b.closed, n);
+      if (smooth) {
+        // Written out in chords of a quarter of the spacing, so that the resampled points lie
+        // on the smooth curve to well within a hundredth of a pixel (the sagitta of a 0.5 px
+        // chord on a 2 px radius is 0.016 px; drawn curves bend far less). The count stays
+        // the polyline's: the smooth curve is a few per cent longer at most.
+        pair.from = resample_by_arc_length(smooth_curve_points(a, 16, spacing / 4), a.closed, n);
+        pair.to = resample_by_arc_length(smooth_curve_points(b, 16, spacing / 4), b.closed, n);
+      } else {
+        pair.from = resample_by_arc_length(a.points, a.closed, n);
+        pair.to = resample_by_arc_length(b.points, b.closed, n);
+      }
     }
     pairs.push_back(std::move(pair));
   }

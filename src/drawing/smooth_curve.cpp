@@ -25,16 +25,22 @@ glm::dvec2 centripetal(glm::dvec2 p0, glm::dvec2 p1, glm::dvec2 p2, glm::dvec2 p
 
 }  // namespace
 
-std::vector<glm::dvec2> smooth_curve_points(const Curve& c, int per_segment) {
+std::vector<glm::dvec2> smooth_curve_points(const Curve& c, int per_segment, double max_chord, std::vector<int>* kept) {
   const std::vector<glm::dvec2>& p = c.points;
   const int n = int(p.size());
-  if (n < 3 || per_segment < 1) return p;
+  if (kept) kept->clear();
+  if (n < 3 || per_segment < 1) {
+    if (kept)
+      for (int i = 0; i < n; ++i) kept->push_back(i);
+    return p;
+  }
   const auto corner = [&](int i) { return std::binary_search(c.corners.begin(), c.corners.end(), i); };
   const int segments = c.closed ? n : n - 1;
   const auto at = [&](int i) { return c.closed ? p[size_t((i % n + n) % n)] : p[size_t(std::clamp(i, 0, n - 1))]; };
   std::vector<glm::dvec2> out;
   out.reserve(size_t(segments) * per_segment + 1);
   for (int s = 0; s < segments; ++s) {
+    if (kept) kept->push_back(int(out.size()));
     const int i1 = s, i2 = s + 1;
     const glm::dvec2 p1 = at(i1), p2 = at(i2);
     // At an open end or a corner the neighbour beyond is the reflection of the one inside, so the
@@ -44,19 +50,26 @@ std::vector<glm::dvec2> smooth_curve_points(const Curve& c, int per_segment) {
     const glm::dvec2 p0 = end1 ? 2.0 * p1 - p2 : at(i1 - 1);
     const glm::dvec2 p3 = end2 ? 2.0 * p2 - p1 : at(i2 + 1);
     out.push_back(p1);
-    const bool repeated = glm::length(p2 - p1) < 1e-12;  // nothing between: the point again
-    for (int k = 1; k < per_segment; ++k) out.push_back(repeated ? p1 : centripetal(p0, p1, p2, p3, double(k) / per_segment));
+    const double chord = glm::length(p2 - p1);
+    const bool repeated = chord < 1e-12;  // nothing between: the point again
+    // The straight chord stands for the arc's length: within a few per cent on a drawn curve.
+    int steps = per_segment;
+    if (max_chord > 0 && !repeated) steps = std::max(steps, int(std::ceil(std::min(chord / max_chord, 1e6))));
+    for (int k = 1; k < steps; ++k) out.push_back(repeated ? p1 : centripetal(p0, p1, p2, p3, double(k) / steps));
   }
-  if (!c.closed) out.push_back(p.back());
+  if (!c.closed) {
+    if (kept) kept->push_back(int(out.size()));
+    out.push_back(p.back());
+  }
   return out;
 }
 
-Drawing smoothed(Drawing d, int per_segment) {
+Drawing smoothed(Drawing d, int per_segment, double max_chord) {
+  std::vector<int> kept;
   for (Curve& c : d.curves) {
-    const bool kept = c.points.size() >= 3 && per_segment >= 1;
-    c.points = smooth_curve_points(c, per_segment);
-    if (kept)
-      for (int& k : c.corners) k *= per_segment;  // the same points, at their new indices
+    c.points = smooth_curve_points(c, per_segment, max_chord, &kept);
+    for (int& k : c.corners)
+      if (k >= 0 && size_t(k) < kept.size()) k = kept[size_t(k)];  // the same points, at their new indices
   }
   return d;
 }

@@ -29,7 +29,8 @@ void DrawingSolve::check() const {
 
 DrawingProblem drawing_problem(const Drawing& from, const Drawing& to, const std::string& from_path,
                                const std::string& to_path, int width, int height, const DrawingSolve& settings) {
-  const std::vector<CurvePair> pairs = pair_curves(from, to, from_path, to_path, settings.spacing);
+  const std::vector<CurvePair> pairs =
+      pair_curves(from, to, from_path, to_path, settings.spacing, !settings.polylines);
   DrawingProblem p{constraints_from_pairs(pairs), tears_from_pairs(pairs), {}};
   if (settings.pin_border) pin_border(p.constraints, width, height);
   p.options.grid = settings.grid;

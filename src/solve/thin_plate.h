@@ -54,6 +54,12 @@ struct DrawingSolve {
   double beta = 10.0;       // spring stiffness (plate_system.h)
   double spacing = 2.0;     // px between resampled curve points
   bool pin_border = false;  // hold the canvas' border still (pin_border above)
+  // Curves read as smooth curves through their points (drawing/smooth_curve.h), or as the
+  // polylines through them. The displacement along a polyline paired by arc length has a kink
+  // at every vertex, and the exact spline through such data does not settle as the resampling
+  // gets denser (issue 18: 1.3–3.6 px between 2 px and 1 px on the bundled drawings), so no
+  // solve, however fine, can be held to it; read smooth, the same drawings settle to 0.004–0.3 px.
+  bool polylines = false;
   // 0: the fixed schedule (MultigridOptions' default: the same work every frame). Above 0: cycles
   // until one changes no canvas node by more than this many px, at most kToleranceCycles; the
   // solve's stats say how many it took and whether it got there.

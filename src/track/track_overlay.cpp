@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "drawing/smooth_curve.h"
 #include "image/draw.h"
 
 namespace rw {
@@ -10,7 +11,8 @@ Image track_overlay(const Image& frame, const TrackedFrame& f, double min_confid
   Image out = frame;
   for (size_t c = 0; c < f.curves.size(); ++c) {
     const Curve& curve = f.curves[c];
-    draw_polyline(out, curve.points, curve.closed, Rgba8{255, 255, 255, 200}, 1.0);
+    // As the solve reads it: smooth through its points (DrawingSolve::polylines).
+    draw_polyline(out, smooth_curve_points(curve, 16, 1.0), curve.closed, Rgba8{255, 255, 255, 200}, 1.0);
     for (size_t k = 0; k < curve.points.size(); ++k) {
       Rgba8 colour{255, 220, 0, 255};  // pushed by the flow, or followed from the frame before
       const PointSource source = f.source[c][k];

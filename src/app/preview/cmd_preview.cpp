@@ -24,6 +24,7 @@
 #include "app/preview/preview_window.h"
 #include "app/preview/x11_request_length.h"
 #include "drawing/drawing_io.h"
+#include "drawing/smooth_curve.h"
 #include "edit/drawing_editor.h"
 #include "edit/ui_script.h"
 #include "image/draw.h"
@@ -135,7 +136,7 @@ Image with_curves(const Image& base, const std::vector<Curve>& curves, Rgba8 col
     if (k.points.size() == 1)
       draw_marker(out, k.points[0], line, 3);
     else
-      draw_polyline(out, k.points, k.closed, line, selected ? 2.2 : 1.2);
+      draw_polyline(out, smooth_curve_points(k, 16, 1.0), k.closed, line, selected ? 2.2 : 1.2);  // as the solve reads it
     for (size_t i = 0; i < k.points.size(); ++i) {
       const bool picked = sel && sel->curve == int(c) && sel->point == int(i);
       draw_marker(out, k.points[i], picked ? Rgba8{255, 255, 255, 255} : colour, picked ? 5 : 2.5);
