@@ -231,6 +231,15 @@ void add_bench_command(CLI::App& app) {
   cmd->add_flag("--drawing-polylines", drawings.polylines,
                 "Read the real drawings' curves as the polylines through their points, not smooth curves");
   cmd->add_option("--drawing-spacing", drawings.spacing, "Pixels between the real drawings' resampled points (0: default)");
+  cmd->add_option("--drawing-composite", drawings.fine,
+                  "Also solve the real drawings on a composite grid refined round the curves to about this many px a "
+                  "node, directly (sparse Cholesky on the host; 0: not)")
+      ->capture_default_str();
+  cmd->add_option("--drawing-band", drawings.band, "With --drawing-composite: px from the curves the finest level reaches")
+      ->capture_default_str();
+  cmd->add_option("--drawing-composite-beta", drawings.composite_beta,
+                  "With --drawing-composite: spring stiffness in node units of the finest level")
+      ->capture_default_str();
   cmd->add_flag("--no-drawings", no_drawings, "Skip the real drawings");
   cmd->add_flag("--no-warp", no_warp, "Skip the warp benchmark");
   cmd->add_flag("--no-solve", no_solve, "Skip the solve benchmark");

@@ -17,6 +17,7 @@
 #include "io/user_error.h"
 #include "gpu/context.h"
 #include "solve/field_accuracy.h"
+#include "solve/plate_composite.h"
 #include "solve/thin_plate.h"
 #include "solve/tps_exact.h"
 
@@ -105,6 +106,45 @@ ThinPlateOptions converged_options(ThinPlateOptions o) {
   return o;
 }
 
+// The composite grid's direct solve of the same drawing: level 0 the default grid, refined
+// round the curves (not the pins) until a node is at most bench.fine px.
+void composite_row(const DrawingCase& dc, CanvasSize c, const DrawingProblem& p, DrawingSolve settings,
+                   const AccuracySamples& samples, const std::vector<glm::dvec2>& exact,
+                   const std::vector<glm::dvec2>& hull, const DrawingBench& bench) {
+  if (!p.tears.empty()) {
+    std::printf("%-22s %-9s composite: no tears yet\n", dc.name.c_str(), canvas_text(c).c_str());
+    return;
+  }
+  settings.pin_border = false;
+  const Drawing from = drawing_on_canvas(dc.from, c.width, c.height), to = drawing_on_canvas(dc.to, c.width, c.height);
+  const DrawingProblem curves = drawing_problem(from, to, "from", "to", c.width, c.height, settings);
+  const std::vector<PlateConstraint> pins(p.constraints.begin() + long(curves.constraints.size()), p.constraints.end());
+  const PlateGrid grid = solve_grid(c.width, c.height, p.options);
+  CompositeOptions co;
+  co.band = bench.band;
+  co.beta = bench.composite_beta;
+  while (grid.step / double(1 << co.refine) > bench.fine * (1 + 1e-9)) ++co.refine;
+  const auto t0 = BenchClock::now();
+  const CompositePlate cp = CompositePlate::solve(grid, curves.constraints, pins, co);
+  const double ms = ms_since(t0);
+  double miss = 0;
+  for (const PlateConstraint& k : p.constraints) miss = std::max(miss, glm::length(cp.at(k.pos) - k.value));
+  char ex_mean[16] = "-", ex_max[16] = "-";
+  if (!exact.empty()) {
+    const SampledError ex = sampled_error(cp.at(samples.points), samples, exact, hull);
+    std::snprintf(ex_mean, sizeof ex_mean, "%.3f", ex.mean_hull);
+    std::snprintf(ex_max, sizeof ex_max, "%.3f", ex.max_hull);
+  }
+  std::printf("%-22s %-9s %6zu %-9s %-5.2f | %-9s %8.1f %6s %6s | %7.3f %7s %7s %7s\n", dc.name.c_str(),
+              canvas_text(c).c_str(), p.constraints.size(), "composite", cp.step(cp.levels() - 1), "direct", ms, "-", "-",
+              miss, ex_mean, ex_max, "-");
+  std::string nodes;
+  for (int l = 0; l < cp.levels(); ++l)
+    nodes += (l ? ", " : "") + std::to_string(cp.active_nodes(l)) + " at " + std::to_string(cp.step(l)).substr(0, 4) + " px";
+  std::printf("%-22s %-9s composite: band %g px, beta %g, %zu unknowns (nodes: %s)\n", "", canvas_text(c).c_str(),
+              co.band, co.beta, cp.unknowns(), nodes.c_str());
+}
+
 }  // namespace
 
 void bench_drawings(const gpu::Context& ctx, const DrawingBench& bench) {
@@ -170,6 +210,7 @@ void bench_drawings(const gpu::Context& ctx, const DrawingBench& bench) {
       row("converged", converged);
       if (!exact.empty()) std::printf("%-22s %-9s exact spline: fit and %zu samples in %.0f ms\n", "", canvas_text(c).c_str(),
                                       samples.points.size(), exact_ms);
+      if (bench.fine > 0) composite_row(dc, c, p, settings, samples, exact, hull, bench);
 
       // The same picture at two sizes: this field, scaled back, against the first canvas' inside
       // the hull of the curves there (both the default solve).

@@ -94,13 +94,21 @@ AccuracySamples accuracy_samples(int width, int height, const std::vector<PlateC
 
 SampledError sampled_error(const Field& field, const AccuracySamples& samples, const std::vector<glm::dvec2>& truth,
                            const std::vector<glm::dvec2>& hull) {
+  std::vector<glm::dvec2> values;
+  values.reserve(samples.points.size());
+  for (const glm::dvec2 p : samples.points) values.push_back(glm::dvec2(field.sample(float(p.x), float(p.y))));
+  return sampled_error(values, samples, truth, hull);
+}
+
+SampledError sampled_error(const std::vector<glm::dvec2>& values, const AccuracySamples& samples,
+                           const std::vector<glm::dvec2>& truth, const std::vector<glm::dvec2>& hull) {
   SampledError e;
   double sum = 0;
   size_t count = 0;
   for (size_t k = 0; k < samples.points.size(); ++k) {
     const glm::dvec2 p = samples.points[k];
     if (!inside_convex(hull, p)) continue;
-    const double d = glm::length(glm::dvec2(field.sample(float(p.x), float(p.y))) - truth[k]);
+    const double d = glm::length(values[k] - truth[k]);
     e.max_hull = std::max(e.max_hull, d);
     if (k < samples.lattice) {
       sum += d;

@@ -39,6 +39,9 @@ struct SampledError {
 };
 SampledError sampled_error(const Field& field, const AccuracySamples& samples, const std::vector<glm::dvec2>& truth,
                            const std::vector<glm::dvec2>& hull);
+// The same for a field's values at the samples (a field that is not one grid).
+SampledError sampled_error(const std::vector<glm::dvec2>& values, const AccuracySamples& samples,
+                           const std::vector<glm::dvec2>& truth, const std::vector<glm::dvec2>& hull);
 // max |Δ(p_k) − d_k| over the constraints, px.
 double constraint_miss(const Field& field, const std::vector<PlateConstraint>& constraints);
 

@@ -1,0 +1,323 @@
+#include "solve/plate_composite.h"
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace rw {
+
+namespace {
+
+// A node's value as a combination of unknowns, sorted by unknown.
+using Row = std::vector<std::pair<int, double>>;
+
+void compress(Row& r) {
+  std::sort(r.begin(), r.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  size_t out = 0;
+  for (size_t k = 0; k < r.size(); ++k) {
+    if (out > 0 && r[out - 1].first == r[k].first)
+      r[out - 1].second += r[k].second;
+    else
+      r[out++] = r[k];
+  }
+  r.resize(out);
+}
+
+// The 1-D taps of fine node f on a coarser line of nc nodes (plate_system.h's prolong_weight).
+int taps_1d(int f, int nc, int index[4], double weight[4]) {
+  if (f % 2 == 0) {
+    index[0] = f / 2;
+    weight[0] = 1;
+    return 1;
+  }
+  int k = 0;
+  for (int a = f / 2 - 1; a <= f / 2 + 2; ++a) {
+    if (a < 0 || a >= nc) continue;
+    const double w = prolong_weight(f, a, nc);
+    if (w == 0) continue;
+    index[k] = a;
+    weight[k] = w;
+    ++k;
+  }
+  return k;
+}
+
+}  // namespace
+
+double CompositePlate::frac(int l, int i, int j) const {
+  const Level& L = levels_[size_t(l)];
+  if (i < 0 || j < 0 || i >= L.nx || j >= L.ny) return 0;
+  if (l == 0) return 1;
+  const Level& C = levels_[size_t(l - 1)];
+  // A node between two coarser ones owns half of each one's area side.
+  const auto parents = [](int f, int p[2], double w[2]) {
+    if (f % 2 == 0) {
+      p[0] = f / 2;
+      w[0] = 1;
+      return 1;
+    }
+    p[0] = f / 2;
+    p[1] = f / 2 + 1;
+    w[0] = w[1] = 0.5;
+    return 2;
+  };
+  int pi[2], pj[2];
+  double wi[2], wj[2];
+  const int ni = parents(i, pi, wi), nj = parents(j, pj, wj);
+  double s = 0;
+  for (int b = 0; b < nj; ++b)
+    for (int a = 0; a < ni; ++a)
+      if (pi[a] < C.nx && pj[b] < C.ny && C.refined[size_t(pj[b]) * C.nx + pi[a]]) s += wi[a] * wj[b];
+  return s;
+}
+
+bool CompositePlate::inside(int l, int i, int j) const { return frac(l, i, j) == 1.0; }
+
+bool CompositePlate::active(int l, int i, int j) const {
+  const Level& L = levels_[size_t(l)];
+  if (i < 0 || j < 0 || i >= L.nx || j >= L.ny) return false;
+  if (l == 0) return true;
+  // One ring inside the level's area, so that the detail a node adds fades out before the
+  // molecules that share the area with the coarser level.
+  for (int dj = -1; dj <= 1; ++dj)
+    for (int di = -1; di <= 1; ++di)
+      if (!inside(l, i + di, j + dj)) return false;
+  return true;
+}
+
+CompositePlate CompositePlate::solve(const PlateGrid& grid, const std::vector<PlateConstraint>& curves,
+                                     const std::vector<PlateConstraint>& pins, const CompositeOptions& options) {
+  if (grid.nx < 3 || grid.ny < 3) throw std::invalid_argument("CompositePlate: grid too small");
+  const int R = std::max(0, options.refine);
+  CompositePlate cp;
+  cp.grid_ = grid;
+  cp.levels_.resize(size_t(R) + 1);
+  for (int l = 0; l <= R; ++l) {
+    Level& L = cp.levels_[size_t(l)];
+    L.nx = (grid.nx - 1) * (1 << l) + 1;
+    L.ny = (grid.ny - 1) * (1 << l) + 1;
+    L.step = grid.step / double(1 << l);
+  }
+  const glm::dvec2 origin(grid.origin_x, grid.origin_y);
+
+  // The areas, coarse to fine: level l + 1 covers the nodes of level l within its band.
+  for (int l = 0; l < R; ++l) {
+    Level& L = cp.levels_[size_t(l)];
+    L.refined.assign(size_t(L.nx) * L.ny, 0);
+    const double pad = options.band * double(1 << (R - l - 1));
+    for (const PlateConstraint& c : curves) {
+      const glm::dvec2 q = (c.pos - origin) / L.step;
+      const double r = pad / L.step;
+      for (int j = int(std::ceil(q.y - r)); j <= int(std::floor(q.y + r)); ++j)
+        for (int i = int(std::ceil(q.x - r)); i <= int(std::floor(q.x + r)); ++i) {
+          if (i < 2 || j < 2 || i > L.nx - 3 || j > L.ny - 3) continue;
+          if ((i - q.x) * (i - q.x) + (j - q.y) * (j - q.y) > r * r) continue;
+          if (l > 0 && !cp.active(l, i, j)) continue;  // nested: inside the coarser area
+          L.refined[size_t(j) * L.nx + i] = 1;
+        }
+    }
+  }
+
+  // Unknowns: every node of level 0, then each finer level's active nodes.
+  size_t n = size_t(grid.nx) * grid.ny;
+  std::vector<std::vector<int>> candidates(size_t(R) + 1);  // per level ≥ 1: nodes with some area there
+  for (int l = 1; l <= R; ++l) {
+    const Level& C = cp.levels_[size_t(l - 1)];
+    Level& L = cp.levels_[size_t(l)];
+    std::vector<int>& cand = candidates[size_t(l)];
+    for (int J = 0; J < C.ny; ++J)
+      for (int I = 0; I < C.nx; ++I) {
+        if (!C.refined[size_t(J) * C.nx + I]) continue;
+        for (int j = 2 * J - 2; j <= 2 * J + 1; ++j)  // one more up and left, for the cells' molecules
+          for (int i = 2 * I - 2; i <= 2 * I + 1; ++i)
+            if (i >= 0 && j >= 0 && i < L.nx && j < L.ny) cand.push_back(j * L.nx + i);
+      }
+    std::sort(cand.begin(), cand.end());
+    cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
+    for (const int node : cand)
+      if (cp.active(l, node % L.nx, node / L.nx)) L.column.emplace(node, int(n++));
+  }
+  cp.unknowns_ = n;
+
+  // Each node's value in unknowns, level by level (memoised: the prolongation of level l - 1
+  // where the node is not active).
+  std::vector<std::unordered_map<int, Row>> rows(size_t(R) + 1);
+  const auto row = [&](auto&& self, int l, int i, int j) -> const Row& {
+    const Level& L = cp.levels_[size_t(l)];
+    const int node = j * L.nx + i;
+    auto it = rows[size_t(l)].find(node);
+    if (it != rows[size_t(l)].end()) return it->second;
+    Row r;
+    if (l == 0) {
+      r.push_back({node, 1.0});
+    } else if (auto c = L.column.find(node); c != L.column.end()) {
+      r.push_back({c->second, 1.0});
+    } else {
+      const Level& C = cp.levels_[size_t(l - 1)];
+      int ti[4], tj[4];
+      double wi[4], wj[4];
+      const int ni = taps_1d(i, C.nx, ti, wi), nj = taps_1d(j, C.ny, tj, wj);
+      for (int b = 0; b < nj; ++b)
+        for (int a = 0; a < ni; ++a)
+          for (const auto& [u, w] : self(self, l - 1, ti[a], tj[b])) r.push_back({u, w * wi[a] * wj[b]});
+      compress(r);
+    }
+    return rows[size_t(l)].emplace(node, std::move(r)).first->second;
+  };
+
+  std::vector<Eigen::Triplet<double>> t;
+  Eigen::VectorXd fx = Eigen::VectorXd::Zero(Eigen::Index(n)), fy = Eigen::VectorXd::Zero(Eigen::Index(n));
+  Row m;
+  const auto add_term = [&](double w, const Row& r, const glm::dvec2* d) {
+    for (const auto& [a, ca] : r) {
+      for (const auto& [b, cb] : r) t.emplace_back(a, b, w * ca * cb);
+      if (d) {
+        fx[a] += w * ca * d->x;
+        fy[a] += w * ca * d->y;
+      }
+    }
+  };
+  // Molecule of nodes (i_k, j_k) with coefficients c_k on level l, weighted w.
+  const auto molecule = [&](int l, double w, const int (*nodes)[2], const double* c, int count) {
+    m.clear();
+    for (int k = 0; k < count; ++k)
+      for (const auto& [u, cu] : row(row, l, nodes[k][0], nodes[k][1])) m.push_back({u, c[k] * cu});
+    compress(m);
+    add_term(w, m, nullptr);
+  };
+  for (int l = 0; l <= R; ++l) {
+    const Level& L = cp.levels_[size_t(l)];
+    const double scale = std::pow(4.0, l);
+    // The share of a node's area that level l is the finest over.
+    const auto own = [&](int i, int j) {
+      if (i < 0 || j < 0 || i >= L.nx || j >= L.ny) return 0.0;
+      const double r = l < R ? double(L.refined[size_t(j) * L.nx + i]) : 0.0;
+      return std::max(0.0, cp.frac(l, i, j) - r);
+    };
+    const auto at_node = [&](int i, int j) {
+      const double w = own(i, j);
+      if (w > 0 && i >= 1 && i <= L.nx - 2) {
+        const int nodes[3][2] = {{i - 1, j}, {i, j}, {i + 1, j}};
+        const double c[3] = {1, -2, 1};
+        molecule(l, scale * w, nodes, c, 3);
+      }
+      if (w > 0 && j >= 1 && j <= L.ny - 2) {
+        const int nodes[3][2] = {{i, j - 1}, {i, j}, {i, j + 1}};
+        const double c[3] = {1, -2, 1};
+        molecule(l, scale * w, nodes, c, 3);
+      }
+      if (i <= L.nx - 2 && j <= L.ny - 2) {  // 2·u_xy² over the cell, its corners' mean share
+        const double wc = (own(i, j) + own(i + 1, j) + own(i, j + 1) + own(i + 1, j + 1)) / 4;
+        if (wc > 0) {
+          const int nodes[4][2] = {{i, j}, {i + 1, j}, {i, j + 1}, {i + 1, j + 1}};
+          const double c[4] = {1, -1, -1, 1};
+          molecule(l, 2 * scale * wc, nodes, c, 4);
+        }
+      }
+    };
+    if (l == 0) {
+      for (int j = 0; j < L.ny; ++j)
+        for (int i = 0; i < L.nx; ++i) at_node(i, j);
+    } else {
+      for (const int node : candidates[size_t(l)]) at_node(node % L.nx, node / L.nx);
+    }
+  }
+
+  // Springs, each on the finest level whose four nodes round it lie inside that level.
+  const double beta = options.beta * std::pow(4.0, R);
+  const auto spring = [&](const PlateConstraint& c) {
+    int i = 0, j = 0;
+    double ax = 0, ay = 0;
+    const int l = cp.finest_level_at(c.pos, i, j, ax, ay);
+    const double w[4] = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
+    const int nodes[4][2] = {{i, j}, {i + 1, j}, {i, j + 1}, {i + 1, j + 1}};
+    m.clear();
+    for (int k = 0; k < 4; ++k)
+      for (const auto& [u, cu] : row(row, l, nodes[k][0], nodes[k][1])) m.push_back({u, w[k] * cu});
+    compress(m);
+    add_term(beta, m, &c.value);
+  };
+  for (const PlateConstraint& c : curves) spring(c);
+  for (const PlateConstraint& c : pins) spring(c);
+
+  // Unknowns nothing refers to (level 0 deep inside the finer levels) are held at 0.
+  cp.used_.assign(n, 0);
+  for (const auto& e : t) cp.used_[size_t(e.row())] = 1;
+  for (size_t k = 0; k < n; ++k)
+    if (!cp.used_[k]) t.emplace_back(int(k), int(k), 1.0);
+  const auto size = Eigen::Index(n);
+  Eigen::SparseMatrix<double> A(size, size);
+  A.setFromTriplets(t.begin(), t.end());
+  t.clear();
+  t.shrink_to_fit();
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
+  if (ldlt.info() != Eigen::Success) throw std::runtime_error("CompositePlate: factorisation failed");
+  const Eigen::VectorXd ux = ldlt.solve(fx), uy = ldlt.solve(fy);
+  cp.x_.resize(n);
+  for (size_t k = 0; k < n; ++k) cp.x_[k] = glm::dvec2(ux[Eigen::Index(k)], uy[Eigen::Index(k)]);
+  cp.memo_.resize(size_t(R) + 1);
+  return cp;
+}
+
+int CompositePlate::finest_level_at(glm::dvec2 p, int& i, int& j, double& fx, double& fy) const {
+  for (int l = int(levels_.size()) - 1; l >= 0; --l) {
+    const Level& L = levels_[size_t(l)];
+    const double x = (p.x - grid_.origin_x) / L.step, y = (p.y - grid_.origin_y) / L.step;
+    const int ci = std::clamp(int(std::floor(x)), 0, L.nx - 2), cj = std::clamp(int(std::floor(y)), 0, L.ny - 2);
+    if (l > 0 && !(inside(l, ci, cj) && inside(l, ci + 1, cj) && inside(l, ci, cj + 1) && inside(l, ci + 1, cj + 1)))
+      continue;
+    i = ci;
+    j = cj;
+    fx = std::clamp(x - ci, 0.0, 1.0);
+    fy = std::clamp(y - cj, 0.0, 1.0);
+    return l;
+  }
+  return 0;
+}
+
+glm::dvec2 CompositePlate::value(int l, int i, int j) const {
+  const Level& L = levels_[size_t(l)];
+  const int node = j * L.nx + i;
+  auto& memo = memo_[size_t(l)];
+  if (auto it = memo.find(node); it != memo.end()) return it->second;
+  glm::dvec2 v(0);
+  if (l == 0) {
+    v = x_[size_t(node)];
+  } else if (auto c = L.column.find(node); c != L.column.end() && used_[size_t(c->second)]) {
+    v = x_[size_t(c->second)];
+  } else {
+    const Level& C = levels_[size_t(l - 1)];
+    int ti[4], tj[4];
+    double wi[4], wj[4];
+    const int ni = taps_1d(i, C.nx, ti, wi), nj = taps_1d(j, C.ny, tj, wj);
+    for (int b = 0; b < nj; ++b)
+      for (int a = 0; a < ni; ++a) v += wi[a] * wj[b] * value(l - 1, ti[a], tj[b]);
+  }
+  memo.emplace(node, v);
+  return v;
+}
+
+glm::dvec2 CompositePlate::at(glm::dvec2 p) const {
+  int i = 0, j = 0;
+  double fx = 0, fy = 0;
+  const int l = finest_level_at(p, i, j, fx, fy);
+  return (1 - fx) * (1 - fy) * value(l, i, j) + fx * (1 - fy) * value(l, i + 1, j) + (1 - fx) * fy * value(l, i, j + 1) +
+         fx * fy * value(l, i + 1, j + 1);
+}
+
+std::vector<glm::dvec2> CompositePlate::at(const std::vector<glm::dvec2>& points) const {
+  std::vector<glm::dvec2> out;
+  out.reserve(points.size());
+  for (const glm::dvec2 p : points) out.push_back(at(p));
+  return out;
+}
+
+size_t CompositePlate::active_nodes(int level) const {
+  const Level& L = levels_[size_t(level)];
+  return level == 0 ? size_t(L.nx) * L.ny : L.column.size();
+}
+
+}  // namespace rw

@@ -1,0 +1,75 @@
+#pragma once
+// A composite grid (issue 18): the solve grid over the canvas and its margin (level 0) and
+// `refine` finer levels, each halving the node spacing, that exist only near the drawing's
+// curves, so that the field's resolution follows the drawing: constraints 2 px apart along a
+// curve, and two lips 3 px apart pulling apart, are honoured where a 4 px (512²) or 60 px (8K)
+// node spacing cannot honour them.
+//
+// The field is one function across the levels: on level l its value at a node is the node's
+// own unknown where the node is active, and the cubic prolongation of level l - 1 elsewhere
+// (plate_system.h's transfer), so that a finer level adds detail only where it exists and
+// joins the coarser one without a seam. Each level's nodes own the area around them (a node
+// between two coarser ones half of each's), and the plate energy sums every level's molecules
+// (plate_molecules.h) weighted by the share of their area that level is the finest over, at the
+// level's own scale (4^l: the plate energy of a spacing h weighs 1/h²). A constraint's spring
+// acts on the finest level whose nodes round it all lie inside that level's area.
+//
+// This is the plain solve of it: the energy assembled over the composite grid's own unknowns as
+// a sparse matrix and solved by sparse Cholesky (Eigen), to measure what the discretisation can
+// reach against the exact spline, and the reference that a multigrid solve of it is held to.
+// Without `refine` it is the level-0 energy of build_plate_system (a test holds the two equal).
+// No tears yet.
+#include <glm/vec2.hpp>
+
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "solve/plate_system.h"
+
+namespace rw {
+
+struct CompositeOptions {
+  int refine = 2;     // levels finer than the global grid
+  double band = 6.0;  // px: how far from every curve constraint the finest level reaches; each coarser refined level twice as far
+  double beta = 100;  // spring stiffness in node units of the finest level (PlateOptions::beta there)
+};
+
+class CompositePlate {
+ public:
+  // The field over `grid` (its level 0; grid.levels is ignored) with springs at `curves` and
+  // `pins`: the finer levels are laid round the curves' constraints only, not the pins.
+  static CompositePlate solve(const PlateGrid& grid, const std::vector<PlateConstraint>& curves,
+                              const std::vector<PlateConstraint>& pins, const CompositeOptions& options);
+
+  // The field at pixel p: bilinear on the finest level whose four nodes round p lie inside it.
+  glm::dvec2 at(glm::dvec2 p) const;
+  std::vector<glm::dvec2> at(const std::vector<glm::dvec2>& points) const;
+
+  int levels() const { return int(levels_.size()); }
+  double step(int level) const { return levels_[size_t(level)].step; }
+  size_t unknowns() const { return unknowns_; }           // referenced unknowns, all levels
+  size_t active_nodes(int level) const;                   // nodes with their own unknown
+
+ private:
+  struct Level {
+    int nx = 0, ny = 0;
+    double step = 1;
+    std::vector<uint8_t> refined;         // nodes whose area the next level covers (empty on the finest)
+    std::unordered_map<int, int> column;  // active node → unknown (levels ≥ 1; level 0's node n is unknown n)
+  };
+  double frac(int l, int i, int j) const;  // share of node (i, j)'s area that level l covers
+  bool inside(int l, int i, int j) const;  // node (i, j)'s area lies wholly in level l's
+  bool active(int l, int i, int j) const;  // has its own unknown
+  int finest_level_at(glm::dvec2 p, int& i, int& j, double& fx, double& fy) const;
+  glm::dvec2 value(int l, int i, int j) const;
+
+  PlateGrid grid_;
+  std::vector<Level> levels_;
+  std::vector<glm::dvec2> x_;   // per unknown
+  std::vector<uint8_t> used_;   // per unknown: referenced by the energy
+  size_t unknowns_ = 0;
+  mutable std::vector<std::unordered_map<int, glm::dvec2>> memo_;
+};
+
+}  // namespace rw

@@ -1,0 +1,108 @@
+// The composite grid's plain solve (solve/plate_composite.h): without refinement it is the
+// level-0 energy of build_plate_system; refined round two lips that pull apart 3 px from each
+// other, it comes near the exact thin-plate spline where the level-0 grid cannot.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "solve/field_accuracy.h"
+#include "solve/plate_composite.h"
+#include "solve/plate_direct.h"
+#include "solve/thin_plate.h"
+#include "solve/tps_exact.h"
+
+using namespace rw;
+
+namespace {
+
+// Two lips 3 px apart, 40 px wide, at the centre of a size² canvas, parting by `open` px each
+// way (a backward field: the output's lip at y takes its pixels from y ∓ open), resampled
+// every 2 px, the border pinned.
+struct Lips {
+  std::vector<PlateConstraint> curves, pins;
+};
+Lips lips(int size, double open) {
+  Lips s;
+  const double c = size / 2.0;
+  for (double x = -20; x <= 20.001; x += 2) {
+    const double bulge = 1 - (x / 20) * (x / 20);
+    s.curves.push_back({{c + x, c - 1.5 - open * bulge}, {0, open * bulge}});
+    s.curves.push_back({{c + x, c + 1.5 + open * bulge}, {0, -open * bulge}});
+  }
+  pin_border(s.pins, size, size, 17);
+  return s;
+}
+
+std::vector<PlateConstraint> all(const Lips& s) {
+  std::vector<PlateConstraint> a = s.curves;
+  a.insert(a.end(), s.pins.begin(), s.pins.end());
+  return a;
+}
+
+}  // namespace
+
+TEST_CASE("composite grid: unrefined, it is the direct solve of the level-0 system", "[cpu][solve]") {
+  const Lips s = lips(64, 2);
+  const PlateGrid grid = choose_plate_grid(64, 64, 33, 0.375, 300);
+  PlateOptions po;
+  po.beta = 10;
+  const PlateSystem sys = build_plate_system(grid, all(s), {}, po);
+  const std::vector<glm::dvec2> direct = solve_plate_direct(sys);
+  CompositeOptions co;
+  co.refine = 0;
+  co.beta = 10;
+  const CompositePlate cp = CompositePlate::solve(grid, s.curves, s.pins, co);
+  REQUIRE(cp.unknowns() == direct.size());
+  double worst = 0;
+  for (int j = 0; j < grid.ny; ++j)
+    for (int i = 0; i < grid.nx; ++i) {
+      const glm::dvec2 p(grid.origin_x + i * grid.step, grid.origin_y + j * grid.step);
+      worst = std::max(worst, glm::length(cp.at(p) - direct[size_t(j) * grid.nx + i]));
+    }
+  CHECK(worst < 1e-6);
+}
+
+TEST_CASE("composite grid: refined round the curves, it meets the exact spline the coarse grid misses", "[cpu][solve]") {
+  const int size = 128;
+  const Lips s = lips(size, 2);
+  const std::vector<PlateConstraint> cs = all(s);
+  std::vector<glm::dvec2> pts, vals;
+  for (const PlateConstraint& c : cs) {
+    pts.push_back(c.pos);
+    vals.push_back(c.value);
+  }
+  const ThinPlateSpline tps = ThinPlateSpline::fit(pts, vals);
+  // A 4 px grid (a 512² canvas' default spacing), then refined twice to 1 px.
+  const PlateGrid grid = choose_plate_grid(size, size, 33, 0.375, 300);
+  REQUIRE(grid.step == Approx(127.0 / 32));
+  const auto measure = [&](int refine, double& miss, double& worst, double& mean) {
+    CompositeOptions co;
+    co.refine = refine;
+    const CompositePlate cp = CompositePlate::solve(grid, s.curves, s.pins, co);
+    miss = worst = mean = 0;
+    for (const PlateConstraint& c : s.curves) miss = std::max(miss, glm::length(cp.at(c.pos) - c.value));
+    const std::vector<glm::dvec2> hull = convex_hull(pts);
+    int n = 0;
+    for (int y = 0; y < size; ++y)
+      for (int x = 0; x < size; ++x) {
+        if (!inside_convex(hull, {x, y})) continue;
+        const double e = glm::length(cp.at({x, y}) - tps.eval({x, y}));
+        worst = std::max(worst, e);
+        mean += e;
+        ++n;
+      }
+    mean /= n;
+  };
+  double miss0, worst0, mean0, miss2, worst2, mean2;
+  measure(0, miss0, worst0, mean0);
+  measure(2, miss2, worst2, mean2);
+  INFO("4 px grid: miss " << miss0 << ", mean " << mean0 << ", max " << worst0 << "; refined to 1 px: miss " << miss2
+                          << ", mean " << mean2 << ", max " << worst2);
+  CHECK(miss0 > 0.1);  // the coarse grid cannot part lips 3 px apart as drawn
+  CHECK(miss2 < 0.05);
+  CHECK(worst2 < 0.25);
+  CHECK(mean2 < 0.05);
+  CHECK(worst2 < worst0 / 4);
+}
