@@ -235,7 +235,9 @@ void add_bench_command(CLI::App& app) {
                   "Also solve the real drawings on a composite grid refined round the curves to about this many px a "
                   "node, directly (sparse Cholesky on the host; 0: not)")
       ->capture_default_str();
-  cmd->add_option("--drawing-band", drawings.band, "With --drawing-composite: px from the curves the finest level reaches")
+  cmd->add_option("--drawing-band", drawings.band,
+                  "With --drawing-composite: px from the curves the finest level reaches (0: 6 nodes at 512², "
+                  "growing with the square root of the canvas)")
       ->capture_default_str();
   cmd->add_option("--drawing-composite-beta", drawings.composite_beta,
                   "With --drawing-composite: spring stiffness in node units of the finest level")

@@ -106,7 +106,7 @@ ThinPlateOptions converged_options(ThinPlateOptions o) {
   return o;
 }
 
-// The composite grid's direct solve of the same drawing: level 0 the default grid, refined
+// The composite grid's direct solve of the same drawing (composite_grid's levels), refined
 // round the curves (not the pins) until a node is at most bench.fine px.
 void composite_row(const DrawingCase& dc, CanvasSize c, const DrawingProblem& p, DrawingSolve settings,
                    const AccuracySamples& samples, const std::vector<glm::dvec2>& exact,
@@ -119,13 +119,9 @@ void composite_row(const DrawingCase& dc, CanvasSize c, const DrawingProblem& p,
   const Drawing from = drawing_on_canvas(dc.from, c.width, c.height), to = drawing_on_canvas(dc.to, c.width, c.height);
   const DrawingProblem curves = drawing_problem(from, to, "from", "to", c.width, c.height, settings);
   const std::vector<PlateConstraint> pins(p.constraints.begin() + long(curves.constraints.size()), p.constraints.end());
-  const PlateGrid grid = solve_grid(c.width, c.height, p.options);
-  CompositeOptions co;
-  co.band = bench.band;
-  co.beta = bench.composite_beta;
-  while (grid.step / double(1 << co.refine) > bench.fine * (1 + 1e-9)) ++co.refine;
+  const CompositeGrid g = composite_grid(c.width, c.height, bench.fine, bench.band, bench.composite_beta);
   const auto t0 = BenchClock::now();
-  const CompositePlate cp = CompositePlate::solve(grid, curves.constraints, pins, co);
+  const CompositePlate cp = CompositePlate::solve(g.grid, curves.constraints, pins, g.options);
   const double ms = ms_since(t0);
   double miss = 0;
   for (const PlateConstraint& k : p.constraints) miss = std::max(miss, glm::length(cp.at(k.pos) - k.value));
@@ -142,7 +138,7 @@ void composite_row(const DrawingCase& dc, CanvasSize c, const DrawingProblem& p,
   for (int l = 0; l < cp.levels(); ++l)
     nodes += (l ? ", " : "") + std::to_string(cp.active_nodes(l)) + " at " + std::to_string(cp.step(l)).substr(0, 4) + " px";
   std::printf("%-22s %-9s composite: band %g px, beta %g, %zu unknowns (nodes: %s)\n", "", canvas_text(c).c_str(),
-              co.band, co.beta, cp.unknowns(), nodes.c_str());
+              g.options.band, g.options.beta, cp.unknowns(), nodes.c_str());
 }
 
 }  // namespace

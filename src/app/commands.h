@@ -50,8 +50,8 @@ struct DrawingBench {
   double beta = 0, spacing = 0;
   bool polylines = false;  // the curves read as polylines, not smooth curves (DrawingSolve::polylines)
   // The composite grid's direct solve (solve/plate_composite.h) beside them: refined round the
-  // curves down to about `fine` px a node (0: not solved), `band` px wide, springs `composite_beta`.
-  double fine = 0, band = 6, composite_beta = 100;
+  // curves down to about `fine` px a node (0: not solved), `band` px wide (0: composite_grid's rule), springs `composite_beta`.
+  double fine = 0, band = 0, composite_beta = 100;
 };
 void bench_drawings(const gpu::Context& ctx, const DrawingBench& bench);
 }  // namespace rw::app

@@ -47,6 +47,20 @@ int taps_1d(int f, int nc, int index[4], double weight[4]) {
 
 }  // namespace
 
+CompositeGrid composite_grid(int width, int height, double finest, double band, double beta) {
+  if (!(finest > 0)) throw std::invalid_argument("composite_grid: finest spacing must be positive");
+  const int nodes = std::min(std::max(width, height), 129);  // default_solve_grid (thin_plate.h)
+  CompositeGrid g;
+  g.grid = choose_plate_grid(width, height, std::max(2, (nodes - 1) / 4 + 1), 3.0, 300);
+  g.options.boxes = {1.0, 0.375};
+  g.options.refine = 2;
+  while (g.grid.step / double(1 << g.options.refine) > finest * (1 + 1e-9)) ++g.options.refine;
+  const double h = g.grid.step / double(1 << g.options.refine);
+  g.options.band = band > 0 ? band : 6.0 * std::sqrt(std::max(1.0, std::max(width, height) / 512.0)) * h;
+  g.options.beta = beta;
+  return g;
+}
+
 double CompositePlate::frac(int l, int i, int j) const {
   const Level& L = levels_[size_t(l)];
   if (i < 0 || j < 0 || i >= L.nx || j >= L.ny) return 0;
@@ -107,6 +121,16 @@ CompositePlate CompositePlate::solve(const PlateGrid& grid, const std::vector<Pl
   for (int l = 0; l < R; ++l) {
     Level& L = cp.levels_[size_t(l)];
     L.refined.assign(size_t(L.nx) * L.ny, 0);
+    if (size_t(l) < options.boxes.size()) {
+      const double mx = options.boxes[size_t(l)] * grid.width, my = options.boxes[size_t(l)] * grid.height;
+      for (int j = 2; j <= L.ny - 3; ++j)
+        for (int i = 2; i <= L.nx - 3; ++i) {
+          if (l > 0 && !cp.active(l, i, j)) continue;
+          const glm::dvec2 q = origin + glm::dvec2(i, j) * L.step;
+          if (q.x >= -mx && q.y >= -my && q.x <= grid.width - 1 + mx && q.y <= grid.height - 1 + my)
+            L.refined[size_t(j) * L.nx + i] = 1;
+        }
+    }
     const double pad = options.band * double(1 << (R - l - 1));
     for (const PlateConstraint& c : curves) {
       const glm::dvec2 q = (c.pos - origin) / L.step;

@@ -33,7 +33,27 @@ struct CompositeOptions {
   int refine = 2;     // levels finer than the global grid
   double band = 6.0;  // px: how far from every curve constraint the finest level reaches; each coarser refined level twice as far
   double beta = 100;  // spring stiffness in node units of the finest level (PlateOptions::beta there)
+  // Outer levels: level l < boxes.size() covers, besides its bands, the canvas plus boxes[l] of it
+  // on every side (decreasing), so that the first levels are a wide coarse plate round the
+  // canvas. The field far from the curves needs a wide plate, not a fine one: the plate's free
+  // border parts it from the plane's spline (thin_plate.h), at 7680×4320 by up to 0.27–0.50 px
+  // 256 px and more from any curve with 3/4 of the canvas a side as margin, 0.16–0.19 with 3/2,
+  // and the same at half the node spacing (bench --drawing-composite).
+  std::vector<double> boxes;
 };
+
+// The composite grid for a width × height canvas, its finest level at most `finest` px a node:
+// an outer plate of 3 canvases a side at 4 times the default solve grid's spacing, a level of
+// 1 canvas a side at twice it, the default grid's canvas and margin (thin_plate.h) at it, then
+// levels round the curves down to `finest`. The finest level reaches `band` px from the curves
+// (0: 6 of its nodes at 512², growing with the square root of the canvas' long side: the field's
+// error at a given spacing grows with the size of its displacements, which a scaled drawing
+// scales), each coarser level twice as far. Measured (bench --drawing-composite; the README).
+struct CompositeGrid {
+  PlateGrid grid;  // level 0
+  CompositeOptions options;
+};
+CompositeGrid composite_grid(int width, int height, double finest, double band = 0, double beta = 100);
 
 class CompositePlate {
  public:
