@@ -1,12 +1,14 @@
 // The composite grid's plain solve (solve/plate_composite.h): without refinement it is the
 // level-0 energy of build_plate_system; refined round two lips that pull apart 3 px from each
-// other, it comes near the exact thin-plate spline where the level-0 grid cannot.
+// other, it comes near the exact thin-plate spline where the level-0 grid cannot; on the bundled
+// drawing at 512² it meets issue 18's bounds.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 
 #include <glm/geometric.hpp>
 
+#include "app/bench_drawings.h"
 #include "solve/field_accuracy.h"
 #include "solve/plate_composite.h"
 #include "solve/plate_direct.h"
@@ -105,4 +107,32 @@ TEST_CASE("composite grid: refined round the curves, it meets the exact spline t
   CHECK(worst2 < 0.25);
   CHECK(mean2 < 0.05);
   CHECK(worst2 < worst0 / 4);
+}
+
+TEST_CASE("composite grid: the bundled expression at 512² meets the field issue's bounds", "[cpu][solve][slow]") {
+  // The astronaut's drawing under astronaut_surprised, as `warp --pin-border` solves it: 431
+  // curve constraints 2 px apart, 256 border pins.
+  const app::DrawingCase dc = app::real_drawing_cases(ROTOWARP_ASSETS)[0];
+  REQUIRE(dc.name == "expression");
+  DrawingSolve settings;
+  const DrawingProblem curves = drawing_problem(dc.from, dc.to, "from", "to", 512, 512, settings);
+  settings.pin_border = true;
+  const DrawingProblem all = drawing_problem(dc.from, dc.to, "from", "to", 512, 512, settings);
+  const std::vector<PlateConstraint> pins(all.constraints.begin() + long(curves.constraints.size()), all.constraints.end());
+  const CompositeGrid g = composite_grid(512, 512, 1.0);
+  CHECK(g.grid.step / (1 << g.options.refine) <= 1.0);
+  const CompositePlate cp = CompositePlate::solve(g.grid, curves.constraints, pins, g.options);
+
+  std::vector<glm::dvec2> pts, vals;
+  unique_positions(all.constraints, pts, vals);
+  const ThinPlateSpline tps = ThinPlateSpline::fit(pts, vals);
+  const AccuracySamples samples = accuracy_samples(512, 512, all.constraints, 2, 1);
+  const SampledError ex = sampled_error(cp.at(samples.points), samples, tps.eval_points(samples.points), convex_hull(pts));
+  double miss = 0;
+  for (const PlateConstraint& c : all.constraints) miss = std::max(miss, glm::length(cp.at(c.pos) - c.value));
+  INFO("miss " << miss << " px; against the exact spline mean " << ex.mean_hull << ", max " << ex.max_hull << " ("
+               << cp.unknowns() << " unknowns)");
+  CHECK(miss <= 0.05);
+  CHECK(ex.mean_hull <= 0.05);
+  CHECK(ex.max_hull <= 0.25);
 }

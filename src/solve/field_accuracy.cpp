@@ -126,4 +126,25 @@ double constraint_miss(const Field& field, const std::vector<PlateConstraint>& c
   return m;
 }
 
+void unique_positions(const std::vector<PlateConstraint>& cs, std::vector<glm::dvec2>& pts, std::vector<glm::dvec2>& vals) {
+  std::vector<PlateConstraint> sorted = cs;
+  std::sort(sorted.begin(), sorted.end(), [](const PlateConstraint& a, const PlateConstraint& b) {
+    return a.pos.x < b.pos.x || (a.pos.x == b.pos.x && a.pos.y < b.pos.y);
+  });
+  pts.clear();
+  vals.clear();
+  std::vector<int> count;
+  for (const PlateConstraint& c : sorted) {
+    if (!pts.empty() && glm::length(pts.back() - c.pos) < 1e-6) {
+      vals.back() += c.value;
+      ++count.back();
+      continue;
+    }
+    pts.push_back(c.pos);
+    vals.push_back(c.value);
+    count.push_back(1);
+  }
+  for (size_t k = 0; k < vals.size(); ++k) vals[k] /= count[k];
+}
+
 }  // namespace rw

@@ -45,6 +45,12 @@ SampledError sampled_error(const std::vector<glm::dvec2>& values, const Accuracy
 // max |Δ(p_k) − d_k| over the constraints, px.
 double constraint_miss(const Field& field, const std::vector<PlateConstraint>& constraints);
 
+// The constraints' positions each once, for the exact spline's fit (which refuses a position
+// twice): curves that share an end (the lips' corners) give it twice, with one value (averaged
+// where the two disagree).
+void unique_positions(const std::vector<PlateConstraint>& constraints, std::vector<glm::dvec2>& points,
+                      std::vector<glm::dvec2>& values);
+
 // Convex hull of the constraint positions, counter-clockwise (Andrew's monotone chain).
 std::vector<glm::dvec2> convex_hull(std::vector<glm::dvec2> points);
 bool inside_convex(const std::vector<glm::dvec2>& hull, glm::dvec2 p);
