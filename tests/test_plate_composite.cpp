@@ -55,7 +55,7 @@ TEST_CASE("composite grid: unrefined, it is the direct solve of the level-0 syst
   CompositeOptions co;
   co.refine = 0;
   co.beta = 10;
-  const CompositePlate cp = CompositePlate::solve(grid, s.curves, s.pins, co);
+  const CompositePlate cp = CompositePlate::solve(grid, s.curves, s.pins, {}, co);
   REQUIRE(cp.unknowns() == direct.size());
   double worst = 0;
   for (int j = 0; j < grid.ny; ++j)
@@ -82,7 +82,7 @@ TEST_CASE("composite grid: refined round the curves, it meets the exact spline t
   const auto measure = [&](int refine, double& miss, double& worst, double& mean) {
     CompositeOptions co;
     co.refine = refine;
-    const CompositePlate cp = CompositePlate::solve(grid, s.curves, s.pins, co);
+    const CompositePlate cp = CompositePlate::solve(grid, s.curves, s.pins, {}, co);
     miss = worst = mean = 0;
     for (const PlateConstraint& c : s.curves) miss = std::max(miss, glm::length(cp.at(c.pos) - c.value));
     const std::vector<glm::dvec2> hull = convex_hull(pts);
@@ -121,7 +121,7 @@ TEST_CASE("composite grid: the bundled expression at 512² meets the field issue
   const std::vector<PlateConstraint> pins(all.constraints.begin() + long(curves.constraints.size()), all.constraints.end());
   const CompositeGrid g = composite_grid(512, 512, 1.0);
   CHECK(g.grid.step / (1 << g.options.refine) <= 1.0);
-  const CompositePlate cp = CompositePlate::solve(g.grid, curves.constraints, pins, g.options);
+  const CompositePlate cp = CompositePlate::solve(g.grid, curves.constraints, pins, {}, g.options);
 
   std::vector<glm::dvec2> pts, vals;
   unique_positions(all.constraints, pts, vals);

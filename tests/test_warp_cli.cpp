@@ -97,6 +97,25 @@ TEST_CASE("warp command: --tolerance solves to it and says so", "[gpu][cli]") {
                 "", "--tolerance");
 }
 
+// --composite: the field solved on the grid refined round the curves meets the mouth's 4 px
+// move, and the summary says which solve it was; a negative spacing is refused naming the flag.
+TEST_CASE("warp command: --composite solves on the refined grid and says so", "[gpu][cli]") {
+  Sandbox box;
+  make_inputs(box);
+  const Run r = run_rotowarp(box, warp_args(box, "face.png", "a.drawing.json", "b.drawing.json", "c.png") +
+                                      " --composite 0.5 --flow-out " + box.path("field.flo"));
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK(r.err.find("composite grid of ") != std::string::npos);
+  CHECK(r.err.find("solved directly") != std::string::npos);
+  int w = 0, h = 0;
+  const std::vector<float> flo = read_flo(box.path("field.flo"), w, h);
+  REQUIRE(w == 64);
+  CHECK(flo[(size_t(37) * 64 + 32) * 2 + 1] == Approx(-4.0).margin(0.05));
+  check_refused(box, run_rotowarp(box, warp_args(box, "face.png", "a.drawing.json", "b.drawing.json") + " --composite -1"),
+                "", "--composite");
+}
+
 TEST_CASE("warp command: the same inputs give the same bytes", "[gpu][cli]") {
   Sandbox box;
   make_inputs(box);

@@ -88,17 +88,13 @@ ThinPlateOptions converged_options(ThinPlateOptions o) {
 void composite_row(const DrawingCase& dc, CanvasSize c, const DrawingProblem& p, DrawingSolve settings,
                    const AccuracySamples& samples, const std::vector<glm::dvec2>& exact,
                    const std::vector<glm::dvec2>& hull, const DrawingBench& bench) {
-  if (!p.tears.empty()) {
-    std::printf("%-22s %-9s composite: no tears yet\n", dc.name.c_str(), canvas_text(c).c_str());
-    return;
-  }
   settings.pin_border = false;
   const Drawing from = drawing_on_canvas(dc.from, c.width, c.height), to = drawing_on_canvas(dc.to, c.width, c.height);
   const DrawingProblem curves = drawing_problem(from, to, "from", "to", c.width, c.height, settings);
   const std::vector<PlateConstraint> pins(p.constraints.begin() + long(curves.constraints.size()), p.constraints.end());
   const CompositeGrid g = composite_grid(c.width, c.height, bench.fine, bench.band, bench.composite_beta);
   const auto t0 = BenchClock::now();
-  const CompositePlate cp = CompositePlate::solve(g.grid, curves.constraints, pins, g.options);
+  const CompositePlate cp = CompositePlate::solve(g.grid, curves.constraints, pins, p.tears, g.options);
   const double ms = ms_since(t0);
   double miss = 0;
   for (const PlateConstraint& k : p.constraints) miss = std::max(miss, glm::length(cp.at(k.pos) - k.value));
@@ -111,6 +107,28 @@ void composite_row(const DrawingCase& dc, CanvasSize c, const DrawingProblem& p,
   std::printf("%-22s %-9s %6zu %-9s %-5.2f | %-9s %8.1f %6s %6s | %7.3f %7s %7s %7s\n", dc.name.c_str(),
               canvas_text(c).c_str(), p.constraints.size(), "composite", cp.step(cp.levels() - 1), "direct", ms, "-", "-",
               miss, ex_mean, ex_max, "-");
+  if (!p.tears.empty()) {
+    // Away from the seam the torn field is the untorn one: the largest difference at the
+    // samples by distance from the nearest tear.
+    const CompositePlate whole = CompositePlate::solve(g.grid, curves.constraints, pins, {}, g.options);
+    const std::vector<glm::dvec2> a = cp.at(samples.points), b = whole.at(samples.points);
+    const double scale = canvas_scale(dc.from, c.width, c.height);
+    const double bands[3] = {16 * scale, 64 * scale, 1e30};
+    double worst[3] = {0, 0, 0};
+    for (size_t k = 0; k < samples.points.size(); ++k) {
+      double d = 1e30;
+      for (const Polyline& t : p.tears)
+        for (size_t s = 0; s + 1 < t.size(); ++s) {
+          const glm::dvec2 e = t[s + 1] - t[s], q = samples.points[k] - t[s];
+          const double u = std::clamp(glm::dot(q, e) / std::max(1e-12, glm::dot(e, e)), 0.0, 1.0);
+          d = std::min(d, glm::length(q - u * e));
+        }
+      for (int band = 0; band < 3; ++band)
+        if (d >= (band ? bands[band - 1] : 0) && d < bands[band]) worst[band] = std::max(worst[band], glm::length(a[k] - b[k]));
+    }
+    std::printf("%-22s %-9s composite, torn against untorn: max %.3f px within %g px of a tear, %.3f to %g px, %.3f beyond\n",
+                "", canvas_text(c).c_str(), worst[0], bands[0], worst[1], bands[1], worst[2]);
+  }
   std::string nodes;
   for (int l = 0; l < cp.levels(); ++l)
     nodes += (l ? ", " : "") + std::to_string(cp.active_nodes(l)) + " at " + std::to_string(cp.step(l)).substr(0, 4) + " px";

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "solve/tear_geometry.h"
+
 namespace rw {
 
 namespace {
@@ -61,6 +63,70 @@ CompositeGrid composite_grid(int width, int height, double finest, double band, 
   return g;
 }
 
+template <class Fn>
+bool CompositePlate::any_tear_near(glm::dvec2 lo, glm::dvec2 hi, Fn&& fn) const {
+  if (tear_segments_.empty()) return false;
+  const int bx0 = int(std::floor(lo.x / kTearBucket)), bx1 = int(std::floor(hi.x / kTearBucket));
+  const int by0 = int(std::floor(lo.y / kTearBucket)), by1 = int(std::floor(hi.y / kTearBucket));
+  for (int by = by0; by <= by1; ++by)
+    for (int bx = bx0; bx <= bx1; ++bx) {
+      auto it = tear_buckets_.find((long long)by << 32 ^ (unsigned)bx);
+      if (it == tear_buckets_.end()) continue;
+      for (const int s : it->second)
+        if (fn(tear_segments_[size_t(s)].first, tear_segments_[size_t(s)].second)) return true;
+    }
+  return false;
+}
+
+bool CompositePlate::cut_edge(int l, int i, int j, int di, int dj) const {
+  const Level& L = levels_[size_t(l)];
+  const glm::dvec2 o(grid_.origin_x, grid_.origin_y);
+  const glm::dvec2 a = o + glm::dvec2(i, j) * L.step, b = o + glm::dvec2(i + di, j + dj) * L.step;
+  return any_tear_near(glm::min(a, b) - 1e-6, glm::max(a, b) + 1e-6, [&](glm::dvec2 p, glm::dvec2 q) {
+    return segment_cuts_edge(glm::dvec2(i, j), glm::dvec2(i + di, j + dj), (p - o) / L.step, (q - o) / L.step);
+  });
+}
+
+bool CompositePlate::cut_cell(int l, int i, int j) const {
+  const Level& L = levels_[size_t(l)];
+  const glm::dvec2 o(grid_.origin_x, grid_.origin_y);
+  const glm::dvec2 a = o + glm::dvec2(i, j) * L.step;
+  return any_tear_near(a - 1e-6, a + L.step + 1e-6, [&](glm::dvec2 p, glm::dvec2 q) {
+    return segment_meets_cell((p - o) / L.step, (q - o) / L.step, i, j);
+  });
+}
+
+int CompositePlate::taps(int l, int i, int j, Tap out[16]) const {
+  const Level& C = levels_[size_t(l - 1)];
+  int ti[4], tj[4];
+  double wi[4], wj[4];
+  const int ni = taps_1d(i, C.nx, ti, wi), nj = taps_1d(j, C.ny, tj, wj);
+  int n = 0;
+  for (int b = 0; b < nj; ++b)
+    for (int a = 0; a < ni; ++a) out[n++] = {ti[a], tj[b], wi[a] * wj[b]};
+  if (tear_segments_.empty()) return n;
+  // Drop the taps across a tear and renormalise what is left (TransferWeights in
+  // plate_system.h); a node cut off from all of them keeps them all.
+  const Level& L = levels_[size_t(l)];
+  const glm::dvec2 o(grid_.origin_x, grid_.origin_y);
+  const glm::dvec2 node = o + glm::dvec2(i, j) * L.step;
+  int kept = 0;
+  double norm = 0;
+  Tap keep[16];
+  for (int k = 0; k < n; ++k) {
+    const glm::dvec2 coarse = o + glm::dvec2(out[k].i, out[k].j) * C.step;
+    const bool cut = any_tear_near(glm::min(node, coarse) - 1e-6, glm::max(node, coarse) + 1e-6, [&](glm::dvec2 p, glm::dvec2 q) {
+      return segments_meet(glm::dvec2(i, j), glm::dvec2(2 * out[k].i, 2 * out[k].j), (p - o) / L.step, (q - o) / L.step);
+    });
+    if (cut) continue;
+    keep[kept++] = out[k];
+    norm += out[k].w;
+  }
+  if (kept == n || kept == 0 || norm == 0) return n;
+  for (int k = 0; k < kept; ++k) out[k] = {keep[k].i, keep[k].j, keep[k].w / norm};
+  return kept;
+}
+
 double CompositePlate::frac(int l, int i, int j) const {
   const Level& L = levels_[size_t(l)];
   if (i < 0 || j < 0 || i >= L.nx || j >= L.ny) return 0;
@@ -103,7 +169,8 @@ bool CompositePlate::active(int l, int i, int j) const {
 }
 
 CompositePlate CompositePlate::solve(const PlateGrid& grid, const std::vector<PlateConstraint>& curves,
-                                     const std::vector<PlateConstraint>& pins, const CompositeOptions& options) {
+                                     const std::vector<PlateConstraint>& pins, const std::vector<Polyline>& tears,
+                                     const CompositeOptions& options) {
   if (grid.nx < 3 || grid.ny < 3) throw std::invalid_argument("CompositePlate: grid too small");
   const int R = std::max(0, options.refine);
   CompositePlate cp;
@@ -116,6 +183,15 @@ CompositePlate CompositePlate::solve(const PlateGrid& grid, const std::vector<Pl
     L.step = grid.step / double(1 << l);
   }
   const glm::dvec2 origin(grid.origin_x, grid.origin_y);
+  for (const Polyline& t : tears)
+    for (size_t k = 0; k + 1 < t.size(); ++k) {
+      const int index = int(cp.tear_segments_.size());
+      cp.tear_segments_.push_back({t[k], t[k + 1]});
+      const glm::dvec2 lo = glm::min(t[k], t[k + 1]), hi = glm::max(t[k], t[k + 1]);
+      for (int by = int(std::floor(lo.y / kTearBucket)); by <= int(std::floor(hi.y / kTearBucket)); ++by)
+        for (int bx = int(std::floor(lo.x / kTearBucket)); bx <= int(std::floor(hi.x / kTearBucket)); ++bx)
+          cp.tear_buckets_[(long long)by << 32 ^ (unsigned)bx].push_back(index);
+    }
 
   // The areas, coarse to fine: level l + 1 covers the nodes of level l within its band.
   for (int l = 0; l < R; ++l) {
@@ -180,13 +256,10 @@ CompositePlate CompositePlate::solve(const PlateGrid& grid, const std::vector<Pl
     } else if (auto c = L.column.find(node); c != L.column.end()) {
       r.push_back({c->second, 1.0});
     } else {
-      const Level& C = cp.levels_[size_t(l - 1)];
-      int ti[4], tj[4];
-      double wi[4], wj[4];
-      const int ni = taps_1d(i, C.nx, ti, wi), nj = taps_1d(j, C.ny, tj, wj);
-      for (int b = 0; b < nj; ++b)
-        for (int a = 0; a < ni; ++a)
-          for (const auto& [u, w] : self(self, l - 1, ti[a], tj[b])) r.push_back({u, w * wi[a] * wj[b]});
+      Tap t[16];
+      const int nt = cp.taps(l, i, j, t);
+      for (int k = 0; k < nt; ++k)
+        for (const auto& [u, w] : self(self, l - 1, t[k].i, t[k].j)) r.push_back({u, w * t[k].w});
       compress(r);
     }
     return rows[size_t(l)].emplace(node, std::move(r)).first->second;
@@ -223,19 +296,19 @@ CompositePlate CompositePlate::solve(const PlateGrid& grid, const std::vector<Pl
     };
     const auto at_node = [&](int i, int j) {
       const double w = own(i, j);
-      if (w > 0 && i >= 1 && i <= L.nx - 2) {
+      if (w > 0 && i >= 1 && i <= L.nx - 2 && !cp.cut_edge(l, i - 1, j, 1, 0) && !cp.cut_edge(l, i, j, 1, 0)) {
         const int nodes[3][2] = {{i - 1, j}, {i, j}, {i + 1, j}};
         const double c[3] = {1, -2, 1};
         molecule(l, scale * w, nodes, c, 3);
       }
-      if (w > 0 && j >= 1 && j <= L.ny - 2) {
+      if (w > 0 && j >= 1 && j <= L.ny - 2 && !cp.cut_edge(l, i, j - 1, 0, 1) && !cp.cut_edge(l, i, j, 0, 1)) {
         const int nodes[3][2] = {{i, j - 1}, {i, j}, {i, j + 1}};
         const double c[3] = {1, -2, 1};
         molecule(l, scale * w, nodes, c, 3);
       }
       if (i <= L.nx - 2 && j <= L.ny - 2) {  // 2·u_xy² over the cell, its corners' mean share
         const double wc = (own(i, j) + own(i + 1, j) + own(i, j + 1) + own(i + 1, j + 1)) / 4;
-        if (wc > 0) {
+        if (wc > 0 && !cp.cut_cell(l, i, j)) {
           const int nodes[4][2] = {{i, j}, {i + 1, j}, {i, j + 1}, {i + 1, j + 1}};
           const double c[4] = {1, -1, -1, 1};
           molecule(l, 2 * scale * wc, nodes, c, 4);
@@ -313,12 +386,9 @@ glm::dvec2 CompositePlate::value(int l, int i, int j) const {
   } else if (auto c = L.column.find(node); c != L.column.end() && used_[size_t(c->second)]) {
     v = x_[size_t(c->second)];
   } else {
-    const Level& C = levels_[size_t(l - 1)];
-    int ti[4], tj[4];
-    double wi[4], wj[4];
-    const int ni = taps_1d(i, C.nx, ti, wi), nj = taps_1d(j, C.ny, tj, wj);
-    for (int b = 0; b < nj; ++b)
-      for (int a = 0; a < ni; ++a) v += wi[a] * wj[b] * value(l - 1, ti[a], tj[b]);
+    Tap t[16];
+    const int nt = taps(l, i, j, t);
+    for (int k = 0; k < nt; ++k) v += t[k].w * value(l - 1, t[k].i, t[k].j);
   }
   memo.emplace(node, v);
   return v;

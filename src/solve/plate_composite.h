@@ -18,11 +18,13 @@
 // a sparse matrix and solved by sparse Cholesky (Eigen), to measure what the discretisation can
 // reach against the exact spline, and the reference that a multigrid solve of it is held to.
 // Without `refine` it is the level-0 energy of build_plate_system (a test holds the two equal).
-// No tears yet.
+// Tears cut every level as they cut the multigrid's (tear_geometry.h): a molecule that crosses
+// one is left out, and a node's prolongation drops the coarser nodes across one.
 #include <glm/vec2.hpp>
 
 #include <cstdint>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "solve/plate_system.h"
@@ -60,7 +62,8 @@ class CompositePlate {
   // The field over `grid` (its level 0; grid.levels is ignored) with springs at `curves` and
   // `pins`: the finer levels are laid round the curves' constraints only, not the pins.
   static CompositePlate solve(const PlateGrid& grid, const std::vector<PlateConstraint>& curves,
-                              const std::vector<PlateConstraint>& pins, const CompositeOptions& options);
+                              const std::vector<PlateConstraint>& pins, const std::vector<Polyline>& tears,
+                              const CompositeOptions& options);
 
   // The field at pixel p: bilinear on the finest level whose four nodes round p lie inside it.
   glm::dvec2 at(glm::dvec2 p) const;
@@ -83,9 +86,23 @@ class CompositePlate {
   bool active(int l, int i, int j) const;  // has its own unknown
   int finest_level_at(glm::dvec2 p, int& i, int& j, double& fx, double& fy) const;
   glm::dvec2 value(int l, int i, int j) const;
+  struct Tap {
+    int i, j;
+    double w;
+  };
+  // The coarser nodes (on level l - 1) that node (i, j) of level l is prolonged from.
+  int taps(int l, int i, int j, Tap out[16]) const;
+  // Tear segments (px) near a box of pixels, from a bucket grid of kTearBucket px.
+  static constexpr double kTearBucket = 16;
+  template <class Fn>
+  bool any_tear_near(glm::dvec2 lo, glm::dvec2 hi, Fn&& fn) const;
+  bool cut_edge(int l, int i, int j, int di, int dj) const;
+  bool cut_cell(int l, int i, int j) const;
 
   PlateGrid grid_;
   std::vector<Level> levels_;
+  std::vector<std::pair<glm::dvec2, glm::dvec2>> tear_segments_;
+  std::unordered_map<long long, std::vector<int>> tear_buckets_;
   std::vector<glm::dvec2> x_;   // per unknown
   std::vector<uint8_t> used_;   // per unknown: referenced by the energy
   size_t unknowns_ = 0;

@@ -1,5 +1,7 @@
 #include "warp/warp_job.h"
 
+#include <cmath>
+
 #include "drawing/drawing_io.h"
 #include "gpu/kernels/warp.h"
 #include "image/flo.h"
@@ -20,6 +22,8 @@ WarpReport run_warp_job(const gpu::Context& ctx, const WarpJob& job) {
   check_output_path(job.output, ".png", "the output");
   if (!job.flow_out.empty()) check_output_path(job.flow_out, ".flo", "the flow output");
   job.solve.check();
+  if (!(job.composite >= 0) || !std::isfinite(job.composite))
+    throw UserError("--composite must be a number of px a node, above 0 (or 0: the device's multigrid)");
 
   WarpReport rep;
   auto t0 = Clock::now();
@@ -33,11 +37,18 @@ WarpReport run_warp_job(const gpu::Context& ctx, const WarpJob& job) {
   rep.load_ms = ms_since(t0);
 
   t0 = Clock::now();
-  ThinPlateSolver solver(ctx);
-  const Field field =
-      solve_drawings(solver, from, to, job.from, job.to, image.width, image.height, job.solve, nullptr, &rep.constraints);
-  rep.grid = solver.last_grid();
-  rep.stats = solver.last_stats();
+  Field field;
+  if (job.composite > 0) {
+    field = solve_drawings_composite(from, to, job.from, job.to, image.width, image.height, job.solve, job.composite,
+                                     &rep.composite);
+    rep.constraints = rep.composite.constraints;
+  } else {
+    ThinPlateSolver solver(ctx);
+    field = solve_drawings(solver, from, to, job.from, job.to, image.width, image.height, job.solve, nullptr,
+                           &rep.constraints);
+    rep.grid = solver.last_grid();
+    rep.stats = solver.last_stats();
+  }
   rep.solve_ms = ms_since(t0);
 
   t0 = Clock::now();

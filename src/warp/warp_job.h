@@ -4,6 +4,7 @@
 // checked before any work, and outputs are written atomically, so a failure leaves no file.
 #include <string>
 
+#include "solve/composite_solve.h"
 #include "solve/plate_ref.h"
 #include "solve/plate_system.h"
 #include "solve/thin_plate.h"
@@ -17,6 +18,7 @@ struct WarpJob {
   std::string image, from, to, output;
   std::string flow_out;     // optional Middlebury .flo of the backward displacement
   DrawingSolve solve;
+  double composite = 0;       // > 0: solved on the composite grid to this many px a node (composite_solve.h)
 };
 
 struct WarpReport {
@@ -24,6 +26,7 @@ struct WarpReport {
   size_t constraints = 0;
   PlateGrid grid;
   SolveStats stats;
+  CompositeReport composite;  // with WarpJob::composite
   double load_ms = 0, solve_ms = 0, warp_ms = 0, write_ms = 0;
 };
 

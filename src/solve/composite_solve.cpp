@@ -1,0 +1,28 @@
+#include "solve/composite_solve.h"
+
+#include <cmath>
+
+#include "solve/plate_composite.h"
+
+namespace rw {
+
+Field solve_drawings_composite(const Drawing& from, const Drawing& to, const std::string& from_path,
+                               const std::string& to_path, int width, int height, const DrawingSolve& settings,
+                               double finest, CompositeReport* report) {
+  DrawingSolve curves_only = settings;
+  curves_only.pin_border = false;
+  const DrawingProblem p = drawing_problem(from, to, from_path, to_path, width, height, curves_only);
+  std::vector<PlateConstraint> pins;
+  if (settings.pin_border) pin_border(pins, width, height);
+  const CompositeGrid g = composite_grid(width, height, finest);
+  const CompositePlate cp = CompositePlate::solve(g.grid, p.constraints, pins, p.tears, g.options);
+  const double step = cp.step(cp.levels() - 1);
+  const int nx = int(std::ceil((width - 1) / step - 1e-9)) + 1, ny = int(std::ceil((height - 1) / step - 1e-9)) + 1;
+  Field field(nx, ny, 0, 0, step);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) field.at(i, j) = glm::vec2(cp.at(glm::dvec2(i * step, j * step)));
+  if (report) *report = {cp.levels(), step, cp.unknowns(), p.constraints.size() + pins.size()};
+  return field;
+}
+
+}  // namespace rw
