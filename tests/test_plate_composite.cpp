@@ -9,6 +9,7 @@
 #include <glm/geometric.hpp>
 
 #include "app/bench_drawings.h"
+#include "plate_fixtures.h"
 #include "solve/field_accuracy.h"
 #include "solve/plate_composite.h"
 #include "solve/plate_direct.h"
@@ -135,4 +136,29 @@ TEST_CASE("composite grid: the bundled expression at 512² meets the field issue
   CHECK(miss <= 0.05);
   CHECK(ex.mean_hull <= 0.05);
   CHECK(ex.max_hull <= 0.25);
+}
+
+TEST_CASE("composite grid: a tear lets the two sides move apart on every level", "[cpu][solve]") {
+  // The lip seam of the multigrid's tear tests (plate_fixtures.h) on a 4 px grid refined to 1 px:
+  // the seam lies on the finest level, whose molecules and transfers it cuts like the coarser ones'.
+  test::LipSeam lips = test::lip_seam();
+  const PlateGrid g = choose_plate_grid(lips.w, lips.h, 33, 0.375, 300);
+  CompositeOptions co;
+  co.refine = 2;
+  const CompositePlate torn = CompositePlate::solve(g, lips.constraints, {}, {lips.seam}, co);
+  const CompositePlate whole = CompositePlate::solve(g, lips.constraints, {}, {}, co);
+  CHECK(torn.at({64, 47}).y - torn.at({64, 49}).y > 7.5);
+  CHECK(whole.at({64, 47}).y - whole.at({64, 49}).y < 3.0);
+  for (const auto& c : lips.constraints) CHECK(glm::length(torn.at(c.pos) - c.value) < 0.05);
+
+  // Constraints that ask for no opening (one affine map): the tear changes nothing, anywhere.
+  for (auto& c : lips.constraints) c.value = glm::dvec2(1.5 + 0.02 * c.pos.x - 0.01 * c.pos.y, -0.5 + 0.015 * c.pos.y);
+  const CompositePlate affine = CompositePlate::solve(g, lips.constraints, {}, {lips.seam}, co);
+  double worst = 0;
+  for (int y = 2; y < lips.h; y += 3)
+    for (int x = 2; x < lips.w; x += 5) {
+      const glm::dvec2 v = affine.at({x, y});
+      worst = std::max(worst, glm::length(v - glm::dvec2(1.5 + 0.02 * x - 0.01 * y, -0.5 + 0.015 * y)));
+    }
+  CHECK(worst < 1e-3);
 }

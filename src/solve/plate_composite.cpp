@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include <glm/geometric.hpp>
+
 #include "solve/tear_geometry.h"
 
 namespace rw {
@@ -193,6 +195,18 @@ CompositePlate CompositePlate::solve(const PlateGrid& grid, const std::vector<Pl
           cp.tear_buckets_[(long long)by << 32 ^ (unsigned)bx].push_back(index);
     }
 
+  // The bands lie round the curves' constraints and round the whole of every tear: a node
+  // prolonged from coarser ones across a tear takes the ones on its side only, which keeps
+  // constants but not the plane, so no such node may lie near one (a tear reaching 10 px past
+  // the last constraint otherwise bent an affine field by 0.05 px).
+  std::vector<glm::dvec2> centres;
+  for (const PlateConstraint& c : curves) centres.push_back(c.pos);
+  const double finest = grid.step / double(1 << R);
+  for (const auto& [a, b] : cp.tear_segments_) {
+    const int n = std::max(1, int(std::ceil(glm::length(b - a) / (0.5 * finest))));
+    for (int k = 0; k <= n; ++k) centres.push_back(a + (b - a) * (double(k) / n));
+  }
+
   // The areas, coarse to fine: level l + 1 covers the nodes of level l within its band.
   for (int l = 0; l < R; ++l) {
     Level& L = cp.levels_[size_t(l)];
@@ -208,8 +222,8 @@ CompositePlate CompositePlate::solve(const PlateGrid& grid, const std::vector<Pl
         }
     }
     const double pad = options.band * double(1 << (R - l - 1));
-    for (const PlateConstraint& c : curves) {
-      const glm::dvec2 q = (c.pos - origin) / L.step;
+    for (const glm::dvec2 centre : centres) {
+      const glm::dvec2 q = (centre - origin) / L.step;
       const double r = pad / L.step;
       for (int j = int(std::ceil(q.y - r)); j <= int(std::floor(q.y + r)); ++j)
         for (int i = int(std::ceil(q.x - r)); i <= int(std::floor(q.x + r)); ++i) {

@@ -19,7 +19,8 @@
 // reach against the exact spline, and the reference that a multigrid solve of it is held to.
 // Without `refine` it is the level-0 energy of build_plate_system (a test holds the two equal).
 // Tears cut every level as they cut the multigrid's (tear_geometry.h): a molecule that crosses
-// one is left out, and a node's prolongation drops the coarser nodes across one.
+// one is left out, and a node's prolongation drops the coarser nodes across one; the bands run
+// round the whole of every tear, so that no prolonged node lies near one.
 #include <glm/vec2.hpp>
 
 #include <cstdint>
