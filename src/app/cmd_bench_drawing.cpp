@@ -85,7 +85,7 @@ ThinPlateOptions converged_options(ThinPlateOptions o) {
 
 // The composite grid's direct solve of the same drawing (composite_grid's levels), refined
 // round the curves (not the pins) until a node is at most bench.fine px.
-void composite_row(const DrawingCase& dc, CanvasSize c, const DrawingProblem& p, DrawingSolve settings,
+CompositePlate composite_row(const DrawingCase& dc, CanvasSize c, const DrawingProblem& p, DrawingSolve settings,
                    const AccuracySamples& samples, const std::vector<glm::dvec2>& exact,
                    const std::vector<glm::dvec2>& hull, const DrawingBench& bench) {
   settings.pin_border = false;
@@ -134,6 +134,7 @@ void composite_row(const DrawingCase& dc, CanvasSize c, const DrawingProblem& p,
     nodes += (l ? ", " : "") + std::to_string(cp.active_nodes(l)) + " at " + std::to_string(cp.step(l)).substr(0, 4) + " px";
   std::printf("%-22s %-9s composite: band %g px, beta %g, %zu unknowns (nodes: %s)\n", "", canvas_text(c).c_str(),
               g.options.band, g.options.beta, cp.unknowns(), nodes.c_str());
+  return cp;
 }
 
 }  // namespace
@@ -152,6 +153,7 @@ void bench_drawings(const gpu::Context& ctx, const DrawingBench& bench) {
   for (const DrawingCase& dc : real_drawing_cases(ROTOWARP_ASSETS_DIR)) {
     // The first canvas is the one the others are held to, scaled.
     std::optional<Field> first;
+    std::optional<CompositePlate> first_composite;
     double first_scale = 0;
     CanvasSize first_canvas{0, 0};
     for (const CanvasSize c : canvases) {
@@ -201,13 +203,15 @@ void bench_drawings(const gpu::Context& ctx, const DrawingBench& bench) {
       row("converged", converged);
       if (!exact.empty()) std::printf("%-22s %-9s exact spline: fit and %zu samples in %.0f ms\n", "", canvas_text(c).c_str(),
                                       samples.points.size(), exact_ms);
-      if (bench.fine > 0) composite_row(dc, c, p, settings, samples, exact, hull, bench);
+      std::optional<CompositePlate> composite;
+      if (bench.fine > 0) composite = composite_row(dc, c, p, settings, samples, exact, hull, bench);
 
       // The same picture at two sizes: this field, scaled back, against the first canvas' inside
-      // the hull of the curves there (both the default solve).
+      // the hull of the curves there (the default solve, and the composite grid's).
       const double s = canvas_scale(dc.from, c.width, c.height);
       if (!first) {
         first = def.field;
+        first_composite = std::move(composite);
         first_scale = s;
         first_canvas = c;
       } else {
@@ -219,16 +223,28 @@ void bench_drawings(const gpu::Context& ctx, const DrawingBench& bench) {
         const glm::dvec2 shift = glm::dvec2(c.width - s * dc.from.width, c.height - s * dc.from.height) / 2.0 -
                                  k * glm::dvec2(first_canvas.width - first_scale * dc.from.width,
                                                 first_canvas.height - first_scale * dc.from.height) / 2.0;
-        double worst = 0;
-        for (int y = 0; y < first_canvas.height; ++y)
-          for (int x = 0; x < first_canvas.width; ++x) {
-            if (!inside_convex(small_hull, {x, y})) continue;
-            const glm::dvec2 big = shift + k * glm::dvec2(x, y);
-            const glm::dvec2 a = glm::dvec2(def.field.sample(float(big.x), float(big.y))) / k;
-            worst = std::max(worst, glm::length(a - glm::dvec2(first->sample(float(x), float(y)))));
-          }
+        const auto gap = [&](auto&& small_at, auto&& big_at) {
+          double worst = 0;
+          for (int y = 0; y < first_canvas.height; ++y)
+            for (int x = 0; x < first_canvas.width; ++x) {
+              if (!inside_convex(small_hull, {x, y})) continue;
+              const glm::dvec2 a = big_at(shift + k * glm::dvec2(x, y)) / k;
+              worst = std::max(worst, glm::length(a - small_at(glm::dvec2(x, y))));
+            }
+          return worst;
+        };
+        const auto sampler = [](const Field& f) {
+          return [&f](glm::dvec2 q) { return glm::dvec2(f.sample(float(q.x), float(q.y))); };
+        };
         std::printf("%-22s %-9s default against %s scaled, inside the curves' hull: max %.3f px of the %s field\n", "",
-                    canvas_text(c).c_str(), canvas_text(first_canvas).c_str(), worst, canvas_text(first_canvas).c_str());
+                    canvas_text(c).c_str(), canvas_text(first_canvas).c_str(), gap(sampler(*first), sampler(def.field)),
+                    canvas_text(first_canvas).c_str());
+        if (composite && first_composite) {
+          const auto at = [](const CompositePlate& cp) { return [&cp](glm::dvec2 q) { return cp.at(q); }; };
+          std::printf("%-22s %-9s composite against %s scaled, inside the curves' hull: max %.3f px of the %s field\n",
+                      "", canvas_text(c).c_str(), canvas_text(first_canvas).c_str(),
+                      gap(at(*first_composite), at(*composite)), canvas_text(first_canvas).c_str());
+        }
       }
     }
   }
