@@ -53,9 +53,12 @@ int taps_1d(int f, int nc, int index[4], double weight[4]) {
 
 CompositeGrid composite_grid(int width, int height, double finest, double band, double beta) {
   if (!(finest > 0)) throw std::invalid_argument("composite_grid: finest spacing must be positive");
-  const int nodes = std::min(std::max(width, height), 129);  // default_solve_grid (thin_plate.h)
+  // The canvas' own level at 1/64 of its short side a node (8 px at 512², 67.5 px at 7680×4320):
+  // what matters far from the curves is the drawing's scale, and a drawing scales with the short side.
+  const int long_side = std::max(width, height), short_side = std::min(width, height);
+  const double outer_step = 4 * std::max(1.0, short_side / 64.0);
   CompositeGrid g;
-  g.grid = choose_plate_grid(width, height, std::max(2, (nodes - 1) / 4 + 1), 3.0, 300);
+  g.grid = choose_plate_grid(width, height, std::max(2, int(std::ceil((long_side - 1) / outer_step)) + 1), 3.0, 300);
   g.options.boxes = {1.0, 0.375};
   g.options.refine = 2;
   while (g.grid.step / double(1 << g.options.refine) > finest * (1 + 1e-9)) ++g.options.refine;

@@ -46,9 +46,12 @@ struct CompositeOptions {
 };
 
 // The composite grid for a width × height canvas, its finest level at most `finest` px a node:
-// an outer plate of 3 canvases a side at 4 times the default solve grid's spacing, a level of
-// 1 canvas a side at twice it, the default grid's canvas and margin (thin_plate.h) at it, then
-// levels round the curves down to `finest`. The finest level reaches `band` px from the curves
+// an outer plate of 3 canvases a side, a level of 1 canvas a side at half its spacing, the
+// canvas and the default grid's margin (thin_plate.h) at a quarter, 1/64 of the short side a node
+// (8 px at 512²), then levels round the curves down to `finest`. (At 512² the canvas at 4 px gave
+// the same field to 0.001 px mean for 3.2 times the unknowns and 6–9 times the direct solve's
+// time; at 16 px, 0.011–0.013 px mean, 0.030–0.043 at 2048² against 0.013–0.020; at 7680×4320
+// 120 px, 0.074 on the demo frame against 0.039 at 60 px.) The finest level reaches `band` px from the curves
 // (0: 6 of its nodes at 512², growing with the square root of the canvas' long side: the field's
 // error at a given spacing grows with the size of its displacements, which a scaled drawing
 // scales), each coarser level twice as far. Measured (bench --drawing-composite; the README).
