@@ -1,8 +1,8 @@
 #pragma once
 // Two drawings' field solved on the composite grid (plate_composite.h) rather than by the
-// device's multigrid: `warp --composite PX`. A direct solve on the host, seconds a frame (512²:
-// about 1 s on two cores, 7680×4320 about a minute), for stills where the field must honour the drawing to issue 18's bounds
-// before the multigrid solve of the same grid exists.
+// device's multigrid: `warp --composite PX`. A direct solve on the host (512²: about 1 s on two
+// cores, 7680×4320 about a minute), for stills where the field must honour the drawing to issue
+// 18's bounds before the multigrid solve of the same grid exists.
 #include <string>
 
 #include "drawing/drawing.h"
