@@ -104,6 +104,28 @@ TEST_CASE("animate: every frame is the single-frame warp of its retargeted drawi
   CHECK(moved >= 2);  // the motion is there to see: frames 1–3 part from the target
 }
 
+// `--composite`: animate solves each frame on the composite grid as `warp --composite` solves
+// the same drawings, and its summary says so.
+TEST_CASE("animate: --composite renders each frame as warp --composite does", "[gpu][cli][animate][slow]") {
+  Sandbox box;
+  write_test_motion(box, 2);
+  const Run r = run_rotowarp(box, animate_args(box, "frames", " --composite 1"));
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK(r.err.find("2 solves on the composite grid to 1.00 px a node") != std::string::npos);
+  const Motion t = retargeted_by_hand(box);
+  write_drawing(box.path("a0.drawing.json"), target_frame(t, 0));
+  write_drawing(box.path("a1.drawing.json"), target_frame(t, 1));
+  const Run w = run_rotowarp(box, "warp --pin-border --composite 1 --image " + kFace + " --from " +
+                                      box.path("a0.drawing.json") + " --to " + box.path("a1.drawing.json") + " -o " +
+                                      box.path("warp.png"));
+  INFO(w.err);
+  REQUIRE(w.status == 0);
+  const Image animated = load_image(box.path("frames/" + frame_name(1)));
+  CHECK(max_difference(animated, load_image(box.path("warp.png"))) <= 1);
+  CHECK(max_difference(animated, load_image(kFace)) > 10);
+}
+
 // `animate --video --keyframe`: the driver's motion is the one `track --keyframe` makes of the
 // same video, drawings and keyframe, so that its frames are those of `animate --motion` of it.
 TEST_CASE("animate: --keyframe renders the motion track --keyframe makes", "[gpu][cli][animate][track][slow]") {

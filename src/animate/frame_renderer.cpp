@@ -6,6 +6,7 @@
 #include "gpu/kernels/warp.h"
 #include "image/resize.h"
 #include "io/elapsed.h"
+#include "solve/composite_solve.h"
 #include "solve/field_folds.h"
 
 namespace rw {
@@ -96,7 +97,10 @@ Drawing FrameRenderer::on_output(const std::vector<Curve>& curves) const {
 
 DrawingSolve FrameRenderer::solve_settings(bool interactive) const {
   DrawingSolve settings = settings_.solve;
-  if (interactive) settings.grid = settings_.interactive_grid;
+  if (interactive) {
+    settings.grid = settings_.interactive_grid;
+    settings.composite = 0;  // a drag's frame may be coarser; the device's multigrid keeps up with it
+  }
   return settings;
 }
 
@@ -130,8 +134,15 @@ Field FrameRenderer::solve(const Drawing& to, bool interactive) {
     // The solver ignores a warm start on another grid.
     const Field* warm = interactive && !last_interactive_.d.empty() ? &last_interactive_ : nullptr;
     const DrawingSolve settings = solve_settings(interactive);
-    field = solve_drawings(solver_, from_, to, driver0_path_, driver0_path_, width_, height_, settings, warm);
-    (interactive ? interactive_tally_ : tally_).add(solver_.last_stats(), settings.tolerance > 0);
+    if (settings.composite > 0) {
+      CompositeReport r;
+      field = solve_drawings_composite(from_, to, driver0_path_, driver0_path_, width_, height_, settings,
+                                       settings.composite, &r);
+      tally_.add_composite(r.finest_step, r.unknowns);
+    } else {
+      field = solve_drawings(solver_, from_, to, driver0_path_, driver0_path_, width_, height_, settings, warm);
+      (interactive ? interactive_tally_ : tally_).add(solver_.last_stats(), settings.tolerance > 0);
+    }
   }
   if (interactive) last_interactive_ = field;
   return field;

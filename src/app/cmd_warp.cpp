@@ -18,18 +18,13 @@ void add_warp_command(CLI::App& app) {
   cmd->add_option("--flow-out", job.flow_out, "Also write the backward displacement field (Middlebury .flo)");
   add_solve_options(cmd, job.solve);
   cmd->add_flag("--pin-border", job.solve.pin_border, "Hold the image's border still (as `animate` does by default)");
-  cmd->add_option("--composite", job.composite,
-                  "Solve on a grid refined round the curves to at most PX px a node, directly on the host: the field "
-                  "honours the drawing (within 0.05 px of it, 0.25 px of the exact spline) but takes seconds (0: the "
-                  "device's multigrid)")
-      ->capture_default_str();
   cmd->add_flag("-q,--quiet", quiet, "Print nothing on success");
   cmd->callback([] {
     gpu::Context ctx;
     const WarpReport r = run_warp_job(ctx, job);
     SolveTally tally;
     tally.add(r.stats, job.solve.tolerance > 0);
-    if (!quiet && job.composite > 0)
+    if (!quiet && job.solve.composite > 0)
       std::fprintf(stderr,
                    "rotowarp warp: %dx%d, %zu constraints, composite grid of %d levels to %.2f px per node, %zu "
                    "unknowns, solved directly; load %.0f ms, solve %.0f ms, warp %.0f ms, write %.0f ms -> %s\n",

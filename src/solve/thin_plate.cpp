@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "gpu/kernels/plate.h"
 #include "io/user_error.h"
@@ -25,6 +26,8 @@ void DrawingSolve::check() const {
   if (!(spacing > 0) || !std::isfinite(spacing)) throw UserError("--spacing must be a positive number");
   if (!(tolerance >= 0) || !std::isfinite(tolerance))
     throw UserError("--tolerance must be a number of px, at least 0 (0: the fixed schedule)");
+  if (!(composite >= 0) || !std::isfinite(composite))
+    throw UserError("--composite must be a number of px a node, above 0 (or 0: the device's multigrid)");
 }
 
 DrawingProblem drawing_problem(const Drawing& from, const Drawing& to, const std::string& from_path,
@@ -118,8 +121,20 @@ void SolveTally::add(const SolveStats& s, bool tolerance) {
   if (tolerance && !s.converged) ++unconverged;
 }
 
+void SolveTally::add_composite(double finest_step, size_t unknowns) {
+  ++composite;
+  composite_step = finest_step;
+  composite_unknowns = std::max(composite_unknowns, unknowns);
+}
+
 std::string SolveTally::text(double tolerance) const {
   char buf[256];
+  if (composite > 0 && solves == 0) {
+    std::snprintf(buf, sizeof buf, "%s on the composite grid to %.2f px a node, %zu unknowns%s, solved directly",
+                  composite == 1 ? "one solve" : (std::to_string(composite) + " solves").c_str(), composite_step,
+                  composite_unknowns, composite == 1 ? "" : " at most");
+    return buf;
+  }
   if (solves <= 1)
     std::snprintf(buf, sizeof buf, "%ld cycle%s, %.1f work units", cycles, cycles == 1 ? "" : "s", work_units);
   else

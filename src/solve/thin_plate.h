@@ -65,8 +65,13 @@ struct DrawingSolve {
   // solve's stats say how many it took and whether it got there.
   double tolerance = 0;
   static constexpr int kToleranceCycles = 200;
+  // Above 0: solved on the composite grid refined round the curves to at most this many px a
+  // node, directly on the host (solve/composite_solve.h), instead of the device's multigrid;
+  // grid, beta and tolerance do not apply to it.
+  double composite = 0;
 
-  // UserError for a value out of range, naming its flag (--grid, --beta, --spacing, --tolerance).
+  // UserError for a value out of range, naming its flag (--grid, --beta, --spacing, --tolerance,
+  // --composite).
   void check() const;
 };
 
@@ -91,7 +96,11 @@ struct SolveTally {
   int solves = 0, unconverged = 0, most_cycles = 0;
   long cycles = 0;
   double work_units = 0;
+  int composite = 0;            // solves on the composite grid (DrawingSolve::composite), not counted above
+  double composite_step = 0;    // ... its finest level's spacing, px
+  size_t composite_unknowns = 0;  // ... the most unknowns of one
   void add(const SolveStats& s, bool tolerance);
+  void add_composite(double finest_step, size_t unknowns);
   // "N cycles, W work units (converged to T px)", or per solve for several; "did not converge
   // within ..." where some stopped at kToleranceCycles.
   std::string text(double tolerance) const;

@@ -22,8 +22,6 @@ WarpReport run_warp_job(const gpu::Context& ctx, const WarpJob& job) {
   check_output_path(job.output, ".png", "the output");
   if (!job.flow_out.empty()) check_output_path(job.flow_out, ".flo", "the flow output");
   job.solve.check();
-  if (!(job.composite >= 0) || !std::isfinite(job.composite))
-    throw UserError("--composite must be a number of px a node, above 0 (or 0: the device's multigrid)");
 
   WarpReport rep;
   auto t0 = Clock::now();
@@ -38,9 +36,9 @@ WarpReport run_warp_job(const gpu::Context& ctx, const WarpJob& job) {
 
   t0 = Clock::now();
   Field field;
-  if (job.composite > 0) {
-    field = solve_drawings_composite(from, to, job.from, job.to, image.width, image.height, job.solve, job.composite,
-                                     &rep.composite);
+  if (job.solve.composite > 0) {
+    field = solve_drawings_composite(from, to, job.from, job.to, image.width, image.height, job.solve,
+                                     job.solve.composite, &rep.composite);
     rep.constraints = rep.composite.constraints;
   } else {
     ThinPlateSolver solver(ctx);

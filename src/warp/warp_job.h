@@ -18,7 +18,6 @@ struct WarpJob {
   std::string image, from, to, output;
   std::string flow_out;     // optional Middlebury .flo of the backward displacement
   DrawingSolve solve;
-  double composite = 0;       // > 0: solved on the composite grid to this many px a node (composite_solve.h)
 };
 
 struct WarpReport {
@@ -26,7 +25,7 @@ struct WarpReport {
   size_t constraints = 0;
   PlateGrid grid;
   SolveStats stats;
-  CompositeReport composite;  // with WarpJob::composite
+  CompositeReport composite;  // with DrawingSolve::composite
   double load_ms = 0, solve_ms = 0, warp_ms = 0, write_ms = 0;
 };
 
