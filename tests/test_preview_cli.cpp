@@ -189,6 +189,28 @@ TEST_CASE("preview: played frames are animate's, at 30 fps or more once rendered
   REQUIRE(a.status == 0);
   const Image shown = crop(load_image(box.path("played.png")), x, y, w, h);
   CHECK(max_difference(shown, load_image(box.path("frames/000007.png"))) <= 1);
+  // ... and `rotowarp warp --pin-border` of the same drawings: the target's, from the motion
+  // retargeted onto it at frame 0 to frame 7.
+  const Drawing face = read_drawing(kFaceDrawing);
+  const Motion m = read_motion(box.path("m.motion.json"));
+  Drawing source{m.width, m.height, m.frames[0].curves};
+  for (Curve& c : source.curves) c.closed = face.find(c.name)->closed;
+  write_drawing(box.path("source.drawing.json"), source);
+  const Run rt = test::run_rotowarp(box, "retarget --motion " + box.path("m.motion.json") + " --source " +
+                                              box.path("source.drawing.json") + " --target " + kFaceDrawing + " -o " +
+                                              box.path("t.motion.json"));
+  REQUIRE(rt.status == 0);
+  const Motion t = read_motion(box.path("t.motion.json"));
+  for (const int k : {0, 7}) {
+    Drawing d{t.width, t.height, t.frames[size_t(k)].curves};
+    for (Curve& c : d.curves) c.closed = face.find(c.name)->closed;
+    write_drawing(box.path("a" + std::to_string(k) + ".drawing.json"), d);
+  }
+  const Run wr = test::run_rotowarp(box, "warp --pin-border --image " + kFace + " --from " + box.path("a0.drawing.json") +
+                                              " --to " + box.path("a7.drawing.json") + " -o " + box.path("warp7.png"));
+  INFO(wr.err);
+  REQUIRE(wr.status == 0);
+  CHECK(max_difference(shown, load_image(box.path("warp7.png"))) <= 1);
 
   // Frame 5 played after an edit: the edit's, not the frame kept before it.
   const std::string drag = "drag target mouth_lower 3 224 161\n";
