@@ -3,6 +3,8 @@
 // an uninterrupted one; gains and locks do what they say; bad input renders nothing.
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -102,6 +104,17 @@ TEST_CASE("animate: every frame is the single-frame warp of its retargeted drawi
     moved += max_difference(animated, load_image(kFace)) > 40;
   }
   CHECK(moved >= 2);  // the motion is there to see: frames 1–3 part from the target
+}
+
+// --sheet-frames naming a frame the render does not reach is refused before anything is
+// rendered (it used to write no sheet and still print its path).
+TEST_CASE("animate: --sheet-frames outside the frames rendered is refused", "[gpu][cli][animate]") {
+  Sandbox box;
+  write_test_motion(box, 4);
+  const Run r = run_rotowarp(box, animate_args(box, "frames", " --contact-sheet " + box.path("sheet.png") +
+                                                                 " --sheet-frames 0,20"));
+  test::check_refused(box, r, "", "--sheet-frames: frame 20 is not among the frames rendered (0-3)", {"sheet.png"});
+  CHECK_FALSE(std::filesystem::exists(box.path("frames/" + frame_name(0))));
 }
 
 // `--composite`: animate solves each frame on the composite grid as `warp --composite` solves

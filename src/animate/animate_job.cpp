@@ -353,6 +353,14 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
     if (last < 0) throw UserError("--contact-sheet: " + driver_path + " does not say how many frames it has; give --frames A:B");
     sheet_frames = evenly_spaced_frames(std::max(job.first, driver->first_index), last);
   }
+  if (!job.contact_sheet.empty() && last >= 0) {
+    // A frame the render never reaches would leave a hole, or no sheet at all.
+    const int first = std::max(job.first, driver->first_index);
+    for (const int k : sheet_frames)
+      if (k < first || k > last)
+        throw UserError("--sheet-frames: frame " + std::to_string(k) + " is not among the frames rendered (" +
+                        std::to_string(first) + "-" + std::to_string(last) + ")");
+  }
 
   std::optional<VideoWriter> video;
   if (to_video) {
@@ -440,7 +448,10 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
   t0 = Clock::now();
   if (!job.motion_out.empty() && !rendered.frames.empty()) write_motion(job.motion_out, rendered);
   if (video) video->close();
-  if (!job.contact_sheet.empty() && !sheet.empty()) save_png(job.contact_sheet, sheet.compose());
+  if (!job.contact_sheet.empty() && !sheet.empty()) {
+    save_png(job.contact_sheet, sheet.compose());
+    rep.sheet_written = true;
+  }
   rep.encode_ms += ms_since(t0);
   rep.decode_ms += driver->decode_ms;
   rep.track_ms += driver->track_ms;

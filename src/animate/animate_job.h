@@ -83,6 +83,7 @@ struct AnimateReport {
   int under_margin = 0, limited = 0, folded = 0;  // folded: rendered with a fold (allow_folds)
   double least_limit = 1, least_det = 1;         // least_det: of the fields as first solved
   double least_head_limit = 1;                   // of --pose follow's move (last_head_limit)
+  bool sheet_written = false;  // the contact sheet had frames to show and was written
   SolveTally solves;                             // cycles and work units (the fold guard's solves too)
 };
 

@@ -168,7 +168,10 @@ void add_animate_command(CLI::App& app) {
                  n, r.width, r.height, r.fps, r.rendered, r.skipped, r.total_ms / 1000,
                  r.total_ms > 0 ? 1000.0 * n / r.total_ms : 0.0, r.decode_ms, r.track_ms, r.retarget_ms, r.pose_ms,
                  r.solve_ms, r.guard_ms, r.warp_ms, r.encode_ms, job.output.c_str(), r.solves.text(job.solve.tolerance).c_str());
-    if (!job.contact_sheet.empty()) std::fprintf(stderr, "  contact sheet -> %s\n", job.contact_sheet.c_str());
+    if (!job.contact_sheet.empty() && r.sheet_written)
+      std::fprintf(stderr, "  contact sheet -> %s\n", job.contact_sheet.c_str());
+    else if (!job.contact_sheet.empty())
+      std::fprintf(stderr, "  contact sheet: none of its frames was rendered, nothing written\n");
   });
 }
 
