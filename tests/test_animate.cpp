@@ -3,14 +3,13 @@
 // an uninterrupted one; gains and locks do what they say; bad input renders nothing.
 #include <catch2/catch.hpp>
 
-#include <filesystem>
-
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <random>
 #include <thread>
 
