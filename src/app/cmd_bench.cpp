@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <random>
 #include <thread>
 
@@ -12,7 +13,9 @@
 #include "gpu/context.h"
 #include "gpu/kernels/plate.h"
 #include "gpu/kernels/warp.h"
+#include "solve/composite_solve.h"
 #include "solve/field_accuracy.h"
+#include "solve/plate_composite.h"
 #include "solve/plate_ref.h"
 #include "solve/thin_plate.h"
 #include "solve/tps_exact.h"
@@ -76,7 +79,8 @@ std::string corrections_text(const SolveStats& s) {
 }
 
 void bench_solve(const gpu::Context& ctx, const std::vector<int>& sizes, const std::vector<int>& grids, int points,
-                 int repeat, int fixed_cycles, int gamma, int gamma_levels, double beta, double tolerance, int coarsest) {
+                 int repeat, int fixed_cycles, int gamma, int gamma_levels, double beta, double tolerance, int coarsest,
+                 double composite) {
   ThinPlateSolver solver(ctx);
   std::printf("\nthin-plate solve, %d constraints, displacements up to 20 px, medians of %d runs\n", points, repeat);
   std::printf("exact TPS: dense solve in double + per-pixel evaluation on %u threads, vectorised\n",
@@ -99,6 +103,17 @@ void bench_solve(const gpu::Context& ctx, const std::vector<int>& sizes, const s
     });
     std::printf("%-6d exact TPS %.1f ms\n", size, tps_ms);
     const auto next = perturbed(cs, 99u + size);
+    if (composite > 0) {
+      // The composite grid's direct solve of the same points, refined round each of them.
+      const CompositeGrid g = composite_grid(size, size, composite);
+      std::optional<CompositePlate> cp;
+      const double ms = median_ms(std::max(1, repeat / 2), [&] { cp = CompositePlate::solve(g.grid, cs, {}, {}, g.options); });
+      const FieldAccuracy acc = field_accuracy(composite_field(*cp, size, size), tps_pixels, size, size, cs);
+      std::printf("%-6d composite grid to %.2f px, %zu unknowns, solved directly: %.1f ms (exact TPS %.1fx that) | "
+                  "rms80%% %.4f maxhull %.4f maxout %.4f maxcons %.4f\n",
+                  size, cp->step(cp->levels() - 1), cp->unknowns(), ms, tps_ms / ms, acc.rms_central, acc.max_hull,
+                  acc.max_outside, acc.max_constraint);
+    }
 
     for (int grid : grids) {
       if (grid > 2 * size) continue;
@@ -205,7 +220,7 @@ void add_bench_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("bench", "Benchmark the thin-plate solve against the exact spline, and the warp against OpenCV");
   static std::vector<int> sizes = {512, 1024, 2048}, grids = {129, 257, 513};
   static int points = 300, repeat = 5, warp_size = 4096, cycles = -1, gamma = 0;
-  static double beta = 0, tolerance = 0;
+  static double beta = 0, tolerance = 0, composite = 0;
   static int gamma_levels = 0, coarsest = 0;
   static bool no_warp = false, no_solve = false, no_drawings = false;
   static DrawingBench drawings;
@@ -223,6 +238,10 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--coarsest", coarsest, "Coarsest level, solved directly: at most this many nodes (default 300)");
   cmd->add_option("--tolerance", tolerance,
                   "Iterate until a step changes no canvas node by more than this (px), at most 60 steps");
+  cmd->add_option("--composite", composite,
+                  "Also solve the scattered points on the composite grid refined round them to at most PX px a node, "
+                  "directly on the host (0: not)")
+      ->capture_default_str();
   cmd->add_option("--drawing-sizes", drawings.sizes,
                   "Canvases the real drawings are solved on (N or WxH, comma-separated; the drawings scaled)")
       ->delimiter(',')
@@ -255,7 +274,8 @@ void add_bench_command(CLI::App& app) {
     gpu::Context ctx;
     std::printf("device: %s (%s)\n", ctx.device_name().c_str(), ctx.driver_info().c_str());
     std::printf("work unit (WU): one smoothing step over the finest grid; residuals count 1, transfers 0.5\n");
-    if (!no_solve) bench_solve(ctx, sizes, grids, points, repeat, cycles, gamma, gamma_levels, beta, tolerance, coarsest);
+    if (!no_solve) bench_solve(ctx, sizes, grids, points, repeat, cycles, gamma, gamma_levels, beta, tolerance, coarsest,
+                                composite);
     drawings.repeat = repeat;
     drawings.beta = beta;
     if (!no_drawings) bench_drawings(ctx, drawings);

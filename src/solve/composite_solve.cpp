@@ -16,12 +16,16 @@ Field solve_drawings_composite(const Drawing& from, const Drawing& to, const std
   if (settings.pin_border) pin_border(pins, width, height);
   const CompositeGrid g = composite_grid(width, height, finest);
   const CompositePlate cp = CompositePlate::solve(g.grid, p.constraints, pins, p.tears, g.options);
+  if (report) *report = {cp.levels(), cp.step(cp.levels() - 1), cp.unknowns(), p.constraints.size() + pins.size()};
+  return composite_field(cp, width, height);
+}
+
+Field composite_field(const CompositePlate& cp, int width, int height) {
   const double step = cp.step(cp.levels() - 1);
   const int nx = int(std::ceil((width - 1) / step - 1e-9)) + 1, ny = int(std::ceil((height - 1) / step - 1e-9)) + 1;
   Field field(nx, ny, 0, 0, step);
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) field.at(i, j) = glm::vec2(cp.at(glm::dvec2(i * step, j * step)));
-  if (report) *report = {cp.levels(), step, cp.unknowns(), p.constraints.size() + pins.size()};
   return field;
 }
 

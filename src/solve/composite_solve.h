@@ -17,6 +17,10 @@ struct CompositeReport {
   size_t unknowns = 0, constraints = 0;
 };
 
+class CompositePlate;
+// A composite grid's field over a width × height canvas, at its finest level's spacing.
+Field composite_field(const CompositePlate& plate, int width, int height);
+
 // The field over a width × height canvas at the finest level's spacing, from the curves paired
 // and resampled as solve_drawings pairs them (settings' spacing, polylines, pin_border), the
 // composite grid refined round them to at most `finest` px a node (composite_grid, its springs
