@@ -344,6 +344,11 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
   base.add(job.solve.beta);
   base.add(job.solve.spacing);
   base.add(int64_t(job.solve.pin_border));
+  // Whatever else changes the field changes the frame: a render resumed with other settings
+  // renders its frames again.
+  base.add(job.solve.tolerance);
+  base.add(job.solve.composite);
+  base.add(int64_t(job.solve.polylines));
   if (job.allow_folds) base.add(std::string("allow-folds"));  // the guard's frames are the default's
 
   const int last = job.last >= 0 ? job.last : driver->last_index;
