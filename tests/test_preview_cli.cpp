@@ -70,6 +70,32 @@ void parse_stats(const std::string& out, int& x, int& y, int& w, int& h, int& fr
   }
 }
 
+// `rotowarp warp --pin-border` (and `extra`) of frame k as the preview shows it: the target
+// from the motion in m.motion.json retargeted onto it, from its frame 0 to frame k.
+Image warp_of_frame(const Sandbox& box, int k, const std::string& extra = "") {
+  const Drawing face = read_drawing(kFaceDrawing);
+  const Motion m = read_motion(box.path("m.motion.json"));
+  Drawing source{m.width, m.height, m.frames[0].curves};
+  for (Curve& c : source.curves) c.closed = face.find(c.name)->closed;
+  write_drawing(box.path("source.drawing.json"), source);
+  const Run rt = test::run_rotowarp(box, "retarget --motion " + box.path("m.motion.json") + " --source " +
+                                              box.path("source.drawing.json") + " --target " + kFaceDrawing + " -o " +
+                                              box.path("t.motion.json"));
+  REQUIRE(rt.status == 0);
+  const Motion t = read_motion(box.path("t.motion.json"));
+  for (const int f : {0, k}) {
+    Drawing d{t.width, t.height, t.frames[size_t(f)].curves};
+    for (Curve& c : d.curves) c.closed = face.find(c.name)->closed;
+    write_drawing(box.path("a" + std::to_string(f) + ".drawing.json"), d);
+  }
+  const Run wr = test::run_rotowarp(box, "warp --pin-border --image " + kFace + " --from " + box.path("a0.drawing.json") +
+                                              " --to " + box.path("a" + std::to_string(k) + ".drawing.json") + " -o " +
+                                              box.path("warp.png") + extra);
+  INFO(wr.err);
+  REQUIRE(wr.status == 0);
+  return load_image(box.path("warp.png"));
+}
+
 Image crop(const Image& im, int x0, int y0, int w, int h) {
   Image out = Image::blank(w, h);
   for (int y = 0; y < h; ++y)
@@ -189,28 +215,8 @@ TEST_CASE("preview: played frames are animate's, at 30 fps or more once rendered
   REQUIRE(a.status == 0);
   const Image shown = crop(load_image(box.path("played.png")), x, y, w, h);
   CHECK(max_difference(shown, load_image(box.path("frames/000007.png"))) <= 1);
-  // ... and `rotowarp warp --pin-border` of the same drawings: the target's, from the motion
-  // retargeted onto it at frame 0 to frame 7.
-  const Drawing face = read_drawing(kFaceDrawing);
-  const Motion m = read_motion(box.path("m.motion.json"));
-  Drawing source{m.width, m.height, m.frames[0].curves};
-  for (Curve& c : source.curves) c.closed = face.find(c.name)->closed;
-  write_drawing(box.path("source.drawing.json"), source);
-  const Run rt = test::run_rotowarp(box, "retarget --motion " + box.path("m.motion.json") + " --source " +
-                                              box.path("source.drawing.json") + " --target " + kFaceDrawing + " -o " +
-                                              box.path("t.motion.json"));
-  REQUIRE(rt.status == 0);
-  const Motion t = read_motion(box.path("t.motion.json"));
-  for (const int k : {0, 7}) {
-    Drawing d{t.width, t.height, t.frames[size_t(k)].curves};
-    for (Curve& c : d.curves) c.closed = face.find(c.name)->closed;
-    write_drawing(box.path("a" + std::to_string(k) + ".drawing.json"), d);
-  }
-  const Run wr = test::run_rotowarp(box, "warp --pin-border --image " + kFace + " --from " + box.path("a0.drawing.json") +
-                                              " --to " + box.path("a7.drawing.json") + " -o " + box.path("warp7.png"));
-  INFO(wr.err);
-  REQUIRE(wr.status == 0);
-  CHECK(max_difference(shown, load_image(box.path("warp7.png"))) <= 1);
+  // ... and `rotowarp warp --pin-border` of the same drawings.
+  CHECK(max_difference(shown, warp_of_frame(box, 7)) <= 1);
 
   // Frame 5 played after an edit: the edit's, not the frame kept before it.
   const std::string drag = "drag target mouth_lower 3 224 161\n";
@@ -219,6 +225,23 @@ TEST_CASE("preview: played frames are animate's, at 30 fps or more once rendered
   const Image after = crop(load_image(box.path("after.png")), x, y, w, h);
   CHECK(max_difference(after, crop(load_image(box.path("rest.png")), x, y, w, h)) <= 1);
   CHECK(max_difference(after, load_image(box.path("frames/000005.png")), 195, 135, 255, 180) > 10);
+}
+
+// --composite: the frames played are solved on the composite grid, as `warp --composite` solves
+// the same drawings.
+TEST_CASE("preview: --composite plays warp --composite's frames", "[gpu][cli][preview][slow]") {
+  Sandbox box;
+  SyntheticDrive drive;
+  drive.period = 4;
+  drive.jaw_px = 10;
+  const PreviewRun played = run_script(box, face_motion_args(box, drive, 4) + " --stats --composite 1", "played", "play 3\n");
+  INFO(played.out);
+  int x, y, w, h, frame;
+  parse_stats(played.out, x, y, w, h, frame);
+  REQUIRE(frame == 2);
+  const Image shown = crop(load_image(box.path("played.png")), x, y, w, h);
+  CHECK(max_difference(shown, warp_of_frame(box, 2, " --composite 1")) <= 1);
+  CHECK(max_difference(shown, warp_of_frame(box, 2)) > 1);  // the device's multigrid gives another field
 }
 
 // A drag shows in the first frame presented after it: the script's edit, then the screenshot of
