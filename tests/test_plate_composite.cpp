@@ -116,13 +116,12 @@ TEST_CASE("composite grid: the bundled expression at 512² meets the field issue
   const app::DrawingCase dc = app::real_drawing_cases(ROTOWARP_ASSETS)[0];
   REQUIRE(dc.name == "expression");
   DrawingSolve settings;
-  const DrawingProblem curves = drawing_problem(dc.from, dc.to, "from", "to", 512, 512, settings);
   settings.pin_border = true;
   const DrawingProblem all = drawing_problem(dc.from, dc.to, "from", "to", 512, 512, settings);
-  const std::vector<PlateConstraint> pins(all.constraints.begin() + long(curves.constraints.size()), all.constraints.end());
+  REQUIRE(all.pins == 256);
   const CompositeGrid g = composite_grid(512, 512, 1.0);
   CHECK(g.grid.step / (1 << g.options.refine) <= 1.0);
-  const CompositePlate cp = CompositePlate::solve(g.grid, curves.constraints, pins, {}, g.options);
+  const CompositePlate cp = CompositePlate::solve(g.grid, all.curve_constraints(), all.pin_constraints(), {}, g.options);
 
   std::vector<glm::dvec2> pts, vals;
   unique_positions(all.constraints, pts, vals);

@@ -28,8 +28,7 @@ void draw_curves(Image& picture, int src_w, int src_h, const std::vector<Curve>&
   const double sx = double(picture.width) / src_w, sy = double(picture.height) / src_h;
   for (const Curve& c : curves) {
     std::vector<glm::dvec2> pts;
-    // As the solve reads it: smooth through its points (DrawingSolve::polylines).
-    for (const glm::dvec2& p : smooth_curve_points(c, 16, 1.0))
+    for (const glm::dvec2& p : curve_as_drawn(c))
       pts.emplace_back((p.x + 0.5) * sx - 0.5, (p.y + 0.5) * sy - 0.5);
     if (pts.size() == 1)
       draw_marker(picture, pts[0], colour, 3.0);

@@ -85,16 +85,13 @@ ThinPlateOptions converged_options(ThinPlateOptions o) {
 
 // The composite grid's direct solve of the same drawing (composite_grid's levels), refined
 // round the curves (not the pins) until a node is at most bench.fine px.
-CompositePlate composite_row(const DrawingCase& dc, CanvasSize c, const DrawingProblem& p, DrawingSolve settings,
-                   const AccuracySamples& samples, const std::vector<glm::dvec2>& exact,
-                   const std::vector<glm::dvec2>& hull, const DrawingBench& bench) {
-  settings.pin_border = false;
-  const Drawing from = drawing_on_canvas(dc.from, c.width, c.height), to = drawing_on_canvas(dc.to, c.width, c.height);
-  const DrawingProblem curves = drawing_problem(from, to, "from", "to", c.width, c.height, settings);
-  const std::vector<PlateConstraint> pins(p.constraints.begin() + long(curves.constraints.size()), p.constraints.end());
+CompositePlate composite_row(const DrawingCase& dc, CanvasSize c, const DrawingProblem& p,
+                             const AccuracySamples& samples, const std::vector<glm::dvec2>& exact,
+                             const std::vector<glm::dvec2>& hull, const DrawingBench& bench) {
+  const std::vector<PlateConstraint> curves = p.curve_constraints(), pins = p.pin_constraints();
   const CompositeGrid g = composite_grid(c.width, c.height, bench.fine, bench.band, bench.composite_beta);
   const auto t0 = BenchClock::now();
-  const CompositePlate cp = CompositePlate::solve(g.grid, curves.constraints, pins, p.tears, g.options);
+  const CompositePlate cp = CompositePlate::solve(g.grid, curves, pins, p.tears, g.options);
   const double ms = ms_since(t0);
   double miss = 0;
   for (const PlateConstraint& k : p.constraints) miss = std::max(miss, glm::length(cp.at(k.pos) - k.value));
@@ -110,7 +107,7 @@ CompositePlate composite_row(const DrawingCase& dc, CanvasSize c, const DrawingP
   if (!p.tears.empty()) {
     // Away from the seam the torn field is the untorn one: the largest difference at the
     // samples by distance from the nearest tear.
-    const CompositePlate whole = CompositePlate::solve(g.grid, curves.constraints, pins, {}, g.options);
+    const CompositePlate whole = CompositePlate::solve(g.grid, curves, pins, {}, g.options);
     const std::vector<glm::dvec2> a = cp.at(samples.points), b = whole.at(samples.points);
     const double scale = canvas_scale(dc.from, c.width, c.height);
     const double bands[3] = {16 * scale, 64 * scale, 1e30};
@@ -204,7 +201,7 @@ void bench_drawings(const gpu::Context& ctx, const DrawingBench& bench) {
       if (!exact.empty()) std::printf("%-22s %-9s exact spline: fit and %zu samples in %.0f ms\n", "", canvas_text(c).c_str(),
                                       samples.points.size(), exact_ms);
       std::optional<CompositePlate> composite;
-      if (bench.fine > 0) composite = composite_row(dc, c, p, settings, samples, exact, hull, bench);
+      if (bench.fine > 0) composite = composite_row(dc, c, p, samples, exact, hull, bench);
 
       // The same picture at two sizes: this field, scaled back, against the first canvas' inside
       // the hull of the curves there (the default solve, and the composite grid's).

@@ -8,9 +8,8 @@
 
 #include <glm/geometric.hpp>
 
-#include "drawing/smooth_curve.h"
-
 #include "drawing/drawing_io.h"
+#include "drawing/smooth_curve.h"
 #include "io/user_error.h"
 
 namespace rw {
@@ -145,17 +144,13 @@ std::vector<CurvePair> pair_curves(const Drawing& from, const Drawing& to, const
              << " px spacing, over the limit of " << max_paired_points;
         throw file_error(longer_path, what.str());
       }
-      if (smooth) {
-        // Written out in chords of a quarter of the spacing, so that the resampled points lie
-        // on the smooth curve to well within a hundredth of a pixel (the sagitta of a 0.5 px
-        // chord on a 2 px radius is 0.016 px; drawn curves bend far less). The count stays
-        // the polyline's: the smooth curve is a few per cent longer at most.
-        pair.from = resample_by_arc_length(smooth_curve_points(a, 16, spacing / 4), a.closed, n);
-        pair.to = resample_by_arc_length(smooth_curve_points(b, 16, spacing / 4), b.closed, n);
-      } else {
-        pair.from = resample_by_arc_length(a.points, a.closed, n);
-        pair.to = resample_by_arc_length(b.points, b.closed, n);
-      }
+      // Smooth curves written out in chords of a quarter of the spacing, so that the resampled
+      // points lie on them to well within a hundredth of a pixel (the sagitta of a 0.5 px chord
+      // on a 2 px radius is 0.016 px; drawn curves bend far less). The count stays the
+      // polyline's: the smooth curve is a few per cent longer at most.
+      const auto along = [&](const Curve& k) { return smooth ? smooth_curve_points(k, 16, spacing / 4) : k.points; };
+      pair.from = resample_by_arc_length(along(a), a.closed, n);
+      pair.to = resample_by_arc_length(along(b), b.closed, n);
     }
     pairs.push_back(std::move(pair));
   }

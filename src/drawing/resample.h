@@ -37,9 +37,9 @@ struct CurvePair {
 
 // Pairs the curves of `from` and `to` by name, in the order of `from`, each pair resampled to
 // one count set by the longer of its two curves, along the polylines through their points or,
-// with `smooth`, along the smooth curves through them (drawing/smooth_curve.h). Throws UserError naming the file at fault
-// for a curve that only one drawing has, a curve open in one and closed in the other, or a
-// point feature (one point) in one that is a curve in the other.
+// with `smooth`, along the smooth curves through them (drawing/smooth_curve.h). Throws
+// UserError naming the file at fault for a curve that only one drawing has, a curve open in one
+// and closed in the other, or a point feature (one point) in one that is a curve in the other.
 std::vector<CurvePair> pair_curves(const Drawing& from, const Drawing& to, const std::string& from_path,
                                    const std::string& to_path, double spacing = 2.0, bool smooth = false);
 

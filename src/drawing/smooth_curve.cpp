@@ -25,22 +25,16 @@ glm::dvec2 centripetal(glm::dvec2 p0, glm::dvec2 p1, glm::dvec2 p2, glm::dvec2 p
 
 }  // namespace
 
-std::vector<glm::dvec2> smooth_curve_points(const Curve& c, int per_segment, double max_chord, std::vector<int>* kept) {
+std::vector<glm::dvec2> smooth_curve_points(const Curve& c, int per_segment, double max_chord) {
   const std::vector<glm::dvec2>& p = c.points;
   const int n = int(p.size());
-  if (kept) kept->clear();
-  if (n < 3 || per_segment < 1) {
-    if (kept)
-      for (int i = 0; i < n; ++i) kept->push_back(i);
-    return p;
-  }
+  if (n < 3 || per_segment < 1) return p;
   const auto corner = [&](int i) { return std::binary_search(c.corners.begin(), c.corners.end(), i); };
   const int segments = c.closed ? n : n - 1;
   const auto at = [&](int i) { return c.closed ? p[size_t((i % n + n) % n)] : p[size_t(std::clamp(i, 0, n - 1))]; };
   std::vector<glm::dvec2> out;
   out.reserve(size_t(segments) * per_segment + 1);
   for (int s = 0; s < segments; ++s) {
-    if (kept) kept->push_back(int(out.size()));
     const int i1 = s, i2 = s + 1;
     const glm::dvec2 p1 = at(i1), p2 = at(i2);
     // At an open end or a corner the neighbour beyond is the reflection of the one inside, so the
@@ -57,21 +51,20 @@ std::vector<glm::dvec2> smooth_curve_points(const Curve& c, int per_segment, dou
     if (max_chord > 0 && !repeated) steps = std::max(steps, int(std::ceil(std::min(chord / max_chord, 1e6))));
     for (int k = 1; k < steps; ++k) out.push_back(repeated ? p1 : centripetal(p0, p1, p2, p3, double(k) / steps));
   }
-  if (!c.closed) {
-    if (kept) kept->push_back(int(out.size()));
-    out.push_back(p.back());
-  }
+  if (!c.closed) out.push_back(p.back());
   return out;
 }
 
-Drawing smoothed(Drawing d, int per_segment, double max_chord) {
-  std::vector<int> kept;
+Drawing smoothed(Drawing d, int per_segment) {
   for (Curve& c : d.curves) {
-    c.points = smooth_curve_points(c, per_segment, max_chord, &kept);
-    for (int& k : c.corners)
-      if (k >= 0 && size_t(k) < kept.size()) k = kept[size_t(k)];  // the same points, at their new indices
+    const bool kept = c.points.size() >= 3 && per_segment >= 1;
+    c.points = smooth_curve_points(c, per_segment);
+    if (kept)
+      for (int& k : c.corners) k *= per_segment;  // the same points, at their new indices
   }
   return d;
 }
+
+std::vector<glm::dvec2> curve_as_drawn(const Curve& curve) { return smooth_curve_points(curve, 16, 1.0); }
 
 }  // namespace rw

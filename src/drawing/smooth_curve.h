@@ -17,12 +17,15 @@ namespace rw {
 // The curve's points through which the spline passes are kept exactly, at indices
 // k·per_segment (a closed curve comes back without a copy of its first point at the end);
 // with max_chord > 0 a segment longer than per_segment·max_chord gets more points, about
-// max_chord px apart, and `kept`, if given, receives where each of the curve's points went.
+// max_chord px apart (and its curve's points are no longer at k·per_segment).
 // Curves of fewer than three points come back as they are.
-std::vector<glm::dvec2> smooth_curve_points(const Curve& curve, int per_segment = 16, double max_chord = 0,
-                                            std::vector<int>* kept = nullptr);
+std::vector<glm::dvec2> smooth_curve_points(const Curve& curve, int per_segment = 16, double max_chord = 0);
 
 // Every curve of the drawing read smooth, its corners' indices moved with their points.
-Drawing smoothed(Drawing drawing, int per_segment = 16, double max_chord = 0);
+Drawing smoothed(Drawing drawing, int per_segment = 16);
+
+// The polyline to draw a curve with in an overlay, the preview or a contact sheet: smooth as
+// the solve reads it (DrawingSolve::polylines), in chords of at most about 1 px.
+std::vector<glm::dvec2> curve_as_drawn(const Curve& curve);
 
 }  // namespace rw

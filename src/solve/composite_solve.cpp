@@ -9,14 +9,10 @@ namespace rw {
 Field solve_drawings_composite(const Drawing& from, const Drawing& to, const std::string& from_path,
                                const std::string& to_path, int width, int height, const DrawingSolve& settings,
                                double finest, CompositeReport* report) {
-  DrawingSolve curves_only = settings;
-  curves_only.pin_border = false;
-  const DrawingProblem p = drawing_problem(from, to, from_path, to_path, width, height, curves_only);
-  std::vector<PlateConstraint> pins;
-  if (settings.pin_border) pin_border(pins, width, height);
+  const DrawingProblem p = drawing_problem(from, to, from_path, to_path, width, height, settings);
   const CompositeGrid g = composite_grid(width, height, finest);
-  const CompositePlate cp = CompositePlate::solve(g.grid, p.constraints, pins, p.tears, g.options);
-  if (report) *report = {cp.levels(), cp.step(cp.levels() - 1), cp.unknowns(), p.constraints.size() + pins.size()};
+  const CompositePlate cp = CompositePlate::solve(g.grid, p.curve_constraints(), p.pin_constraints(), p.tears, g.options);
+  if (report) *report = {cp.levels(), cp.step(cp.levels() - 1), cp.unknowns(), p.constraints.size()};
   return composite_field(cp, width, height);
 }
 

@@ -35,7 +35,11 @@ DrawingProblem drawing_problem(const Drawing& from, const Drawing& to, const std
   const std::vector<CurvePair> pairs =
       pair_curves(from, to, from_path, to_path, settings.spacing, !settings.polylines);
   DrawingProblem p{constraints_from_pairs(pairs), tears_from_pairs(pairs), {}};
-  if (settings.pin_border) pin_border(p.constraints, width, height);
+  if (settings.pin_border) {
+    const size_t curves = p.constraints.size();
+    pin_border(p.constraints, width, height);
+    p.pins = p.constraints.size() - curves;
+  }
   p.options.grid = settings.grid;
   p.options.plate.beta = settings.beta;
   if (settings.tolerance > 0) {

@@ -82,6 +82,12 @@ struct DrawingProblem {
   std::vector<PlateConstraint> constraints;
   std::vector<Polyline> tears;
   ThinPlateOptions options;
+  size_t pins = 0;  // the last `pins` constraints hold the border (pin_border); the others are the curves'
+
+  std::vector<PlateConstraint> curve_constraints() const {
+    return {constraints.begin(), constraints.end() - long(pins)};
+  }
+  std::vector<PlateConstraint> pin_constraints() const { return {constraints.end() - long(pins), constraints.end()}; }
 };
 DrawingProblem drawing_problem(const Drawing& from, const Drawing& to, const std::string& from_path,
                                const std::string& to_path, int width, int height, const DrawingSolve& settings);

@@ -11,8 +11,7 @@ Image track_overlay(const Image& frame, const TrackedFrame& f, double min_confid
   Image out = frame;
   for (size_t c = 0; c < f.curves.size(); ++c) {
     const Curve& curve = f.curves[c];
-    // As the solve reads it: smooth through its points (DrawingSolve::polylines).
-    draw_polyline(out, smooth_curve_points(curve, 16, 1.0), curve.closed, Rgba8{255, 255, 255, 200}, 1.0);
+    draw_polyline(out, curve_as_drawn(curve), curve.closed, Rgba8{255, 255, 255, 200}, 1.0);
     for (size_t k = 0; k < curve.points.size(); ++k) {
       Rgba8 colour{255, 220, 0, 255};  // pushed by the flow, or followed from the frame before
       const PointSource source = f.source[c][k];

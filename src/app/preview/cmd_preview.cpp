@@ -136,7 +136,7 @@ Image with_curves(const Image& base, const std::vector<Curve>& curves, Rgba8 col
     if (k.points.size() == 1)
       draw_marker(out, k.points[0], line, 3);
     else
-      draw_polyline(out, smooth_curve_points(k, 16, 1.0), k.closed, line, selected ? 2.2 : 1.2);  // as the solve reads it
+      draw_polyline(out, curve_as_drawn(k), k.closed, line, selected ? 2.2 : 1.2);
     for (size_t i = 0; i < k.points.size(); ++i) {
       const bool picked = sel && sel->curve == int(c) && sel->point == int(i);
       draw_marker(out, k.points[i], picked ? Rgba8{255, 255, 255, 255} : colour, picked ? 5 : 2.5);
