@@ -46,11 +46,14 @@ double least_determinant(const std::string& dir, int& fields) {
   return least;
 }
 
-// "fold guard: N frames ... to P % at least": N, or 0 where the guard limited none.
-int limited_frames(const std::string& err) {
+// "fold guard: N frames would have folded ... scaled back": N, or 0 where the guard scaled none
+// back; "fold guard: N frames asked for a fold at their curves ... left out": N (relaxed).
+int guard_frames(const std::string& err, const std::string& what) {
   std::smatch m;
-  return std::regex_search(err, m, std::regex("fold guard: ([0-9]+) frame")) ? std::stoi(m[1]) : 0;
+  return std::regex_search(err, m, std::regex("fold guard: ([0-9]+) frames? " + what)) ? std::stoi(m[1]) : 0;
 }
+int limited_frames(const std::string& err) { return guard_frames(err, "would have folded"); }
+int relaxed_frames(const std::string& err) { return guard_frames(err, "asked for a fold"); }
 
 }  // namespace
 
@@ -82,11 +85,13 @@ TEST_CASE("animate on Megamind: shots 2 and 4 onto the astronaut and the cat, no
       const double least = least_determinant(box.path("flow_" + name), fields);
       CHECK(fields == s.last - s.first + 1);
       CHECK(least > 0);
-      std::smatch guard;
-      std::regex_search(r.err, guard, std::regex("fold guard: [^\n]*"));
-      WARN("shot " << n << " onto the " << c.target << ", --pose " << c.pose << ": " << limited_frames(r.err) << " of "
-                   << fields << " frames limited; least determinant of the fields written " << least << "; "
-                   << (guard.empty() ? std::string("the guard limited none") : guard.str()));
+      std::string guard;
+      const std::regex line("fold guard: [^\n]*");
+      for (std::sregex_iterator it(r.err.begin(), r.err.end(), line), end; it != end; ++it)
+        guard += "; " + it->str();
+      WARN("shot " << n << " onto the " << c.target << ", --pose " << c.pose << ": " << relaxed_frames(r.err) << " of "
+                   << fields << " frames relaxed, " << limited_frames(r.err) << " scaled back; least determinant of the "
+                   << "fields written " << least << (guard.empty() ? std::string("; the guard touched none") : guard));
     }
   }
 }

@@ -2,6 +2,9 @@
 // uniform shrink, a shear, and a fold.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <vector>
+
 #include "solve/field_folds.h"
 
 using namespace rw;
@@ -33,4 +36,14 @@ TEST_CASE("fold check: the Jacobian determinant of q + Δ(q) over the field's ce
   const FoldCheck fold = check_folds(field_of([](glm::vec2 q) { return glm::vec2(q.x > 40 ? -2 * (q.x - 40) : 0, 0); }), 0.1);
   CHECK(fold.min_det == Approx(-1).epsilon(1e-5));
   CHECK(fold.below == 19u * 9u);  // the 9 columns of cells from x = 40 to 76
+  // Where: the centres of those cells, and no other.
+  std::vector<glm::dvec2> where;
+  check_folds(field_of([](glm::vec2 q) { return glm::vec2(q.x > 40 ? -2 * (q.x - 40) : 0, 0); }), 0.1, &where);
+  REQUIRE(where.size() == 19u * 9u);
+  for (const glm::dvec2 p : where) {
+    CHECK(p.x > 40);
+    CHECK(p.x < 76);
+    CHECK(std::fmod(p.x - 2, 4.0) == Approx(0).margin(1e-9));  // a cell's centre
+    CHECK(std::fmod(p.y - 2, 4.0) == Approx(0).margin(1e-9));
+  }
 }

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 
 #include <glm/geometric.hpp>
@@ -128,6 +129,9 @@ TEST_CASE("frame renderer: the fold guard keeps the field one-to-one", "[gpu][an
       CHECK(after.min_det >= settings.folds.margin);
       CHECK(r.last_limit() < 1);
       CHECK(r.last_limit() > 0.1);  // scaled back, not dropped: part of the motion is left
+      // The fold is the lip's whole motion: leaving out the constraints round it would leave
+      // out more than the guard's share of the motion, so none is.
+      CHECK(r.relaxed_frames() == 0);
       WARN("fold guard: least determinant " << r.last_min_det() << " as solved, " << after.min_det << " at "
            << 100 * r.last_limit() << " % of the motion");
     } else {
@@ -142,6 +146,57 @@ TEST_CASE("frame renderer: the fold guard keeps the field one-to-one", "[gpu][an
   r.render(r.frame_target(s.motion.frames[3].curves), out);
   CHECK(r.last_limit() == 1);
   CHECK(r.last_min_det() >= settings.folds.margin);
+  CHECK(r.relaxed_frames() == 0);
+}
+
+// A tracked curve that doubles back on itself in a hook (Megamind shot 4's mouth corners and eye
+// corners, README) asks for a fold that a field honouring it cannot avoid: the guard leaves out
+// the constraints round the fold and keeps the frame's motion whole, every other constraint
+// honoured as before, rather than scaling the whole frame back.
+TEST_CASE("frame renderer: the fold guard leaves a hook's constraints out, not the frame's motion", "[gpu][animate][folds]") {
+  const Setup s;
+  RenderSettings settings;
+  settings.solve.composite = 1;  // honours the hook, as it honours the drawing
+  FrameRenderer r = s.renderer(settings);
+  std::vector<Curve> driver = s.motion.frames[3].curves;
+  glm::dvec2 hook{};
+  for (Curve& c : driver)
+    if (c.name == "brow_left") {
+      // Its first point moved past the second, 1 px off the curve: the brow starts by running
+      // backwards.
+      REQUIRE(c.points.size() >= 3);
+      const glm::dvec2 a = c.points[1], b = c.points[2];
+      const glm::dvec2 along = glm::normalize(b - a), across(-along.y, along.x);
+      c.points[0] = a + 0.5 * glm::length(b - a) * along + 1.0 * across;
+      hook = c.points[0];
+    }
+  const Drawing to = r.frame_target(driver);
+  Image out = Image::blank(s.target.width, s.target.height);
+  r.render(to, out);
+  CHECK(r.last_min_det() < settings.folds.margin);  // as first solved, it folds
+  CHECK(check_folds(r.last_field(), settings.folds.margin).min_det >= settings.folds.margin);
+  CHECK(r.last_limit() == 1);  // not scaled back
+  CHECK(r.relaxed_frames() == 1);
+  CHECK(r.limited_frames() == 0);
+  const DrawingProblem p = drawing_problem(r.from(), to, "m", "m", s.target.width, s.target.height, settings.solve);
+  const std::vector<PlateConstraint> curves = p.curve_constraints();
+  CHECK(r.last_left_out() > 0);
+  CHECK(r.last_left_out() < curves.size() / 10);
+  // The constraints away from the hook are honoured as the composite solve honours a drawing.
+  double worst = 0, far = 0;
+  size_t checked = 0;
+  for (const PlateConstraint& c : curves) {
+    if (glm::length(c.pos - hook) < 16) continue;
+    const glm::dvec2 v(r.last_field().sample(float(c.pos.x), float(c.pos.y)));
+    worst = std::max(worst, glm::length(v - c.value));
+    far = std::max(far, glm::length(c.value));
+    ++checked;
+  }
+  CHECK(checked > curves.size() / 2);
+  CHECK(far > 1);  // the frame moves
+  CHECK(worst < 0.05);
+  WARN("hook: " << r.last_left_out() << " of " << curves.size() << " curve constraints left out; least determinant "
+                << r.last_min_det() << " as solved; the rest met within " << worst << " px");
 }
 
 // A drag in the preview: the target's lower lip pulled 8.5 px down in four steps, each frame

@@ -305,3 +305,26 @@ TEST_CASE("field accuracy: samples of a lattice and around the constraints", "[c
   CHECK(e.mean_hull == Approx(0.0));  // the mean is the lattice's
   CHECK(constraint_miss(f, cs) == Approx(1.0));
 }
+
+// DrawingSolve::leave_out (the fold guard's relaxation): the curve constraints whose point lies
+// in one of its discs are left out and counted; the border's pins stay, even inside a disc.
+TEST_CASE("thin plate: leave_out takes out the curve constraints in its discs, never the pins", "[cpu][solve][folds]") {
+  DrawingSolve settings;
+  settings.pin_border = true;
+  const Drawing from = small_face(0), to = small_face(3);
+  const DrawingProblem all = drawing_problem(from, to, "a", "b", 96, 72, settings);
+  const std::vector<PlateConstraint> curves = all.curve_constraints();
+  REQUIRE(curves.size() > 10);
+  const glm::dvec2 centre = curves[curves.size() / 2].pos;
+  settings.leave_out = {{centre, 4.0}, {glm::dvec2(0, 0), 10.0}};  // the second round the corner's pins
+  size_t inside = 0;
+  for (const PlateConstraint& c : curves) inside += glm::length(c.pos - centre) <= 4.0;
+  REQUIRE(inside > 0);
+  REQUIRE(inside < curves.size());
+  const DrawingProblem some = drawing_problem(from, to, "a", "b", 96, 72, settings);
+  CHECK(some.left_out == inside);
+  CHECK(some.pins == all.pins);
+  CHECK(some.constraints.size() == all.constraints.size() - inside);
+  for (const PlateConstraint& c : some.curve_constraints()) CHECK(glm::length(c.pos - centre) > 4.0);
+  CHECK(all.left_out == 0);
+}

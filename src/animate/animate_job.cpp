@@ -28,7 +28,7 @@ namespace {
 
 // Bumped whenever a change makes the same inputs render other bytes, so that --resume does not
 // keep frames an older build made.
-constexpr const char* kRecipeVersion = "rotowarp.animate/2";  // 2: --pose still and the fold guard
+constexpr const char* kRecipeVersion = "rotowarp.animate/3";  // 2: --pose still and the fold guard; 3: its constraints left out round folds
 
 // Where the driver's curves come from, frame after frame.
 class Driver {
@@ -419,6 +419,10 @@ AnimateReport run_animate_job(const gpu::Context& ctx, const AnimateJob& job,
       const FoldGuard& g = renderer.settings().folds;
       rep.least_det = std::min(rep.least_det, renderer.last_min_det());
       if (renderer.last_min_det() < g.margin) ++rep.under_margin;
+      if (renderer.last_left_out() > 0) {
+        ++rep.relaxed;
+        rep.most_left_out = std::max(rep.most_left_out, renderer.last_left_out());
+      }
       if (renderer.last_limit() < 1 || renderer.last_head_limit() < 1) {
         ++rep.limited;
         rep.least_limit = std::min(rep.least_limit, renderer.last_limit());

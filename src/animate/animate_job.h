@@ -81,6 +81,10 @@ struct AnimateReport {
   // The fold guard: frames whose field as solved fell under its margin (folded or nearly), and
   // of them the frames it limited (none with allow_folds) with the least factor it left.
   int under_margin = 0, limited = 0, folded = 0;  // folded: rendered with a fold (allow_folds)
+  // Of them, frames the guard left curve constraints out of round their folds (FoldGuard), and
+  // the most it left out of one.
+  int relaxed = 0;
+  size_t most_left_out = 0;
   double least_limit = 1, least_det = 1;         // least_det: of the fields as first solved
   double least_head_limit = 1;                   // of --pose follow's move (last_head_limit)
   bool sheet_written = false;  // the contact sheet had frames to show and was written

@@ -124,16 +124,17 @@ void FrameRenderer::prefetch(const Drawing& to) {
   });
 }
 
-Field FrameRenderer::solve(const Drawing& to, bool interactive) {
+Field FrameRenderer::solve(const Drawing& to, bool interactive, const std::vector<DrawingSolve::Disc>* leave_out) {
   Field field;
-  if (interactive && prefetched_.valid() && same_curves(prefetched_to_, to)) {
+  if (!leave_out && interactive && prefetched_.valid() && same_curves(prefetched_to_, to)) {
     field = prefetched_.get();
     ++prefetched_frames_;
   } else {
     drop_prefetch();
     // The solver ignores a warm start on another grid.
     const Field* warm = interactive && !last_interactive_.d.empty() ? &last_interactive_ : nullptr;
-    const DrawingSolve settings = solve_settings(interactive);
+    DrawingSolve settings = solve_settings(interactive);
+    if (leave_out) settings.leave_out = *leave_out;
     if (settings.composite > 0) {
       CompositeReport r;
       field = solve_drawings_composite(from_, to, driver0_path_, driver0_path_, width_, height_, settings,
@@ -174,6 +175,7 @@ Field FrameRenderer::guarded_solve(const Drawing& to, bool interactive, const He
   Field field = followed_field(expression, head, 1, folded);
   last_field_ = field;
   last_limit_ = last_head_limit_ = 1;
+  last_left_out_ = 0;
   const FoldGuard& g = settings_.folds;
   t0 = Clock::now();
   last_min_det_ = least_det(field, folded);
@@ -181,9 +183,9 @@ Field FrameRenderer::guarded_solve(const Drawing& to, bool interactive, const He
     guard_ms_ += ms_since(t0);
     return field;
   }
-  ++limited_frames_;
   double lo = 0, hi = 1;
   if (head.moves() && check_folds(expression, g.margin).min_det >= g.margin) {
+    ++limited_frames_;
     // The expression's field is whole: the head's move alone is scaled back, without a solve.
     Field best = expression;
     for (int k = 0; k < g.steps; ++k) {
@@ -201,6 +203,50 @@ Field FrameRenderer::guarded_solve(const Drawing& to, bool interactive, const He
     guard_ms_ += ms_since(t0);
     return best;
   }
+  // The constraints round the expression's folds left out, round after round, each disc round a
+  // cell still under the margin (DrawingSolve::leave_out), while what they carry is at most
+  // relax_share of the frame's motion: a round that leaves out nothing more (a fold between the
+  // curves, not at them), or too much (a lip pulled through the other: the fold is the motion
+  // itself), ends it, and the motion is scaled back with the discs of the rounds before.
+  std::vector<DrawingSolve::Disc> discs;
+  {
+    DrawingSolve all = solve_settings(interactive);
+    const DrawingProblem problem = drawing_problem(from_, to, driver0_path_, driver0_path_, width_, height_, all);
+    const std::vector<PlateConstraint> curves = problem.curve_constraints();
+    double motion = 0;
+    for (const PlateConstraint& c : curves) motion += glm::length(c.value);
+    double radius = g.relax_radius > 0 ? g.relax_radius : 2 * all.spacing + 2 * expression.step;
+    Field e = std::move(expression);
+    size_t left_out = 0;
+    for (int round = 0; round < g.relax_rounds && motion > 0; ++round, radius *= 1.5) {
+      std::vector<glm::dvec2> where;
+      check_folds(e, g.margin, &where);
+      all.leave_out = discs;
+      for (const glm::dvec2 p : where) all.leave_out.push_back({p, radius});
+      size_t now = 0;
+      double carried = 0;
+      for (const PlateConstraint& c : curves)
+        if (all.leaves_out(c.pos)) {
+          ++now;
+          carried += glm::length(c.value);
+        }
+      if (now <= left_out || carried > g.relax_share * motion) break;
+      discs = all.leave_out;
+      left_out = now;
+      e = solve(to, interactive, &discs);
+      Field f = followed_field(e, head, 1, folded);
+      if (least_det(f, folded) >= g.margin) {
+        ++relaxed_frames_;
+        last_left_out_ = left_out;
+        last_field_ = f;
+        if (interactive) last_interactive_ = e;
+        guard_ms_ += ms_since(t0);
+        return f;
+      }
+    }
+    last_left_out_ = left_out;
+  }
+  ++limited_frames_;
   // The motion from the rest, and the head's move, scaled by f. At f = 0 the curves are the rest
   // itself, whose field is zero (no motion, no fold): the fallback, without a solve.
   auto scaled = [&](double f) {
@@ -212,7 +258,7 @@ Field FrameRenderer::guarded_solve(const Drawing& to, bool interactive, const He
   Field best_expression = best;  // the interactive frames' warm start: the solve's own field
   for (int k = 0; k < g.steps; ++k) {
     const double mid = 0.5 * (lo + hi);
-    Field e = solve(scaled(mid), interactive);
+    Field e = solve(scaled(mid), interactive, discs.empty() ? nullptr : &discs);
     Field f = followed_field(e, head, mid, folded);
     if (least_det(f, folded) >= g.margin) {
       lo = mid;

@@ -23,17 +23,26 @@ class Context;
 class WarpKernel;
 }  // namespace gpu
 
-// After the solve, the field's Jacobian determinant (solve/field_folds.h) is held above `margin`:
-// where it falls below, the frame's motion from the rest (every curve's points from a⁰ towards
-// aᵏ) is scaled back by bisection, `steps` solves at most, to the largest factor that keeps it
-// above (0 at worst: the target at rest). With `--pose follow`, where the expression's field is
-// whole and the head's move folds it, the move alone is scaled back (no solve). Off
+// After the solve, the field's Jacobian determinant (solve/field_folds.h) is held above `margin`.
+// Where it falls below, first the curve constraints round the fold are left out and the frame
+// solved again (`relax_rounds` times at most, each round's discs round the cells still under the
+// margin, `relax_radius` px and half as wide again each round, while the constraints left out
+// carry at most `relax_share` of the frame's motion): tracked curves that cross, or
+// double back on themselves in a hook, ask for a fold that no field honouring them can avoid, and
+// a solve that honours the drawing (--composite) honours it there. What is left folded, the
+// frame's motion from the rest (every curve's points from a⁰ towards aᵏ, those constraints still
+// left out) is scaled back by bisection, `steps` solves at most, to the largest factor that keeps
+// it above (0 at worst: the target at rest). With `--pose follow`, where the expression's field
+// is whole and the head's move folds it, the move alone is scaled back (no solve). Off
 // (`animate --allow-folds`): the field as solved.
 struct FoldGuard {
   bool on = true;
   // 0.1: no fold, and the target stretched at most ten times over in any direction's product.
   double margin = 0.1;
   int steps = 6;  // the factor to 1/64
+  int relax_rounds = 3;
+  double relax_radius = 0;   // px on the output; 0: twice the spacing and two of the field's nodes
+  double relax_share = 0.5;  // of the frame's motion (its curve constraints' displacements, summed)
 };
 
 struct RenderSettings {
@@ -117,6 +126,10 @@ class FrameRenderer {
   double last_head_limit() const { return last_head_limit_; }
   double last_min_det() const { return last_min_det_; }
   int limited_frames() const { return limited_frames_; }  // renders the guard scaled back
+  // Renders whose folds leaving out constraints round them undid, without scaling back; the
+  // curve constraints the guard left out of the last frame rendered (0: none).
+  int relaxed_frames() const { return relaxed_frames_; }
+  size_t last_left_out() const { return last_left_out_; }
   // The cycles and work units of the device's solves (the fold guard's included): of rendered
   // frames, and of interactive ones (the preview's drags).
   const SolveTally& solve_tally() const { return tally_; }
@@ -125,7 +138,8 @@ class FrameRenderer {
   int prefetched_frames() const { return prefetched_frames_; }
 
  private:
-  Field solve(const Drawing& to, bool interactive = false);
+  // The field towards `to`, its curve constraints in `leave_out` left out (DrawingSolve's).
+  Field solve(const Drawing& to, bool interactive = false, const std::vector<DrawingSolve::Disc>* leave_out = nullptr);
   // solve, the head's move, then the fold guard (settings().folds), which scales both back.
   Field guarded_solve(const Drawing& to, bool interactive, const HeadMove& head);
   // The expression's field followed by `f` of the head's move; `folded` where the move folds its
@@ -155,7 +169,8 @@ class FrameRenderer {
   int prefetched_frames_ = 0;
   Field last_interactive_, last_field_;
   double last_limit_ = 1, last_head_limit_ = 1, last_min_det_ = 1;
-  int limited_frames_ = 0;
+  int limited_frames_ = 0, relaxed_frames_ = 0;
+  size_t last_left_out_ = 0;
   SolveTally tally_, interactive_tally_;
   std::future<Field> prefetched_;
   Drawing prefetched_to_;

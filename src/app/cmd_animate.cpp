@@ -97,8 +97,9 @@ void add_animate_command(CLI::App& app) {
                   "Also write each frame's backward field into this folder (000123.flo, Middlebury: output pixel q "
                   "samples the target at q + (u, v))");
   cmd->add_flag("--allow-folds", job.allow_folds,
-                "Render each field as solved, even where it folds the picture over itself (by default a frame's motion "
-                "is scaled back until the field's Jacobian determinant stays above 0.1)");
+                "Render each field as solved, even where it folds the picture over itself (by default the curve points "
+                "round a fold are left out, where they carry at most half the frame's motion, else the frame's motion "
+                "is scaled back, until the field's Jacobian determinant stays above 0.1)");
   cmd->add_flag("-q,--quiet", quiet, "Print nothing on success");
   cmd->callback([] {
     apply_pose_mode(pose_mode, job.pose);
@@ -145,6 +146,11 @@ void add_animate_command(CLI::App& app) {
     for (const std::string& name : r.dropped) std::fprintf(stderr, "rotowarp animate: left out the curve %s\n", name.c_str());
     if (job.pose.auto_reference && r.reference >= 0)
       std::fprintf(stderr, "rotowarp animate: --reference auto: frame %d stands for the rest\n", r.reference);
+    if (r.relaxed > 0)
+      std::fprintf(stderr,
+                   "rotowarp animate: fold guard: %d frame%s asked for a fold at %s curves (tracked curves crossing or "
+                   "doubling back); the curve points round it were left out, %zu at most in a frame\n",
+                   r.relaxed, r.relaxed == 1 ? "" : "s", r.relaxed == 1 ? "its" : "their", r.most_left_out);
     if (r.limited > 0) {
       const std::string head = job.pose.mode == PoseMode::Follow
                                    ? ", and the head's move to " + std::to_string(int(std::lround(100 * r.least_head_limit))) + " %"

@@ -4,7 +4,7 @@
 
 namespace rw {
 
-FoldCheck check_folds(const Field& f, double margin) {
+FoldCheck check_folds(const Field& f, double margin, std::vector<glm::dvec2>* where) {
   FoldCheck out;
   if (f.nx < 2 || f.ny < 2 || !(f.step > 0)) return out;
   const double h = f.step;
@@ -21,6 +21,7 @@ FoldCheck check_folds(const Field& f, double margin) {
       }
       out.min_det = std::min(out.min_det, least);
       out.below += least < margin;
+      if (where && least < margin) where->push_back(glm::dvec2(f.origin_x + (i + 0.5) * h, f.origin_y + (j + 0.5) * h));
     }
   return out;
 }

@@ -6,6 +6,9 @@
 // target in the wrong order (the picture folds over itself); a small positive one stretches the
 // target there that many times over.
 #include <cstddef>
+#include <vector>
+
+#include <glm/vec2.hpp>
 
 #include "solve/field.h"
 
@@ -16,6 +19,7 @@ struct FoldCheck {
   std::size_t below = 0;   // cells with a corner under the margin
 };
 
-FoldCheck check_folds(const Field& field, double margin);
+// `where`, if given, gets the centre (px) of every cell with a corner under the margin.
+FoldCheck check_folds(const Field& field, double margin, std::vector<glm::dvec2>* where = nullptr);
 
 }  // namespace rw

@@ -30,11 +30,25 @@ void DrawingSolve::check() const {
     throw UserError("--composite must be a number of px a node, above 0 (or 0: the device's multigrid)");
 }
 
+bool DrawingSolve::leaves_out(glm::dvec2 p) const {
+  return std::any_of(leave_out.begin(), leave_out.end(), [&](const Disc& d) {
+    const glm::dvec2 v = p - d.centre;
+    return v.x * v.x + v.y * v.y <= d.radius * d.radius;
+  });
+}
+
 DrawingProblem drawing_problem(const Drawing& from, const Drawing& to, const std::string& from_path,
                                const std::string& to_path, int width, int height, const DrawingSolve& settings) {
   const std::vector<CurvePair> pairs =
       pair_curves(from, to, from_path, to_path, settings.spacing, !settings.polylines);
   DrawingProblem p{constraints_from_pairs(pairs), tears_from_pairs(pairs), {}};
+  if (!settings.leave_out.empty()) {
+    const size_t before = p.constraints.size();
+    p.constraints.erase(std::remove_if(p.constraints.begin(), p.constraints.end(),
+                                       [&](const PlateConstraint& c) { return settings.leaves_out(c.pos); }),
+                        p.constraints.end());
+    p.left_out = before - p.constraints.size();
+  }
   if (settings.pin_border) {
     const size_t curves = p.constraints.size();
     pin_border(p.constraints, width, height);

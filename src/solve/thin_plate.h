@@ -70,6 +70,16 @@ struct DrawingSolve {
   // grid, beta and tolerance do not apply to it.
   double composite = 0;
 
+  // Curve constraints whose point on the output drawing lies in one of these discs (px) are left
+  // out of the solve: the fold guard's relaxation round a fold (animate/frame_renderer.h), where
+  // tracked curves ask for one. Not a flag; the border's pins are never left out.
+  struct Disc {
+    glm::dvec2 centre;
+    double radius;
+  };
+  std::vector<Disc> leave_out;
+  bool leaves_out(glm::dvec2 p) const;  // p lies in one of them
+
   // UserError for a value out of range, naming its flag (--grid, --beta, --spacing, --tolerance,
   // --composite).
   void check() const;
@@ -83,6 +93,7 @@ struct DrawingProblem {
   std::vector<Polyline> tears;
   ThinPlateOptions options;
   size_t pins = 0;  // the last `pins` constraints hold the border (pin_border); the others are the curves'
+  size_t left_out = 0;  // curve constraints settings.leave_out took out
 
   std::vector<PlateConstraint> curve_constraints() const {
     return {constraints.begin(), constraints.end() - long(pins)};

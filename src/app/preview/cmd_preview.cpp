@@ -784,6 +784,9 @@ void add_preview_command(CLI::App& app) {
         std::printf("solves at rest: %s\n", s.renderer->solve_tally().text(s.solve.tolerance).c_str());
       if (s.renderer && s.renderer->interactive_tally().solves > 0)
         std::printf("interactive solves: %s\n", s.renderer->interactive_tally().text(s.solve.tolerance).c_str());
+      if (s.renderer && s.renderer->relaxed_frames() > 0)
+        std::printf("%d frames relaxed by the fold guard (curve points round a fold left out; no scaling back)\n",
+                    s.renderer->relaxed_frames());
       if (s.renderer && s.renderer->limited_frames() > 0)
         std::printf("%d frames limited by the fold guard (their motion scaled back until the field did not fold)\n",
                     s.renderer->limited_frames());
