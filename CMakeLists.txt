@@ -38,6 +38,10 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)
 # The frame records of resumable renders (src/animate/frame_record.cpp) hash with XXH3.
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+# The composite grid's direct solve (src/solve/plate_composite.cpp): CHOLMOD's supernodal
+# Cholesky, through Eigen's CholmodSupport; Debian ships SuiteSparse without CMake or pkg-config files.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 
@@ -58,7 +62,8 @@ target_include_directories(rotowarp_core SYSTEM PUBLIC ${STB_INCLUDE_DIR})
 target_link_libraries(rotowarp_core PUBLIC
   Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json Eigen3::Eigen Threads::Threads)
 # Private: no public header exposes FFmpeg (video/frame_source.h is a pimpl).
-target_link_libraries(rotowarp_core PRIVATE PkgConfig::FFMPEG PkgConfig::XXHASH)
+target_link_libraries(rotowarp_core PRIVATE PkgConfig::FFMPEG PkgConfig::XXHASH ${CHOLMOD_LIBRARY})
+target_include_directories(rotowarp_core SYSTEM PRIVATE ${CHOLMOD_INCLUDE_DIR})
 target_compile_options(rotowarp_core PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
 
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/app/*.cpp)

@@ -161,3 +161,21 @@ TEST_CASE("composite grid: a tear lets the two sides move apart on every level",
     }
   CHECK(worst < 1e-3);
 }
+
+// The finest spacing asked for is reached by halving the outer plate's: at 7680×4320, 1 px asks
+// for 0.52 px, a level of 7·10⁹ nodes, whose indices an int does not hold. It is refused, naming
+// the finest spacing that canvas takes, before anything is built; that one is solved.
+TEST_CASE("composite grid: a finest level too fine for the canvas is refused, naming the finest it takes", "[cpu][solve]") {
+  const std::vector<PlateConstraint> pins = {{{0, 0}, {0, 0}}, {{7679, 0}, {0, 0}}, {{0, 4319}, {0, 0}}};
+  const CompositeGrid fine = composite_grid(7680, 4320, 1.0);
+  try {
+    CompositePlate::solve(fine.grid, {}, pins, {}, fine.options);
+    FAIL("not refused");
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    CHECK(what.find("too fine for this canvas") != std::string::npos);
+    CHECK(what.find("1.03 px is the finest it takes") != std::string::npos);
+  }
+  const CompositeGrid ok = composite_grid(7680, 4320, 1.1);
+  CHECK(ok.grid.step / double(1 << ok.options.refine) == Approx(1.034).epsilon(1e-3));
+}

@@ -8,6 +8,7 @@ packages=(
   libvulkan-dev vulkan-tools mesa-vulkan-drivers vulkan-validationlayers
   glslang-tools spirv-tools
   libglm-dev libstb-dev nlohmann-json3-dev libcli11-dev catch2 libeigen3-dev
+  libsuitesparse-dev libopenblas-dev  # CHOLMOD, the composite grid's direct solve, on OpenBLAS
   libopencv-dev
   opencv-doc  # examples/data/Megamind.avi: the real footage the tracking tests run on (tests/data)
   libavformat-dev libavcodec-dev libswscale-dev libavutil-dev

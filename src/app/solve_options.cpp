@@ -12,8 +12,8 @@ void add_solve_options(CLI::App* cmd, DrawingSolve& solve) {
       ->capture_default_str();
   cmd->add_option("--composite", solve.composite,
                   "Solve on a grid refined round the curves to at most PX px a node, directly on the host: the field "
-                  "honours the drawing (within 0.05 px of it, 0.25 px of the exact spline) but takes a second a 512² "
-                  "frame (0: the device's multigrid)")
+                  "honours the drawing (within 0.05 px of it, 0.25 px of the exact spline) but takes about half a second a "
+                  "512² frame, 15 s at 8K (0: the device's multigrid)")
       ->capture_default_str();
   cmd->add_flag("--polylines", solve.polylines,
                 "Read curves as the straight lines between their points, not smooth curves through them");

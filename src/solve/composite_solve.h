@@ -1,7 +1,7 @@
 #pragma once
 // Two drawings' field solved on the composite grid (plate_composite.h) rather than by the
-// device's multigrid: `warp --composite PX`. A direct solve on the host (512²: about 1 s on two
-// cores, 7680×4320 about a minute), for stills where the field must honour the drawing to issue
+// device's multigrid: `warp --composite PX`. A direct solve on the host (512²: about 0.6 s on two
+// cores, 7680×4320 15–18 s), for stills where the field must honour the drawing to issue
 // 18's bounds before the multigrid solve of the same grid exists.
 #include <string>
 

@@ -1,9 +1,12 @@
 #include "solve/plate_composite.h"
 
 #include <Eigen/Sparse>
+#include <Eigen/CholmodSupport>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 
@@ -47,6 +50,29 @@ int taps_1d(int f, int nc, int index[4], double weight[4]) {
     ++k;
   }
   return k;
+}
+
+// A u = f for both right-hand sides. CHOLMOD's supernodal Cholesky of A scaled to a unit
+// diagonal (the levels' weights span 4^levels, the springs 100 times the finest's), on OpenBLAS:
+// at 512² its factor takes 0.31 s against Eigen's SimplicialLDLT's 0.58, at 2048² 1.5 s
+// against 3.9, the same fields (bench --drawing-composite 1). Where it finds a pivot that is not
+// positive (7680×4320 at 0.52 px a node), the LDLᵀ factor, which takes it.
+void solve_energy(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& fx, const Eigen::VectorXd& fy,
+                  Eigen::VectorXd& ux, Eigen::VectorXd& uy) {
+  const Eigen::VectorXd s = A.diagonal().cwiseSqrt().cwiseInverse();
+  const Eigen::SparseMatrix<double> scaled = s.asDiagonal() * A * s.asDiagonal();
+  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> llt;
+  llt.cholmod().print = 0;  // its warning on a pivot that is not positive: the fallback below says nothing either
+  llt.compute(scaled);
+  if (llt.info() == Eigen::Success) {
+    ux = s.asDiagonal() * llt.solve(Eigen::VectorXd(s.asDiagonal() * fx));
+    uy = s.asDiagonal() * llt.solve(Eigen::VectorXd(s.asDiagonal() * fy));
+    return;
+  }
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
+  if (ldlt.info() != Eigen::Success) throw std::runtime_error("CompositePlate: factorisation failed");
+  ux = ldlt.solve(fx);
+  uy = ldlt.solve(fy);
 }
 
 }  // namespace
@@ -182,9 +208,20 @@ CompositePlate CompositePlate::solve(const PlateGrid& grid, const std::vector<Pl
   cp.grid_ = grid;
   cp.levels_.resize(size_t(R) + 1);
   for (int l = 0; l <= R; ++l) {
+    // A node's index on its level is an int (and the levels under the finest hold a flag per
+    // node): at 7680×4320 the outer plate of 264 px a node refined to 0.52 px has 6·10⁹.
+    const long long nx = (grid.nx - 1LL) * (1LL << l) + 1, ny = (grid.ny - 1LL) * (1LL << l) + 1;
+    if (nx * ny > std::numeric_limits<int>::max()) {
+      char msg[256];
+      std::snprintf(msg, sizeof msg,
+                    "composite grid: a %.3g px node is too fine for this canvas (its level %d would have %lld nodes); "
+                    "%.3g px is the finest it takes",
+                    grid.step / double(1 << R), l, nx * ny, grid.step / double(1 << (l - 1)));
+      throw std::invalid_argument(msg);
+    }
     Level& L = cp.levels_[size_t(l)];
-    L.nx = (grid.nx - 1) * (1 << l) + 1;
-    L.ny = (grid.ny - 1) * (1 << l) + 1;
+    L.nx = int(nx);
+    L.ny = int(ny);
     L.step = grid.step / double(1 << l);
   }
   const glm::dvec2 origin(grid.origin_x, grid.origin_y);
@@ -367,9 +404,8 @@ CompositePlate CompositePlate::solve(const PlateGrid& grid, const std::vector<Pl
   A.setFromTriplets(t.begin(), t.end());
   t.clear();
   t.shrink_to_fit();
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
-  if (ldlt.info() != Eigen::Success) throw std::runtime_error("CompositePlate: factorisation failed");
-  const Eigen::VectorXd ux = ldlt.solve(fx), uy = ldlt.solve(fy);
+  Eigen::VectorXd ux, uy;
+  solve_energy(A, fx, fy, ux, uy);
   cp.x_.resize(n);
   for (size_t k = 0; k < n; ++k) cp.x_[k] = glm::dvec2(ux[Eigen::Index(k)], uy[Eigen::Index(k)]);
   cp.memo_.resize(size_t(R) + 1);

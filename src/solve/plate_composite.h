@@ -15,7 +15,7 @@
 // acts on the finest level whose nodes round it all lie inside that level's area.
 //
 // This is the plain solve of it: the energy assembled over the composite grid's own unknowns as
-// a sparse matrix and solved by sparse Cholesky (Eigen), to measure what the discretisation can
+// a sparse matrix and solved by sparse Cholesky (CHOLMOD), to measure what the discretisation can
 // reach against the exact spline, and the reference that a multigrid solve of it is held to.
 // Without `refine` it is the level-0 energy of build_plate_system (a test holds the two equal).
 // Tears cut every level as they cut the multigrid's (tear_geometry.h): a molecule that crosses
