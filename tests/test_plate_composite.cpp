@@ -179,3 +179,31 @@ TEST_CASE("composite grid: a finest level too fine for the canvas is refused, na
   const CompositeGrid ok = composite_grid(7680, 4320, 1.1);
   CHECK(ok.grid.step / double(1 << ok.options.refine) == Approx(1.034).epsilon(1e-3));
 }
+
+// CompositeOptions::density: a constraint refines only as deep as its nearest neighbour's
+// distance asks. Points 40 px apart on a 4 px grid ask for 10 px nodes, none finer: the levels
+// under 10 px get no nodes, and the field still meets them; a pair 2 px apart gets the finest.
+TEST_CASE("composite grid: scattered points refine only as deep as their spacing asks", "[cpu][solve]") {
+  const PlateGrid grid = choose_plate_grid(128, 128, 33, 0.375, 300);
+  std::vector<PlateConstraint> sparse;
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i)
+      sparse.push_back({{24.0 + 40 * i, 24.0 + 40 * j}, {0.5 * i - 0.5, 0.3 * j * (i - 1)}});
+  CompositeOptions co;
+  co.refine = 2;  // 4, 2 and 1 px
+  const CompositePlate coarse = CompositePlate::solve(grid, sparse, {}, {}, co);
+  CHECK(coarse.active_nodes(1) == 0);
+  CHECK(coarse.active_nodes(2) == 0);
+  for (const PlateConstraint& c : sparse) CHECK(glm::length(coarse.at(c.pos) - c.value) < 0.01);
+  co.density = 0;  // every point to the finest
+  const CompositePlate all = CompositePlate::solve(grid, sparse, {}, {}, co);
+  CHECK(all.active_nodes(2) > 0);
+  // Two of them 2 px apart: those two refine to the finest.
+  co.density = 4;
+  std::vector<PlateConstraint> pair = sparse;
+  pair.push_back({sparse[4].pos + glm::dvec2(2, 0), sparse[4].value + glm::dvec2(0, 0.5)});
+  const CompositePlate near = CompositePlate::solve(grid, pair, {}, {}, co);
+  CHECK(near.active_nodes(2) > 0);
+  CHECK(near.active_nodes(2) < all.active_nodes(2));
+  for (const PlateConstraint& c : pair) CHECK(glm::length(near.at(c.pos) - c.value) < 0.05);
+}

@@ -80,7 +80,7 @@ std::string corrections_text(const SolveStats& s) {
 
 void bench_solve(const gpu::Context& ctx, const std::vector<int>& sizes, const std::vector<int>& grids, int points,
                  int repeat, int fixed_cycles, int gamma, int gamma_levels, double beta, double tolerance, int coarsest,
-                 double composite) {
+                 double composite, double density) {
   ThinPlateSolver solver(ctx);
   std::printf("\nthin-plate solve, %d constraints, displacements up to 20 px, medians of %d runs\n", points, repeat);
   std::printf("exact TPS: dense solve in double + per-pixel evaluation on %u threads, vectorised\n",
@@ -105,7 +105,8 @@ void bench_solve(const gpu::Context& ctx, const std::vector<int>& sizes, const s
     const auto next = perturbed(cs, 99u + size);
     if (composite > 0) {
       // The composite grid's direct solve of the same points, refined round each of them.
-      const CompositeGrid g = composite_grid(size, size, composite);
+      CompositeGrid g = composite_grid(size, size, composite);
+      g.options.density = density;
       std::optional<CompositePlate> cp;
       const double ms = median_ms(std::max(1, repeat / 2), [&] { cp = CompositePlate::solve(g.grid, cs, {}, {}, g.options); });
       const FieldAccuracy acc = field_accuracy(composite_field(*cp, size, size), tps_pixels, size, size, cs);
@@ -242,6 +243,10 @@ void add_bench_command(CLI::App& app) {
                   "Also solve the scattered points on the composite grid refined round them to at most PX px a node, "
                   "directly on the host (0: not)")
       ->capture_default_str();
+  cmd->add_option("--composite-density", drawings.density,
+                  "With --composite or --drawing-composite: a constraint d px from its nearest refines to d / D px a "
+                  "node, no finer (0: every constraint to the finest)")
+      ->capture_default_str();
   cmd->add_option("--drawing-sizes", drawings.sizes,
                   "Canvases the real drawings are solved on (N or WxH, comma-separated; the drawings scaled)")
       ->delimiter(',')
@@ -275,7 +280,7 @@ void add_bench_command(CLI::App& app) {
     std::printf("device: %s (%s)\n", ctx.device_name().c_str(), ctx.driver_info().c_str());
     std::printf("work unit (WU): one smoothing step over the finest grid; residuals count 1, transfers 0.5\n");
     if (!no_solve) bench_solve(ctx, sizes, grids, points, repeat, cycles, gamma, gamma_levels, beta, tolerance, coarsest,
-                                composite);
+                                composite, drawings.density);
     drawings.repeat = repeat;
     drawings.beta = beta;
     if (!no_drawings) bench_drawings(ctx, drawings);

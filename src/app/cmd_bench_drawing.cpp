@@ -89,7 +89,8 @@ CompositePlate composite_row(const DrawingCase& dc, CanvasSize c, const DrawingP
                              const AccuracySamples& samples, const std::vector<glm::dvec2>& exact,
                              const std::vector<glm::dvec2>& hull, const DrawingBench& bench) {
   const std::vector<PlateConstraint> curves = p.curve_constraints(), pins = p.pin_constraints();
-  const CompositeGrid g = composite_grid(c.width, c.height, bench.fine, bench.band, bench.composite_beta);
+  CompositeGrid g = composite_grid(c.width, c.height, bench.fine, bench.band, bench.composite_beta);
+  g.options.density = bench.density;
   const auto t0 = BenchClock::now();
   const CompositePlate cp = CompositePlate::solve(g.grid, curves, pins, p.tears, g.options);
   const double ms = ms_since(t0);

@@ -6,6 +6,7 @@
 
 #include "gpu/context.h"
 #include "retarget/head_pose.h"
+#include "solve/plate_composite.h"
 #include "solve/thin_plate.h"
 #include "track/track_job.h"
 
@@ -52,6 +53,7 @@ struct DrawingBench {
   // The composite grid's direct solve (solve/plate_composite.h) beside them: refined round the
   // curves down to about `fine` px a node (0: not solved), `band` px wide (0: composite_grid's rule), springs `composite_beta`.
   double fine = 0, band = 0, composite_beta = 100;
+  double density = CompositeOptions{}.density;  // CompositeOptions::density, of both tables' composite rows
 };
 void bench_drawings(const gpu::Context& ctx, const DrawingBench& bench);
 }  // namespace rw::app

@@ -75,6 +75,29 @@ void solve_energy(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& f
   uy = ldlt.solve(fy);
 }
 
+// Each point's distance to its nearest other (infinity for a lone one): sorted by x, each scans
+// both ways while the x gap alone is under the best it has found.
+std::vector<double> nearest_gaps(const std::vector<glm::dvec2>& p) {
+  std::vector<size_t> order(p.size());
+  for (size_t k = 0; k < p.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return p[a].x < p[b].x; });
+  std::vector<double> best(p.size(), std::numeric_limits<double>::infinity());
+  for (size_t a = 0; a < order.size(); ++a) {
+    double& g = best[order[a]];
+    const auto look = [&](size_t b) {
+      const glm::dvec2 d = p[order[b]] - p[order[a]];
+      if (std::abs(d.x) >= g) return false;
+      g = std::min(g, std::sqrt(d.x * d.x + d.y * d.y));
+      return true;
+    };
+    for (size_t b = a + 1; b < order.size() && look(b); ++b) {
+    }
+    for (size_t b = a; b-- > 0 && look(b);) {
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 CompositeGrid composite_grid(int width, int height, double finest, double band, double beta) {
@@ -239,12 +262,27 @@ CompositePlate CompositePlate::solve(const PlateGrid& grid, const std::vector<Pl
   // prolonged from coarser ones across a tear takes the ones on its side only, which keeps
   // constants but not the plane, so no such node may lie near one (a tear reaching 10 px past
   // the last constraint otherwise bent an affine field by 0.05 px).
+  // Each constraint refines as deep as its nearest neighbour's distance asks (density): points
+  // 50 px apart need no 1 px nodes between them, a curve's points 2 px apart do.
   std::vector<glm::dvec2> centres;
+  std::vector<int> deepest;  // per centre: the finest level round it
   for (const PlateConstraint& c : curves) centres.push_back(c.pos);
+  const std::vector<double> gaps = nearest_gaps(centres);
+  for (const double gap : gaps) {
+    int l = R;
+    if (options.density > 0 && std::isfinite(gap))
+      while (l > 0 && grid.step / double(1 << (l - 1)) <= gap / options.density) --l;
+    else if (options.density > 0)
+      l = 0;
+    deepest.push_back(l);
+  }
   const double finest = grid.step / double(1 << R);
   for (const auto& [a, b] : cp.tear_segments_) {
     const int n = std::max(1, int(std::ceil(glm::length(b - a) / (0.5 * finest))));
-    for (int k = 0; k <= n; ++k) centres.push_back(a + (b - a) * (double(k) / n));
+    for (int k = 0; k <= n; ++k) {
+      centres.push_back(a + (b - a) * (double(k) / n));
+      deepest.push_back(R);
+    }
   }
 
   // The areas, coarse to fine: level l + 1 covers the nodes of level l within its band.
@@ -262,8 +300,9 @@ CompositePlate CompositePlate::solve(const PlateGrid& grid, const std::vector<Pl
         }
     }
     const double pad = options.band * double(1 << (R - l - 1));
-    for (const glm::dvec2 centre : centres) {
-      const glm::dvec2 q = (centre - origin) / L.step;
+    for (size_t c = 0; c < centres.size(); ++c) {
+      if (deepest[c] <= l) continue;  // it asks for no level finer than l
+      const glm::dvec2 q = (centres[c] - origin) / L.step;
       const double r = pad / L.step;
       for (int j = int(std::ceil(q.y - r)); j <= int(std::floor(q.y + r)); ++j)
         for (int i = int(std::ceil(q.x - r)); i <= int(std::floor(q.x + r)); ++i) {

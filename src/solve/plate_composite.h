@@ -43,6 +43,10 @@ struct CompositeOptions {
   // 256 px and more from any curve with 3/4 of the canvas a side as margin, 0.16–0.19 with 3/2,
   // and the same at half the node spacing (bench --drawing-composite).
   std::vector<double> boxes;
+  // A curve constraint whose nearest other lies d px away refines only to the first level at most
+  // d / density px a node (0: every one to the finest): scattered points far apart need no band
+  // of fine nodes, a curve's points `spacing` apart keep them all.
+  double density = 4;
 };
 
 // The composite grid for a width × height canvas, its finest level at most `finest` px a node:
