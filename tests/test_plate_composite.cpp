@@ -181,8 +181,8 @@ TEST_CASE("composite grid: a finest level too fine for the canvas is refused, na
 }
 
 // CompositeOptions::density: a constraint refines only as deep as its nearest neighbour's
-// distance asks. Points 40 px apart on a 4 px grid ask for 10 px nodes, none finer: the levels
-// under 10 px get no nodes, and the field still meets them; a pair 2 px apart gets the finest.
+// distance asks. Points 40 px apart on a 4 px grid ask for 20 px nodes, none finer: the levels
+// under 4 px get no nodes, and the field still meets them; a pair 2 px apart gets the finest.
 TEST_CASE("composite grid: scattered points refine only as deep as their spacing asks", "[cpu][solve]") {
   const PlateGrid grid = choose_plate_grid(128, 128, 33, 0.375, 300);
   std::vector<PlateConstraint> sparse;
@@ -199,7 +199,7 @@ TEST_CASE("composite grid: scattered points refine only as deep as their spacing
   const CompositePlate all = CompositePlate::solve(grid, sparse, {}, {}, co);
   CHECK(all.active_nodes(2) > 0);
   // Two of them 2 px apart: those two refine to the finest.
-  co.density = 4;
+  co.density = CompositeOptions{}.density;
   std::vector<PlateConstraint> pair = sparse;
   pair.push_back({sparse[4].pos + glm::dvec2(2, 0), sparse[4].value + glm::dvec2(0, 0.5)});
   const CompositePlate near = CompositePlate::solve(grid, pair, {}, {}, co);

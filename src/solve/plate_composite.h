@@ -45,8 +45,11 @@ struct CompositeOptions {
   std::vector<double> boxes;
   // A curve constraint whose nearest other lies d px away refines only to the first level at most
   // d / density px a node (0: every one to the finest): scattered points far apart need no band
-  // of fine nodes, a curve's points `spacing` apart keep them all.
-  double density = 4;
+  // of fine nodes, a curve's points 2 px apart keep them all (the drawings' grids are the same).
+  // 300 scattered points at 1024² (bench --composite 1): 0 gave 153 000 unknowns and 4.0 s,
+  // 4 76 000 and 1.2 s, 2 54 000 and 0.43 s (the exact spline 0.49 s), within 0.0082 px of the
+  // exact spline inside the hull (0: 0.0059); 1 was slower again (0.68 s) and missed them by 0.0025.
+  double density = 2;
 };
 
 // The composite grid for a width × height canvas, its finest level at most `finest` px a node:
