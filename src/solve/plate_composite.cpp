@@ -288,15 +288,20 @@ CompositePlate CompositePlate::solve(const PlateGrid& grid, const std::vector<Pl
   // The areas, coarse to fine: level l + 1 covers the nodes of level l within its band.
   for (int l = 0; l < R; ++l) {
     Level& L = cp.levels_[size_t(l)];
-    L.refined.assign(size_t(L.nx) * L.ny, 0);
+    L.refined.assign(size_t(L.nx) * L.ny, false);
+    const auto refine = [&L](int i, int j) {
+      const size_t k = size_t(j) * L.nx + i;
+      if (L.refined[k]) return;
+      L.refined[k] = true;
+      L.refined_nodes.push_back(k);
+    };
     if (size_t(l) < options.boxes.size()) {
       const double mx = options.boxes[size_t(l)] * grid.width, my = options.boxes[size_t(l)] * grid.height;
       for (int j = 2; j <= L.ny - 3; ++j)
         for (int i = 2; i <= L.nx - 3; ++i) {
           if (l > 0 && !cp.active(l, i, j)) continue;
           const glm::dvec2 q = origin + glm::dvec2(i, j) * L.step;
-          if (q.x >= -mx && q.y >= -my && q.x <= grid.width - 1 + mx && q.y <= grid.height - 1 + my)
-            L.refined[size_t(j) * L.nx + i] = 1;
+          if (q.x >= -mx && q.y >= -my && q.x <= grid.width - 1 + mx && q.y <= grid.height - 1 + my) refine(i, j);
         }
     }
     const double pad = options.band * double(1 << (R - l - 1));
@@ -309,7 +314,7 @@ CompositePlate CompositePlate::solve(const PlateGrid& grid, const std::vector<Pl
           if (i < 2 || j < 2 || i > L.nx - 3 || j > L.ny - 3) continue;
           if ((i - q.x) * (i - q.x) + (j - q.y) * (j - q.y) > r * r) continue;
           if (l > 0 && !cp.active(l, i, j)) continue;  // nested: inside the coarser area
-          L.refined[size_t(j) * L.nx + i] = 1;
+          refine(i, j);
         }
     }
   }
@@ -321,13 +326,12 @@ CompositePlate CompositePlate::solve(const PlateGrid& grid, const std::vector<Pl
     const Level& C = cp.levels_[size_t(l - 1)];
     Level& L = cp.levels_[size_t(l)];
     std::vector<int>& cand = candidates[size_t(l)];
-    for (int J = 0; J < C.ny; ++J)
-      for (int I = 0; I < C.nx; ++I) {
-        if (!C.refined[size_t(J) * C.nx + I]) continue;
-        for (int j = 2 * J - 2; j <= 2 * J + 1; ++j)  // one more up and left, for the cells' molecules
-          for (int i = 2 * I - 2; i <= 2 * I + 1; ++i)
-            if (i >= 0 && j >= 0 && i < L.nx && j < L.ny) cand.push_back(j * L.nx + i);
-      }
+    for (const size_t k : C.refined_nodes) {
+      const int J = int(k / size_t(C.nx)), I = int(k % size_t(C.nx));
+      for (int j = 2 * J - 2; j <= 2 * J + 1; ++j)  // one more up and left, for the cells' molecules
+        for (int i = 2 * I - 2; i <= 2 * I + 1; ++i)
+          if (i >= 0 && j >= 0 && i < L.nx && j < L.ny) cand.push_back(j * L.nx + i);
+    }
     std::sort(cand.begin(), cand.end());
     cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
     for (const int node : cand)

@@ -89,7 +89,9 @@ class CompositePlate {
   struct Level {
     int nx = 0, ny = 0;
     double step = 1;
-    std::vector<uint8_t> refined;         // nodes whose area the next level covers (empty on the finest)
+    std::vector<bool> refined;            // nodes whose area the next level covers (empty on the finest): a bit
+                                          // each, 190 MB at 8K where a byte took 1.5 GB
+    std::vector<size_t> refined_nodes;    // the same, listed
     std::unordered_map<int, int> column;  // active node → unknown (levels ≥ 1; level 0's node n is unknown n)
   };
   double frac(int l, int i, int j) const;  // share of node (i, j)'s area that level l covers
