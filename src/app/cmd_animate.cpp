@@ -149,7 +149,7 @@ void add_animate_command(CLI::App& app) {
     if (r.relaxed > 0)
       std::fprintf(stderr,
                    "rotowarp animate: fold guard: %d frame%s asked for a fold at %s curves (tracked curves crossing or "
-                   "doubling back); the curve points round it were left out, %zu at most in a frame\n",
+                   "doubling back); the curve points round each fold were left out, %zu at most in a frame\n",
                    r.relaxed, r.relaxed == 1 ? "" : "s", r.relaxed == 1 ? "its" : "their", r.most_left_out);
     if (r.limited > 0) {
       const std::string head = job.pose.mode == PoseMode::Follow
