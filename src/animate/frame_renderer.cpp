@@ -1,6 +1,7 @@
 #include "animate/frame_renderer.h"
 
 #include <algorithm>
+#include <optional>
 #include <stdexcept>
 
 #include "gpu/kernels/warp.h"
@@ -167,6 +168,50 @@ double FrameRenderer::least_det(const Field& field, bool folded) const {
   return folded ? std::min(0.0, d) : d;
 }
 
+// The constraints round the expression's folds left out, round after round, each disc round a
+// cell still under the margin (DrawingSolve::leave_out), while what they carry is at most
+// relax_share of the frame's motion: a round that leaves out nothing more (a fold between the
+// curves, not at them), or too much (a lip pulled through the other: the fold is the motion
+// itself), ends it, and `discs` keeps the rounds before for the motion's scaling back.
+std::optional<Field> FrameRenderer::relax_folds(const Drawing& to, bool interactive, const HeadMove& head,
+                                                Field expression, std::vector<DrawingSolve::Disc>& discs) {
+  const FoldGuard& g = settings_.folds;
+  DrawingSolve all = solve_settings(interactive);
+  const DrawingProblem problem = drawing_problem(from_, to, driver0_path_, driver0_path_, width_, height_, all);
+  const std::vector<PlateConstraint> curves = problem.curve_constraints();
+  double motion = 0;
+  for (const PlateConstraint& c : curves) motion += glm::length(c.value);
+  double radius = g.relax_radius > 0 ? g.relax_radius : 2 * all.spacing + 2 * expression.step;
+  Field e = std::move(expression);
+  last_left_out_ = 0;
+  for (int round = 0; round < g.relax_rounds && motion > 0; ++round, radius *= 1.5) {
+    std::vector<glm::dvec2> where;
+    check_folds(e, g.margin, &where);
+    all.leave_out = discs;
+    for (const glm::dvec2 p : where) all.leave_out.push_back({p, radius});
+    size_t now = 0;
+    double carried = 0;
+    for (const PlateConstraint& c : curves)
+      if (all.leaves_out(c.pos)) {
+        ++now;
+        carried += glm::length(c.value);
+      }
+    if (now <= last_left_out_ || carried > g.relax_share * motion) break;
+    discs = all.leave_out;
+    last_left_out_ = now;
+    e = solve(to, interactive, &discs);
+    bool folded = false;
+    Field f = followed_field(e, head, 1, folded);
+    if (least_det(f, folded) >= g.margin) {
+      ++relaxed_frames_;
+      last_field_ = f;
+      if (interactive) last_interactive_ = e;
+      return f;
+    }
+  }
+  return std::nullopt;
+}
+
 Field FrameRenderer::guarded_solve(const Drawing& to, bool interactive, const HeadMove& head) {
   auto t0 = Clock::now();
   Field expression = solve(to, interactive);
@@ -203,48 +248,10 @@ Field FrameRenderer::guarded_solve(const Drawing& to, bool interactive, const He
     guard_ms_ += ms_since(t0);
     return best;
   }
-  // The constraints round the expression's folds left out, round after round, each disc round a
-  // cell still under the margin (DrawingSolve::leave_out), while what they carry is at most
-  // relax_share of the frame's motion: a round that leaves out nothing more (a fold between the
-  // curves, not at them), or too much (a lip pulled through the other: the fold is the motion
-  // itself), ends it, and the motion is scaled back with the discs of the rounds before.
   std::vector<DrawingSolve::Disc> discs;
-  {
-    DrawingSolve all = solve_settings(interactive);
-    const DrawingProblem problem = drawing_problem(from_, to, driver0_path_, driver0_path_, width_, height_, all);
-    const std::vector<PlateConstraint> curves = problem.curve_constraints();
-    double motion = 0;
-    for (const PlateConstraint& c : curves) motion += glm::length(c.value);
-    double radius = g.relax_radius > 0 ? g.relax_radius : 2 * all.spacing + 2 * expression.step;
-    Field e = std::move(expression);
-    size_t left_out = 0;
-    for (int round = 0; round < g.relax_rounds && motion > 0; ++round, radius *= 1.5) {
-      std::vector<glm::dvec2> where;
-      check_folds(e, g.margin, &where);
-      all.leave_out = discs;
-      for (const glm::dvec2 p : where) all.leave_out.push_back({p, radius});
-      size_t now = 0;
-      double carried = 0;
-      for (const PlateConstraint& c : curves)
-        if (all.leaves_out(c.pos)) {
-          ++now;
-          carried += glm::length(c.value);
-        }
-      if (now <= left_out || carried > g.relax_share * motion) break;
-      discs = all.leave_out;
-      left_out = now;
-      e = solve(to, interactive, &discs);
-      Field f = followed_field(e, head, 1, folded);
-      if (least_det(f, folded) >= g.margin) {
-        ++relaxed_frames_;
-        last_left_out_ = left_out;
-        last_field_ = f;
-        if (interactive) last_interactive_ = e;
-        guard_ms_ += ms_since(t0);
-        return f;
-      }
-    }
-    last_left_out_ = left_out;
+  if (std::optional<Field> relaxed = relax_folds(to, interactive, head, std::move(expression), discs)) {
+    guard_ms_ += ms_since(t0);
+    return *relaxed;
   }
   ++limited_frames_;
   // The motion from the rest, and the head's move, scaled by f. At f = 0 the curves are the rest

@@ -5,6 +5,7 @@
 // still unless asked otherwise) and the warp of the target, to the host or left on the device.
 #include <future>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -142,6 +143,10 @@ class FrameRenderer {
   Field solve(const Drawing& to, bool interactive = false, const std::vector<DrawingSolve::Disc>* leave_out = nullptr);
   // solve, the head's move, then the fold guard (settings().folds), which scales both back.
   Field guarded_solve(const Drawing& to, bool interactive, const HeadMove& head);
+  // The guard's first resort (FoldGuard): the expression's field solved again without the
+  // constraints round its folds; nullopt where that does not undo them.
+  std::optional<Field> relax_folds(const Drawing& to, bool interactive, const HeadMove& head, Field expression,
+                                   std::vector<DrawingSolve::Disc>& discs);
   // The expression's field followed by `f` of the head's move; `folded` where the move folds its
   // band over itself.
   Field followed_field(Field expression, const HeadMove& head, double f, bool& folded);

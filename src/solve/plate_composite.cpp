@@ -269,11 +269,9 @@ CompositePlate CompositePlate::solve(const PlateGrid& grid, const std::vector<Pl
   for (const PlateConstraint& c : curves) centres.push_back(c.pos);
   const std::vector<double> gaps = nearest_gaps(centres);
   for (const double gap : gaps) {
-    int l = R;
-    if (options.density > 0 && std::isfinite(gap))
+    int l = R;  // a lone point's gap is infinite: level 0
+    if (options.density > 0)
       while (l > 0 && grid.step / double(1 << (l - 1)) <= gap / options.density) --l;
-    else if (options.density > 0)
-      l = 0;
     deepest.push_back(l);
   }
   const double finest = grid.step / double(1 << R);
